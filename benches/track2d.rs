@@ -1,0 +1,37 @@
+//! Default 2D case (Table 3.1, 4 elements per bay): assembly, the static stiffness window of
+//! seats 55–67, and the 1501-frequency receptance sweep (two excitations), on one thread.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use slabtrack::analysis::{TrackModel2d, receptance, stiffness};
+use slabtrack::model::analyses::{ReceptanceSettings, StiffnessWindow};
+use slabtrack::model::track2d::Track2d;
+use std::hint::black_box;
+
+fn track2d(c: &mut Criterion) {
+    slabtrack::solve::sequential_kernels();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let track = Track2d::default();
+    let model = TrackModel2d::new(&track).unwrap();
+    let mut g = c.benchmark_group("track2d_default");
+    g.sample_size(10);
+    g.bench_function("assembly", |b| b.iter(|| TrackModel2d::new(black_box(&track)).unwrap()));
+    g.bench_function("stiffness_window_55_67", |b| {
+        b.iter(|| stiffness::track_stiffness(&model, &StiffnessWindow::default()).unwrap())
+    });
+    g.bench_function("receptance_1501_freqs_1_thread", |b| {
+        b.iter(|| pool.install(|| receptance::receptance(&model, &ReceptanceSettings::default()).unwrap()))
+    });
+    g.bench_function("whole_case_1_thread", |b| {
+        b.iter(|| {
+            pool.install(|| {
+                let m = TrackModel2d::new(&track).unwrap();
+                stiffness::track_stiffness(&m, &StiffnessWindow::default()).unwrap();
+                receptance::receptance(&m, &ReceptanceSettings::default()).unwrap()
+            })
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, track2d);
+criterion_main!(benches);

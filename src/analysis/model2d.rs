@@ -1,0 +1,71 @@
+//! The assembled 2D slab track and point operators on its rail and slab.
+
+use crate::assembly::{self, System};
+use crate::error::{Error, Result};
+use crate::fem::timoshenko2d;
+use crate::mesh::track2d::BeamElement;
+use crate::mesh::{Dof, Track2dMesh};
+use crate::model::track2d::{BeamSection, Track2d};
+
+/// Which beam line of the track.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Line {
+    Rail,
+    Slab,
+}
+
+pub struct TrackModel2d {
+    pub track: Track2d,
+    pub mesh: Track2dMesh,
+    pub system: System,
+}
+
+/// A sparse row vector over equations: w(x) = Σ c_i u_i.
+pub type PointOperator = Vec<(usize, f64)>;
+
+impl TrackModel2d {
+    pub fn new(track: &Track2d) -> Result<Self> {
+        let mesh = Track2dMesh::new(track.geometry.bays, track.geometry.seat_spacing, track.mesh.elements_per_bay);
+        let blocks = assembly::track2d::blocks(track, &mesh);
+        let system = assembly::assemble(&mesh.dofs, &blocks)?;
+        Ok(TrackModel2d { track: track.clone(), mesh, system })
+    }
+
+    fn line(&self, line: Line) -> (&[BeamElement], BeamSection) {
+        match line {
+            Line::Rail => (&self.mesh.rail_elements, self.track.rail.clone()),
+            Line::Slab => (&self.mesh.slab_elements, self.track.slab.section()),
+        }
+    }
+
+    /// Deflection at x on a line, interpolated with the element's own shape functions
+    /// (thesis eq. 2.9). The transpose distributes a point force onto the nodes, so load and
+    /// response at the same point are reciprocal by construction.
+    pub fn point(&self, line: Line, x: f64) -> Result<PointOperator> {
+        let length = self.track.length();
+        if !(0.0..=length).contains(&x) {
+            return Err(Error::InvalidParameter { path: "x".into(), value: x.to_string(), reason: format!("outside the track [0, {length}] m") });
+        }
+        let (elements, section) = self.line(line);
+        let p = self.mesh.locate(x);
+        let e = &elements[p.element];
+        let beta = timoshenko2d::shear_parameter(section.bending_stiffness, section.shear_stiffness, e.length);
+        let n = timoshenko2d::shape(beta, e.length, p.local_x);
+        let dofs = [(e.nodes[0], Dof::Uz), (e.nodes[0], Dof::Ry), (e.nodes[1], Dof::Uz), (e.nodes[1], Dof::Ry)];
+        let mut op = PointOperator::new();
+        for (k, &(node, dof)) in dofs.iter().enumerate() {
+            if n.w[k] != 0.0 {
+                op.extend(self.mesh.dofs.terms(node, dof).iter().map(|&(eq, c)| (eq, c * n.w[k])));
+            }
+        }
+        Ok(op)
+    }
+}
+
+/// Σ c_i u_i for a real or complex solution column.
+pub fn apply<T>(op: &PointOperator, u: impl Fn(usize) -> T) -> T
+where
+    T: std::ops::Mul<f64, Output = T> + std::iter::Sum,
+{
+    op.iter().map(|&(eq, c)| u(eq) * c).sum()
+}

@@ -1,0 +1,62 @@
+//! Static track stiffness at rail level (thesis sections 3.3.1 and 4.1.2): k(x) = 1 / u(x)
+//! under a unit vertical force at rail node x, i.e. H(omega = 0)^-1, for every rail node in a
+//! window of seats, from one Cholesky factorization with one right-hand side per node.
+
+use super::model2d::{Line, TrackModel2d, apply};
+use crate::error::{Error, Result};
+use crate::model::analyses::StiffnessWindow;
+use crate::solve::statics::StaticSolver;
+use faer::Mat;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackStiffness {
+    pub x: Vec<f64>,
+    pub stiffness: Vec<f64>,
+}
+
+pub fn track_stiffness(model: &TrackModel2d, window: &StiffnessWindow) -> Result<TrackStiffness> {
+    let mesh = &model.mesh;
+    let first = mesh.seat_index[window.first_seat - 1];
+    let last = mesh.seat_index[window.last_seat - 1];
+    let x: Vec<f64> = mesh.x[first..=last].to_vec();
+    let ops = x.iter().map(|&x| model.point(Line::Rail, x)).collect::<Result<Vec<_>>>()?;
+    let n = model.system.n();
+    let mut rhs = Mat::<f64>::zeros(n, ops.len());
+    for (j, op) in ops.iter().enumerate() {
+        for &(eq, c) in op {
+            rhs[(eq, j)] += c;
+        }
+    }
+    let u = StaticSolver::new(&model.system.stiffness)?.solve(&rhs);
+    let stiffness: Vec<f64> = ops.iter().enumerate().map(|(j, op)| 1.0 / apply(op, |eq| u[(eq, j)])).collect();
+    if stiffness.iter().any(|k| !k.is_finite() || *k <= 0.0) {
+        return Err(Error::NonFinite { what: "track stiffness".into() });
+    }
+    Ok(TrackStiffness { x, stiffness })
+}
+
+/// min, max, mean and where min and max occur.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StiffnessSummary {
+    pub min: f64,
+    pub x_min: f64,
+    pub max: f64,
+    pub x_max: f64,
+    pub mean: f64,
+}
+
+impl TrackStiffness {
+    pub fn summary(&self) -> StiffnessSummary {
+        let (mut imin, mut imax) = (0, 0);
+        for (i, &k) in self.stiffness.iter().enumerate() {
+            if k < self.stiffness[imin] {
+                imin = i;
+            }
+            if k > self.stiffness[imax] {
+                imax = i;
+            }
+        }
+        let mean = self.stiffness.iter().sum::<f64>() / self.stiffness.len() as f64;
+        StiffnessSummary { min: self.stiffness[imin], x_min: self.x[imin], max: self.stiffness[imax], x_max: self.x[imax], mean }
+    }
+}

@@ -1,0 +1,80 @@
+//! Element blocks of the 2D slab track: Timoshenko rail and slab, pads, Winkler bed.
+
+use super::Block;
+use crate::fem::{quadrature::GAUSS4, spring, timoshenko2d};
+use crate::mesh::track2d::BeamElement;
+use crate::mesh::{Dof, Track2dMesh};
+use crate::model::foundation::FactorField;
+use crate::model::track2d::{BeamSection, FoundationFormulation, Track2d};
+
+fn beam_dofs(e: &BeamElement) -> Vec<(usize, Dof)> {
+    vec![(e.nodes[0], Dof::Uz), (e.nodes[0], Dof::Ry), (e.nodes[1], Dof::Uz), (e.nodes[1], Dof::Ry)]
+}
+
+fn beam_block(e: &BeamElement, s: &BeamSection) -> Block {
+    Block::new(beam_dofs(e))
+        .with_stiffness(&timoshenko2d::stiffness(s.bending_stiffness, s.shear_stiffness, e.length))
+        .with_mass(&timoshenko2d::mass(s.bending_stiffness, s.shear_stiffness, e.length, s.mass_per_length, s.rotary_inertia))
+}
+
+/// The bed modulus per unit length k_w b f(x) along the slab, and its damping c_w b.
+pub struct Bed {
+    pub stiffness_per_length: f64,
+    pub damping_per_length: f64,
+    pub factor: FactorField,
+}
+
+impl Bed {
+    pub fn new(track: &Track2d) -> Self {
+        let f = &track.foundation;
+        Bed {
+            stiffness_per_length: f.stiffness * track.slab.width,
+            damping_per_length: f.damping * track.slab.width,
+            factor: FactorField::new(f, track.length()),
+        }
+    }
+}
+
+/// Consistent Winkler bed on one slab element: ∫ k(x) N_wᵀ N_w dx and ∫ c N_wᵀ N_w dx.
+pub fn consistent_bed_block(e: &BeamElement, s: &BeamSection, bed: &Bed) -> Block {
+    let beta = timoshenko2d::shear_parameter(s.bending_stiffness, s.shear_stiffness, e.length);
+    let k_at = GAUSS4.0.map(|p| bed.stiffness_per_length * bed.factor.at(e.x_start + p * e.length));
+    Block::new(beam_dofs(e))
+        .with_stiffness(&timoshenko2d::weighted_nn(beta, e.length, k_at, 0.0))
+        .with_damping(&timoshenko2d::weighted_nn(beta, e.length, [bed.damping_per_length; 4], 0.0))
+}
+
+/// All blocks of the 2D track.
+pub fn blocks(track: &Track2d, mesh: &Track2dMesh) -> Vec<Block> {
+    let rail = &track.rail;
+    let slab = track.slab.section();
+    let bed = Bed::new(track);
+    let mut out: Vec<Block> = mesh.rail_elements.iter().map(|e| beam_block(e, rail)).collect();
+    out.extend(mesh.slab_elements.iter().map(|e| beam_block(e, &slab)));
+    for &i in &mesh.seat_index {
+        let dofs = vec![(mesh.rail_nodes[i], Dof::Uz), (mesh.slab_nodes[i], Dof::Uz)];
+        out.push(Block::new(dofs).with_stiffness(&spring(track.pads.stiffness)).with_damping(&spring(track.pads.damping)));
+    }
+    match track.foundation.formulation {
+        FoundationFormulation::Consistent => {
+            out.extend(mesh.slab_elements.iter().map(|e| consistent_bed_block(e, &slab, &bed)));
+        }
+        FoundationFormulation::Lumped => {
+            let le = mesh.element_length;
+            let last = mesh.x.len() - 1;
+            for (i, &node) in mesh.slab_nodes.iter().enumerate() {
+                let tributary = if i == 0 || i == last { 0.5 * le } else { le };
+                let k = bed.stiffness_per_length * bed.factor.at(mesh.x[i]) * tributary;
+                let c = bed.damping_per_length * tributary;
+                out.push(Block::new(vec![(node, Dof::Uz)]).with_stiffness(&[[k]]).with_damping(&[[c]]));
+            }
+        }
+    }
+    out
+}
+
+/// Bed modulus actually used at each slab node [N/m^3] (the output `foundation` table).
+pub fn bed_modulus_at_nodes(track: &Track2d, mesh: &Track2dMesh) -> Vec<f64> {
+    let field = FactorField::new(&track.foundation, track.length());
+    mesh.x.iter().map(|&x| track.foundation.stiffness * field.at(x)).collect()
+}

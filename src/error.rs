@@ -1,0 +1,60 @@
+//! Typed errors of the library. Every variant carries the values that explain it.
+
+use std::path::PathBuf;
+
+/// A location in a study file (1-based line and column).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Span {
+    pub line: u64,
+    pub column: u64,
+}
+
+/// One problem found while reading a study file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpecIssue {
+    pub span: Span,
+    /// Full parameter path, e.g. `base.pads.stiffness`.
+    pub path: String,
+    pub message: String,
+}
+
+impl std::fmt::Display for SpecIssue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "line {}, column {}: `{}`: {}", self.span.line, self.span.column, self.path, self.message)
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error("{}: cannot read: {source}", file.display())]
+    Read { file: PathBuf, source: std::io::Error },
+
+    #[error("{}: {message}", file.display())]
+    Yaml { file: PathBuf, message: String },
+
+    #[error("{}: {} problem(s):\n{}", file.display(), issues.len(), issues.iter().map(|i| format!("  {}:{i}", file.display())).collect::<Vec<_>>().join("\n"))]
+    Spec { file: PathBuf, issues: Vec<SpecIssue> },
+
+    #[error("invalid parameter `{path}` = {value}: {reason}")]
+    InvalidParameter { path: String, value: String, reason: String },
+
+    #[error("matrix assembly failed: {0}")]
+    Assembly(String),
+
+    #[error("the stiffness matrix is not positive definite (pivot of equation {equation}); is the track supported?")]
+    NotPositiveDefinite { equation: usize },
+
+    #[error("linear solve failed at {frequency_hz} Hz: {reason}")]
+    HarmonicSolve { frequency_hz: f64, reason: String },
+
+    #[error("non-finite result in {what}")]
+    NonFinite { what: String },
+
+    #[error("{}: {source}", path.display())]
+    Io { path: PathBuf, source: std::io::Error },
+
+    #[error("{}: cannot write table: {reason}", path.display())]
+    Table { path: PathBuf, reason: String },
+}
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;

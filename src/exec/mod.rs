@@ -1,0 +1,8 @@
+//! Execution: one case as a pure function of its configuration, and the parallel runner that
+//! runs a planned study and writes its tables.
+
+pub mod case;
+pub mod runner;
+
+pub use case::{CaseOutput, run_case};
+pub use runner::{RunOptions, StudyReport, run_study};

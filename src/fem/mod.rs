@@ -1,0 +1,9 @@
+//! Element routines: small pure functions returning local matrices. No global indices.
+
+pub mod quadrature;
+pub mod timoshenko2d;
+
+/// Two-node spring (or dashpot) along one DOF: k [[1, -1], [-1, 1]].
+pub fn spring(k: f64) -> [[f64; 2]; 2] {
+    [[k, -k], [-k, k]]
+}

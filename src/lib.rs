@@ -1,0 +1,27 @@
+//! slabtrack: parameter studies of slab-track dynamics.
+//!
+//! Layers, each importing only from those above it in this list:
+//!
+//! 1. [`model`]: parameters, defaults, units, validation; [`error`].
+//! 2. [`mesh`] (geometry, DOF map) and [`fem`] (element matrices).
+//! 3. [`assembly`] (sparse K, C, M on one pattern) and [`solve`] (static, harmonic).
+//! 4. [`analysis`] (track analyses), [`study`] (study files, planner), [`output`] (files).
+//! 5. [`exec`] (one case as a function, the parallel runner).
+//!
+//! Units are SI everywhere inside; the study reader converts values with units.
+
+pub mod analysis;
+pub mod assembly;
+pub mod error;
+pub mod exec;
+pub mod fem;
+pub mod mesh;
+pub mod model;
+pub mod output;
+pub mod solve;
+pub mod study;
+
+pub use error::{Error, Result};
+
+/// Engine version: part of every case id, so results of another engine are never reused.
+pub const ENGINE_VERSION: &str = env!("CARGO_PKG_VERSION");

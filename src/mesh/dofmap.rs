@@ -1,0 +1,182 @@
+//! Degrees of freedom: which DOFs each node carries, which are prescribed (zero), which are
+//! tied to others by linear multi-point constraints, and the equation numbers of the rest.
+//!
+//! A node DOF maps to a linear combination of equations: a free DOF to itself, a prescribed
+//! DOF to nothing, a constrained DOF u_s = Σ c_i u_i to its masters' combination. Assembly
+//! scatters through these combinations, which gives Tᵀ K T for the transformation T.
+
+/// A nodal degree of freedom: translations and rotations about the global axes
+/// (x along the track, y lateral, z vertical).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Dof {
+    Ux,
+    Uy,
+    Uz,
+    Rx,
+    Ry,
+    Rz,
+}
+
+/// DOF sets of the node kinds used by the models.
+pub mod kinds {
+    use super::Dof;
+    /// 2D beam in the x–z plane: deflection w and rotation psi.
+    pub const BEAM_2D: &[Dof] = &[Dof::Uz, Dof::Ry];
+    /// 3D solid node: three translations.
+    pub const SOLID: &[Dof] = &[Dof::Ux, Dof::Uy, Dof::Uz];
+    /// 3D beam node: three translations and three rotations.
+    pub const BEAM_3D: &[Dof] = &[Dof::Ux, Dof::Uy, Dof::Uz, Dof::Rx, Dof::Ry, Dof::Rz];
+}
+
+pub type NodeId = usize;
+
+#[derive(Debug, Clone, PartialEq)]
+enum Status {
+    Free,
+    Fixed,
+    Tied(Vec<(NodeId, Dof, f64)>),
+}
+
+/// Collects nodes, prescribed DOFs and constraints, then numbers the equations.
+#[derive(Debug, Default)]
+pub struct DofMapBuilder {
+    node_dofs: Vec<&'static [Dof]>,
+    status: Vec<Vec<Status>>,
+}
+
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum DofError {
+    #[error("node {node} has no DOF {dof:?}")]
+    NoSuchDof { node: NodeId, dof: Dof },
+    #[error("constraint on node {node} {dof:?} refers to a DOF that is itself constrained or prescribed")]
+    ChainedConstraint { node: NodeId, dof: Dof },
+}
+
+impl DofMapBuilder {
+    pub fn add_node(&mut self, dofs: &'static [Dof]) -> NodeId {
+        self.node_dofs.push(dofs);
+        self.status.push(vec![Status::Free; dofs.len()]);
+        self.node_dofs.len() - 1
+    }
+
+    fn slot(&mut self, node: NodeId, dof: Dof) -> Result<&mut Status, DofError> {
+        let i = self.node_dofs[node].iter().position(|&d| d == dof).ok_or(DofError::NoSuchDof { node, dof })?;
+        Ok(&mut self.status[node][i])
+    }
+
+    /// Prescribes u = 0.
+    pub fn fix(&mut self, node: NodeId, dof: Dof) -> Result<(), DofError> {
+        *self.slot(node, dof)? = Status::Fixed;
+        Ok(())
+    }
+
+    /// Ties u(node, dof) = Σ c_i u(master_i); masters must stay free.
+    pub fn tie(&mut self, node: NodeId, dof: Dof, masters: Vec<(NodeId, Dof, f64)>) -> Result<(), DofError> {
+        *self.slot(node, dof)? = Status::Tied(masters);
+        Ok(())
+    }
+
+    pub fn build(self) -> Result<DofMap, DofError> {
+        let mut offsets = Vec::with_capacity(self.node_dofs.len() + 1);
+        let mut equation = Vec::new();
+        let mut n_eq = 0;
+        offsets.push(0);
+        for st in &self.status {
+            for s in st {
+                equation.push(if *s == Status::Free {
+                    n_eq += 1;
+                    Some(n_eq - 1)
+                } else {
+                    None
+                });
+            }
+            offsets.push(equation.len());
+        }
+        let mut terms = Vec::with_capacity(equation.len());
+        for (node, st) in self.status.iter().enumerate() {
+            for (k, s) in st.iter().enumerate() {
+                let t = match s {
+                    Status::Free => vec![(equation[offsets[node] + k].unwrap_or(usize::MAX), 1.0)],
+                    Status::Fixed => Vec::new(),
+                    Status::Tied(masters) => {
+                        let mut v = Vec::with_capacity(masters.len());
+                        for &(m, d, c) in masters {
+                            let i = self.node_dofs[m].iter().position(|&x| x == d).ok_or(DofError::NoSuchDof { node: m, dof: d })?;
+                            let eq = equation[offsets[m] + i].ok_or(DofError::ChainedConstraint { node, dof: self.node_dofs[node][k] })?;
+                            v.push((eq, c));
+                        }
+                        v
+                    }
+                };
+                terms.push(t);
+            }
+        }
+        Ok(DofMap { node_dofs: self.node_dofs, offsets, terms, n_eq })
+    }
+}
+
+/// The numbered DOFs of a model.
+#[derive(Debug, Clone)]
+pub struct DofMap {
+    node_dofs: Vec<&'static [Dof]>,
+    offsets: Vec<usize>,
+    terms: Vec<Vec<(usize, f64)>>,
+    n_eq: usize,
+}
+
+impl DofMap {
+    pub fn n_equations(&self) -> usize {
+        self.n_eq
+    }
+    pub fn n_nodes(&self) -> usize {
+        self.node_dofs.len()
+    }
+
+    /// The equations (with coefficients) that make up u(node, dof); empty if prescribed.
+    ///
+    /// # Panics
+    /// If the node does not carry `dof` (a bug in the mesh generator, not an input error).
+    pub fn terms(&self, node: NodeId, dof: Dof) -> &[(usize, f64)] {
+        let i = self.node_dofs[node].iter().position(|&d| d == dof).unwrap_or_else(|| panic!("node {node} has no {dof:?}"));
+        &self.terms[self.offsets[node] + i]
+    }
+
+    /// u(node, dof) from a solution vector of the equations.
+    pub fn value<T>(&self, u: &[T], node: NodeId, dof: Dof) -> T
+    where
+        T: Copy + std::ops::Mul<f64, Output = T> + std::iter::Sum,
+    {
+        self.terms(node, dof).iter().map(|&(eq, c)| u[eq] * c).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fixed_dofs_get_no_equation_and_ties_map_to_masters() {
+        let mut b = DofMapBuilder::default();
+        let a = b.add_node(kinds::BEAM_2D);
+        let s = b.add_node(kinds::SOLID);
+        b.fix(a, Dof::Ry).unwrap();
+        b.tie(s, Dof::Uz, vec![(a, Dof::Uz, 1.0), (s, Dof::Ux, 0.5)]).unwrap();
+        assert_eq!(b.fix(a, Dof::Rx), Err(DofError::NoSuchDof { node: a, dof: Dof::Rx }));
+        let m = b.build().unwrap();
+        assert_eq!(m.n_equations(), 3);
+        assert_eq!(m.terms(a, Dof::Uz), &[(0, 1.0)]);
+        assert!(m.terms(a, Dof::Ry).is_empty());
+        assert_eq!(m.terms(s, Dof::Uz), &[(0, 1.0), (1, 0.5)]);
+        let u = [2.0, 4.0, 8.0];
+        assert_eq!(m.value(&u, s, Dof::Uz), 4.0);
+    }
+
+    #[test]
+    fn a_tie_to_a_fixed_dof_is_rejected() {
+        let mut b = DofMapBuilder::default();
+        let a = b.add_node(kinds::BEAM_2D);
+        b.fix(a, Dof::Uz).unwrap();
+        b.tie(a, Dof::Ry, vec![(a, Dof::Uz, 1.0)]).unwrap();
+        assert!(matches!(b.build(), Err(DofError::ChainedConstraint { .. })));
+    }
+}

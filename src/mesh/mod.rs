@@ -1,0 +1,7 @@
+//! Geometry and degrees of freedom; no physics.
+
+pub mod dofmap;
+pub mod track2d;
+
+pub use dofmap::{Dof, DofMap, DofMapBuilder, NodeId};
+pub use track2d::Track2dMesh;

@@ -1,0 +1,76 @@
+//! Settings of the track analyses (thesis section 3.3.1).
+
+/// Static track stiffness at rail level over a window of rail seats (1-based, inclusive).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StiffnessWindow {
+    pub first_seat: usize,
+    pub last_seat: usize,
+}
+
+impl Default for StiffnessWindow {
+    fn default() -> Self {
+        StiffnessWindow { first_seat: 55, last_seat: 67 }
+    }
+}
+
+/// Where the harmonic force acts on the rail.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Excitation {
+    /// Over rail seat `seat`.
+    Seat,
+    /// Midway between seat `seat` and seat `seat + 1`.
+    Midspan,
+}
+
+impl Excitation {
+    pub const NAMES: &'static [&'static str] = &["seat", "midspan"];
+    pub fn name(self) -> &'static str {
+        match self {
+            Excitation::Seat => "seat",
+            Excitation::Midspan => "midspan",
+        }
+    }
+    pub fn from_name(s: &str) -> Option<Self> {
+        match s {
+            "seat" => Some(Excitation::Seat),
+            "midspan" => Some(Excitation::Midspan),
+            _ => None,
+        }
+    }
+}
+
+/// Receptance H(f) = u / F by direct solution (thesis eq. 3.3).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReceptanceSettings {
+    pub seat: usize,
+    pub excitations: Vec<Excitation>,
+    pub f_min: f64,
+    pub f_max: f64,
+    pub f_step: f64,
+}
+
+impl Default for ReceptanceSettings {
+    fn default() -> Self {
+        ReceptanceSettings {
+            seat: 61,
+            excitations: vec![Excitation::Seat, Excitation::Midspan],
+            f_min: 0.0,
+            f_max: 1500.0,
+            f_step: 1.0,
+        }
+    }
+}
+
+impl ReceptanceSettings {
+    pub fn frequencies(&self) -> Vec<f64> {
+        let n = ((self.f_max - self.f_min) / self.f_step + 1e-9).floor() as usize + 1;
+        (0..n).map(|i| self.f_min + i as f64 * self.f_step).collect()
+    }
+}
+
+/// The analyses a case runs; `None` means not requested.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Analyses {
+    pub track_stiffness: Option<StiffnessWindow>,
+    pub receptance: Option<ReceptanceSettings>,
+}

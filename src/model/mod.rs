@@ -1,0 +1,17 @@
+//! What is simulated: parameters with their defaults, units and allowed ranges.
+
+pub mod analyses;
+pub mod foundation;
+pub mod schema;
+pub mod track2d;
+pub mod units;
+
+pub use analyses::Analyses;
+pub use track2d::Track2d;
+
+/// Everything one case needs: the track and the analyses to run on it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CaseConfig {
+    pub track: Track2d,
+    pub analyses: Analyses,
+}

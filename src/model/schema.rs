@@ -1,0 +1,361 @@
+//! The parameter registry: every parameter a study can set, by its dotted path, with its
+//! dimension, default, allowed range and meaning. `study params` prints this table, the study
+//! reader checks against it, and grids vary any entry by its path.
+
+use super::CaseConfig;
+use super::analyses::{Excitation, ReceptanceSettings, StiffnessWindow};
+use super::track2d::{FoundationFormulation, VariationKind, Zone};
+use super::units::Dimension;
+
+/// A parameter value after unit conversion (SI).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Int(i64),
+    Text(String),
+    Texts(Vec<String>),
+    Zones(Vec<Zone>),
+}
+
+impl std::fmt::Display for Value {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Value::Real(v) => write!(f, "{v}"),
+            Value::Int(v) => write!(f, "{v}"),
+            Value::Text(s) => f.write_str(s),
+            Value::Texts(v) => write!(f, "[{}]", v.join(", ")),
+            Value::Zones(z) => {
+                let parts: Vec<String> =
+                    z.iter().map(|z| format!("{{from: {}, to: {}, factor: {}}}", z.from, z.to, z.factor)).collect();
+                write!(f, "[{}]", parts.join(", "))
+            }
+        }
+    }
+}
+
+/// One end of an allowed interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bound {
+    Unbounded,
+    Inclusive(f64),
+    Exclusive(f64),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    pub min: Bound,
+    pub max: Bound,
+}
+
+impl Range {
+    pub const POSITIVE: Range = Range { min: Bound::Exclusive(0.0), max: Bound::Unbounded };
+    pub const NON_NEGATIVE: Range = Range { min: Bound::Inclusive(0.0), max: Bound::Unbounded };
+
+    pub fn contains(&self, v: f64) -> bool {
+        let lo = match self.min {
+            Bound::Unbounded => true,
+            Bound::Inclusive(m) => v >= m,
+            Bound::Exclusive(m) => v > m,
+        };
+        let hi = match self.max {
+            Bound::Unbounded => true,
+            Bound::Inclusive(m) => v <= m,
+            Bound::Exclusive(m) => v < m,
+        };
+        v.is_finite() && lo && hi
+    }
+}
+
+impl std::fmt::Display for Range {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.min {
+            Bound::Unbounded => write!(f, "(-inf, ")?,
+            Bound::Inclusive(m) => write!(f, "[{m}, ")?,
+            Bound::Exclusive(m) => write!(f, "({m}, ")?,
+        }
+        match self.max {
+            Bound::Unbounded => write!(f, "inf)"),
+            Bound::Inclusive(m) => write!(f, "{m}]"),
+            Bound::Exclusive(m) => write!(f, "{m})"),
+        }
+    }
+}
+
+/// The type of a parameter and what it accepts.
+#[derive(Debug, Clone, Copy)]
+pub enum Kind {
+    Real { dim: Dimension, range: Range },
+    Int { range: Range },
+    Choice(&'static [&'static str]),
+    ChoiceList(&'static [&'static str]),
+    /// A list of `{from, to, factor}` maps (lengths in m).
+    Zones,
+}
+
+impl Kind {
+    /// Unit and range as shown to users.
+    pub fn describe(&self) -> (String, String) {
+        match self {
+            Kind::Real { dim, range } => (dim.si_unit().to_string(), range.to_string()),
+            Kind::Int { range } => ("integer".into(), range.to_string()),
+            Kind::Choice(c) => ("choice".into(), c.join(" | ")),
+            Kind::ChoiceList(c) => ("list".into(), format!("subset of {}", c.join(", "))),
+            Kind::Zones => ("zones".into(), "list of {from: m, to: m, factor: > 0}".into()),
+        }
+    }
+}
+
+pub struct ParamDef {
+    pub path: &'static str,
+    pub kind: Kind,
+    pub doc: &'static str,
+    pub get: fn(&CaseConfig) -> Value,
+    pub set: fn(&mut CaseConfig, Value),
+}
+
+fn real(v: Value) -> f64 {
+    match v {
+        Value::Real(x) => x,
+        Value::Int(i) => i as f64,
+        other => unreachable!("registry setter got {other:?}"),
+    }
+}
+fn int(v: Value) -> usize {
+    match v {
+        Value::Int(i) => i as usize,
+        other => unreachable!("registry setter got {other:?}"),
+    }
+}
+fn text(v: Value) -> String {
+    match v {
+        Value::Text(s) => s,
+        other => unreachable!("registry setter got {other:?}"),
+    }
+}
+
+const fn pos(dim: Dimension) -> Kind {
+    Kind::Real { dim, range: Range::POSITIVE }
+}
+const fn nonneg(dim: Dimension) -> Kind {
+    Kind::Real { dim, range: Range::NON_NEGATIVE }
+}
+const SEAT: Kind = Kind::Int { range: Range { min: Bound::Inclusive(1.0), max: Bound::Unbounded } };
+
+fn stiffness_window(c: &mut CaseConfig) -> &mut StiffnessWindow {
+    c.analyses.track_stiffness.get_or_insert_with(Default::default)
+}
+fn receptance(c: &mut CaseConfig) -> &mut ReceptanceSettings {
+    c.analyses.receptance.get_or_insert_with(Default::default)
+}
+
+/// Every parameter. Paths under `analyses.` belong to an analysis; setting one requests it.
+pub static PARAMS: &[ParamDef] = &[
+    ParamDef { path: "rail.bending_stiffness", kind: pos(Dimension::BENDING_STIFFNESS), doc: "EI of the rail",
+        get: |c| Value::Real(c.track.rail.bending_stiffness), set: |c, v| c.track.rail.bending_stiffness = real(v) },
+    ParamDef { path: "rail.shear_stiffness", kind: pos(Dimension::FORCE), doc: "k'GA of the rail",
+        get: |c| Value::Real(c.track.rail.shear_stiffness), set: |c, v| c.track.rail.shear_stiffness = real(v) },
+    ParamDef { path: "rail.mass_per_length", kind: pos(Dimension::MASS_PER_LENGTH), doc: "rail mass per metre",
+        get: |c| Value::Real(c.track.rail.mass_per_length), set: |c, v| c.track.rail.mass_per_length = real(v) },
+    ParamDef { path: "rail.rotary_inertia", kind: nonneg(Dimension::ROTARY_INERTIA_PER_LENGTH),
+        doc: "rotary inertia per metre rho I (default 60 kg/m x I/A of a 60E1 rail)",
+        get: |c| Value::Real(c.track.rail.rotary_inertia), set: |c, v| c.track.rail.rotary_inertia = real(v) },
+    ParamDef { path: "slab.bending_stiffness", kind: pos(Dimension::BENDING_STIFFNESS), doc: "EI of the slab",
+        get: |c| Value::Real(c.track.slab.bending_stiffness), set: |c, v| c.track.slab.bending_stiffness = real(v) },
+    ParamDef { path: "slab.shear_stiffness", kind: pos(Dimension::FORCE), doc: "k'GA of the slab",
+        get: |c| Value::Real(c.track.slab.shear_stiffness), set: |c, v| c.track.slab.shear_stiffness = real(v) },
+    ParamDef { path: "slab.mass_per_length", kind: pos(Dimension::MASS_PER_LENGTH), doc: "slab mass per metre",
+        get: |c| Value::Real(c.track.slab.mass_per_length), set: |c, v| c.track.slab.mass_per_length = real(v) },
+    ParamDef { path: "slab.width", kind: pos(Dimension::LENGTH), doc: "slab width b_s; multiplies the bed modulus",
+        get: |c| Value::Real(c.track.slab.width), set: |c, v| c.track.slab.width = real(v) },
+    ParamDef { path: "slab.height", kind: pos(Dimension::LENGTH), doc: "slab height h_s; rotary inertia is m h^2/12",
+        get: |c| Value::Real(c.track.slab.height), set: |c, v| c.track.slab.height = real(v) },
+    ParamDef { path: "pads.stiffness", kind: pos(Dimension::STIFFNESS), doc: "rail pad stiffness per rail seat",
+        get: |c| Value::Real(c.track.pads.stiffness), set: |c, v| c.track.pads.stiffness = real(v) },
+    ParamDef { path: "pads.damping", kind: nonneg(Dimension::DAMPING), doc: "rail pad viscous damping per rail seat",
+        get: |c| Value::Real(c.track.pads.damping), set: |c, v| c.track.pads.damping = real(v) },
+    ParamDef { path: "foundation.stiffness", kind: pos(Dimension::BED_MODULUS), doc: "Winkler bed modulus k_w (per unit area)",
+        get: |c| Value::Real(c.track.foundation.stiffness), set: |c, v| c.track.foundation.stiffness = real(v) },
+    ParamDef { path: "foundation.damping", kind: nonneg(Dimension::BED_DAMPING), doc: "Winkler bed damping c_w (per unit area)",
+        get: |c| Value::Real(c.track.foundation.damping), set: |c, v| c.track.foundation.damping = real(v) },
+    ParamDef { path: "foundation.formulation", kind: Kind::Choice(&["consistent", "lumped"]),
+        doc: "consistent: integrated with the shape functions; lumped: one spring-dashpot per slab node",
+        get: |c| Value::Text(match c.track.foundation.formulation {
+            FoundationFormulation::Consistent => "consistent".into(),
+            FoundationFormulation::Lumped => "lumped".into(),
+        }),
+        set: |c, v| c.track.foundation.formulation = match text(v).as_str() {
+            "lumped" => FoundationFormulation::Lumped,
+            _ => FoundationFormulation::Consistent,
+        } },
+    ParamDef { path: "foundation.variation", kind: Kind::Choice(&["uniform", "zones", "random"]),
+        doc: "variation of the bed modulus along the track",
+        get: |c| Value::Text(match c.track.foundation.variation {
+            VariationKind::Uniform => "uniform".into(),
+            VariationKind::Zones => "zones".into(),
+            VariationKind::Random => "random".into(),
+        }),
+        set: |c, v| c.track.foundation.variation = match text(v).as_str() {
+            "zones" => VariationKind::Zones,
+            "random" => VariationKind::Random,
+            _ => VariationKind::Uniform,
+        } },
+    ParamDef { path: "foundation.zones", kind: Kind::Zones,
+        doc: "with variation: zones, factors on the bed modulus over x-ranges (overlaps multiply)",
+        get: |c| Value::Zones(c.track.foundation.zones.clone()),
+        set: |c, v| if let Value::Zones(z) = v { c.track.foundation.zones = z } },
+    ParamDef { path: "foundation.random.cov", kind: Kind::Real { dim: Dimension::NONE, range: Range { min: Bound::Inclusive(0.0), max: Bound::Inclusive(2.0) } },
+        doc: "with variation: random, coefficient of variation of the lognormal factor",
+        get: |c| Value::Real(c.track.foundation.random.cov), set: |c, v| c.track.foundation.random.cov = real(v) },
+    ParamDef { path: "foundation.random.correlation_length", kind: pos(Dimension::LENGTH),
+        doc: "with variation: random, correlation length of exp(-|dx|/L)",
+        get: |c| Value::Real(c.track.foundation.random.correlation_length),
+        set: |c, v| c.track.foundation.random.correlation_length = real(v) },
+    ParamDef { path: "foundation.random.seed", kind: Kind::Int { range: Range::NON_NEGATIVE },
+        doc: "with variation: random, seed of the field",
+        get: |c| Value::Int(c.track.foundation.random.seed as i64), set: |c, v| c.track.foundation.random.seed = int(v) as u64 },
+    ParamDef { path: "geometry.bays", kind: Kind::Int { range: Range { min: Bound::Inclusive(2.0), max: Bound::Inclusive(10000.0) } },
+        doc: "number of rail-seat spacings; seats = bays + 1",
+        get: |c| Value::Int(c.track.geometry.bays as i64), set: |c, v| c.track.geometry.bays = int(v) },
+    ParamDef { path: "geometry.seat_spacing", kind: pos(Dimension::LENGTH), doc: "rail-seat spacing",
+        get: |c| Value::Real(c.track.geometry.seat_spacing), set: |c, v| c.track.geometry.seat_spacing = real(v) },
+    ParamDef { path: "mesh.elements_per_bay", kind: Kind::Int { range: Range { min: Bound::Inclusive(1.0), max: Bound::Inclusive(256.0) } },
+        doc: "beam elements per rail-seat spacing (rail and slab)",
+        get: |c| Value::Int(c.track.mesh.elements_per_bay as i64), set: |c, v| c.track.mesh.elements_per_bay = int(v) },
+    ParamDef { path: "analyses.track_stiffness.first_seat", kind: SEAT, doc: "first rail seat of the stiffness window",
+        get: |c| Value::Int(c.analyses.track_stiffness.clone().unwrap_or_default().first_seat as i64),
+        set: |c, v| stiffness_window(c).first_seat = int(v) },
+    ParamDef { path: "analyses.track_stiffness.last_seat", kind: SEAT, doc: "last rail seat of the stiffness window",
+        get: |c| Value::Int(c.analyses.track_stiffness.clone().unwrap_or_default().last_seat as i64),
+        set: |c, v| stiffness_window(c).last_seat = int(v) },
+    ParamDef { path: "analyses.receptance.seat", kind: SEAT, doc: "excitation seat (midspan: between it and the next)",
+        get: |c| Value::Int(c.analyses.receptance.clone().unwrap_or_default().seat as i64),
+        set: |c, v| receptance(c).seat = int(v) },
+    ParamDef { path: "analyses.receptance.excitations", kind: Kind::ChoiceList(Excitation::NAMES),
+        doc: "where the force acts: over the seat and/or at midspan",
+        get: |c| Value::Texts(c.analyses.receptance.clone().unwrap_or_default().excitations.iter().map(|e| e.name().to_string()).collect()),
+        set: |c, v| if let Value::Texts(t) = v {
+            receptance(c).excitations = t.iter().filter_map(|s| Excitation::from_name(s)).collect()
+        } },
+    ParamDef { path: "analyses.receptance.f_min", kind: nonneg(Dimension::FREQUENCY), doc: "lowest frequency",
+        get: |c| Value::Real(c.analyses.receptance.clone().unwrap_or_default().f_min), set: |c, v| receptance(c).f_min = real(v) },
+    ParamDef { path: "analyses.receptance.f_max", kind: pos(Dimension::FREQUENCY), doc: "highest frequency",
+        get: |c| Value::Real(c.analyses.receptance.clone().unwrap_or_default().f_max), set: |c, v| receptance(c).f_max = real(v) },
+    ParamDef { path: "analyses.receptance.f_step", kind: pos(Dimension::FREQUENCY), doc: "frequency step",
+        get: |c| Value::Real(c.analyses.receptance.clone().unwrap_or_default().f_step), set: |c, v| receptance(c).f_step = real(v) },
+];
+
+pub fn find(path: &str) -> Option<&'static ParamDef> {
+    PARAMS.iter().find(|p| p.path == path)
+}
+
+/// The analysis names that may appear under `analyses:`.
+pub const ANALYSES: &[&str] = &["track_stiffness", "receptance"];
+
+/// Requests analysis `name` with its default settings.
+pub fn enable_analysis(c: &mut CaseConfig, name: &str) {
+    match name {
+        "track_stiffness" => drop(stiffness_window(c)),
+        "receptance" => drop(receptance(c)),
+        _ => {}
+    }
+}
+
+/// Checks a value against a parameter's kind; the message names the allowed range.
+pub fn check(def: &ParamDef, value: &Value) -> Result<(), String> {
+    match (&def.kind, value) {
+        (Kind::Real { dim, range }, Value::Real(v)) => {
+            if range.contains(*v) { Ok(()) } else { Err(format!("{v} {dim} is outside the allowed range {range} {dim}")) }
+        }
+        (Kind::Int { range }, Value::Int(v)) => {
+            if range.contains(*v as f64) { Ok(()) } else { Err(format!("{v} is outside the allowed range {range}")) }
+        }
+        (Kind::Choice(c), Value::Text(s)) => {
+            if c.contains(&s.as_str()) { Ok(()) } else { Err(format!("`{s}` is not one of {}", c.join(", "))) }
+        }
+        (Kind::ChoiceList(c), Value::Texts(list)) => {
+            if list.is_empty() {
+                return Err(format!("the list is empty; allowed: {}", c.join(", ")));
+            }
+            match list.iter().find(|s| !c.contains(&s.as_str())) {
+                Some(bad) => Err(format!("`{bad}` is not one of {}", c.join(", "))),
+                None => Ok(()),
+            }
+        }
+        (Kind::Zones, Value::Zones(zones)) => zones.iter().enumerate().try_for_each(|(i, z)| {
+            if !(z.from.is_finite() && z.to.is_finite() && z.from < z.to) {
+                Err(format!("zone {i}: needs from < to (got {} to {})", z.from, z.to))
+            } else if !(z.factor.is_finite() && z.factor > 0.0) {
+                Err(format!("zone {i}: factor {} is outside the allowed range (0, inf)", z.factor))
+            } else {
+                Ok(())
+            }
+        }),
+        (kind, v) => Err(format!("expected {}, got {v}", kind.describe().0)),
+    }
+}
+
+/// Checks that need several parameters at once. Returns (path, message) pairs.
+pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
+    let mut out = Vec::new();
+    let seats = c.track.seats();
+    if let Some(w) = &c.analyses.track_stiffness {
+        if w.last_seat > seats {
+            out.push(("analyses.track_stiffness.last_seat", format!("seat {} is outside the track (seats 1 to {seats})", w.last_seat)));
+        }
+        if w.first_seat > w.last_seat {
+            out.push(("analyses.track_stiffness.first_seat", format!("first seat {} is after last seat {}", w.first_seat, w.last_seat)));
+        }
+    }
+    if let Some(r) = &c.analyses.receptance {
+        let max_seat = if r.excitations.contains(&Excitation::Midspan) { seats - 1 } else { seats };
+        if r.seat > max_seat {
+            out.push(("analyses.receptance.seat", format!("seat {} is outside the allowed range [1, {max_seat}] for this track", r.seat)));
+        }
+        if r.f_max <= r.f_min {
+            out.push(("analyses.receptance.f_max", format!("f_max {} Hz must exceed f_min {} Hz", r.f_max, r.f_min)));
+        }
+        if r.f_step > 0.0 && (r.f_max - r.f_min) / r.f_step > 1.0e6 {
+            out.push(("analyses.receptance.f_step", "more than 10^6 frequencies requested".to_string()));
+        }
+    }
+    let f = &c.track.foundation;
+    if f.variation == VariationKind::Zones && f.zones.is_empty() {
+        out.push(("foundation.zones", "variation is `zones` but no zones are given".to_string()));
+    }
+    let length = c.track.length();
+    for (i, z) in f.zones.iter().enumerate() {
+        if z.to <= 0.0 || z.from >= length {
+            out.push(("foundation.zones", format!("zone {i} ({} to {} m) lies outside the track [0, {length}] m", z.from, z.to)));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every registry entry reads back what it writes, and defaults pass their own checks.
+    #[test]
+    fn registry_round_trips_and_defaults_are_valid() {
+        let mut c = CaseConfig::default();
+        for def in PARAMS {
+            let v = (def.get)(&c);
+            check(def, &v).unwrap_or_else(|e| panic!("{}: default {v} fails: {e}", def.path));
+            (def.set)(&mut c, v.clone());
+            assert_eq!((def.get)(&c), v, "{}", def.path);
+        }
+        assert!(cross_check(&c).is_empty());
+        let mut paths: Vec<_> = PARAMS.iter().map(|p| p.path).collect();
+        paths.sort();
+        paths.dedup();
+        assert_eq!(paths.len(), PARAMS.len(), "duplicate path in the registry");
+    }
+
+    #[test]
+    fn range_messages_name_the_range() {
+        let def = find("pads.stiffness").unwrap();
+        let e = check(def, &Value::Real(-1.0)).unwrap_err();
+        assert!(e.contains("(0, inf)") && e.contains("N/m"), "{e}");
+    }
+}

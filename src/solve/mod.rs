@@ -1,0 +1,11 @@
+//! Linear-algebra algorithms on assembled matrices. Knows nothing of railways.
+
+pub mod eigen;
+pub mod harmonic;
+pub mod statics;
+
+/// Runs faer's kernels on the calling thread: parallelism comes from running cases and
+/// frequencies side by side on the rayon pool, so a factorization never spawns its own work.
+pub fn sequential_kernels() {
+    faer::set_global_parallelism(faer::Par::Seq);
+}

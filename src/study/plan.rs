@@ -1,0 +1,107 @@
+//! The planner: expands a study's axes into cases (full factorial over the axes), applies the
+//! settings, checks every case and gives each a stable id.
+
+use super::spec::{Setting, StudySpec};
+use crate::error::SpecIssue;
+use crate::model::CaseConfig;
+use crate::model::schema::{self, Value};
+use sha2::{Digest, Sha256};
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// Position in the expanded study, from 0.
+    pub index: usize,
+    /// Hash of the canonical, SI-normalised parameters, analyses and engine version.
+    pub id: String,
+    pub config: CaseConfig,
+    /// The settings that vary across the study, in axis order.
+    pub varied: Vec<(&'static str, Value)>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    pub name: String,
+    pub cases: Vec<Case>,
+    /// Paths that vary across the study, in axis order.
+    pub varied_paths: Vec<&'static str>,
+}
+
+/// Canonical text of a case: every parameter (SI, shortest round-trip form) and the analyses.
+pub fn canonical(config: &CaseConfig) -> String {
+    let mut s = format!("engine={}\n", crate::ENGINE_VERSION);
+    s += &format!("analyses.track_stiffness={}\n", config.analyses.track_stiffness.is_some());
+    s += &format!("analyses.receptance={}\n", config.analyses.receptance.is_some());
+    for def in schema::PARAMS {
+        let v = (def.get)(config);
+        let text = match &v {
+            Value::Real(x) => format!("{x:?}"),
+            other => other.to_string(),
+        };
+        s += &format!("{}={}\n", def.path, text);
+    }
+    s
+}
+
+pub fn case_id(config: &CaseConfig) -> String {
+    let digest = Sha256::digest(canonical(config).as_bytes());
+    digest.iter().take(8).map(|b| format!("{b:02x}")).collect()
+}
+
+fn apply(config: &mut CaseConfig, settings: &[&Setting]) {
+    for s in settings {
+        let def = schema::find(s.path).expect("settings hold registry paths");
+        (def.set)(config, s.value.clone());
+    }
+}
+
+/// Expands and checks the study. `Err` holds every problem found.
+pub fn plan(spec: &StudySpec) -> Result<Plan, Vec<SpecIssue>> {
+    let mut issues = Vec::new();
+    let mut base = CaseConfig::default();
+    for name in &spec.analyses {
+        schema::enable_analysis(&mut base, name);
+    }
+    apply(&mut base, &spec.base.iter().collect::<Vec<_>>());
+    let mut varied_paths: Vec<&'static str> = Vec::new();
+    for axis in &spec.axes {
+        for alt in &axis.alternatives {
+            for s in alt {
+                if !varied_paths.contains(&s.path) {
+                    varied_paths.push(s.path);
+                }
+            }
+        }
+    }
+    let total: usize = spec.axes.iter().map(|a| a.alternatives.len()).product();
+    let mut cases: Vec<Case> = Vec::with_capacity(total);
+    let mut choice = vec![0usize; spec.axes.len()];
+    for index in 0..total {
+        // Mixed-radix counter, last axis fastest.
+        let mut rest = index;
+        for a in (0..spec.axes.len()).rev() {
+            let n = spec.axes[a].alternatives.len();
+            choice[a] = rest % n;
+            rest /= n;
+        }
+        let settings: Vec<&Setting> = spec.axes.iter().zip(&choice).flat_map(|(axis, &c)| axis.alternatives[c].iter()).collect();
+        let mut config = base.clone();
+        apply(&mut config, &settings);
+        for (path, message) in schema::cross_check(&config) {
+            let span = settings.iter().rev().chain(spec.base.iter().rev().collect::<Vec<_>>().iter()).find(|s| s.path == path).map_or(spec.span, |s| s.span);
+            let shown = if total > 1 { format!("{path} (case {index})") } else { path.to_string() };
+            issues.push(SpecIssue { span, path: shown, message });
+        }
+        let varied = varied_paths.iter().map(|&p| (p, (schema::find(p).expect("registry path").get)(&config))).collect();
+        let id = case_id(&config);
+        if let Some(other) = cases.iter().find(|c| c.id == id) {
+            let span = settings.last().map_or(spec.span, |s| s.span);
+            issues.push(SpecIssue {
+                span,
+                path: format!("case {index}"),
+                message: format!("duplicate of case {}: both expand to the same parameters", other.index),
+            });
+        }
+        cases.push(Case { index, id, config, varied });
+    }
+    if issues.is_empty() { Ok(Plan { name: spec.name.clone(), cases, varied_paths }) } else { Err(issues) }
+}

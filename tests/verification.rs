@@ -1,0 +1,11 @@
+//! Verification against independent answers: closed-form solutions, convergence, symmetry,
+//! reciprocity. One test binary (modules below), named after the source of each answer.
+
+#[path = "verification/common.rs"]
+mod common;
+#[path = "verification/hetenyi_beam_on_winkler.rs"]
+mod hetenyi_beam_on_winkler;
+#[path = "verification/timoshenko_simply_supported.rs"]
+mod timoshenko_simply_supported;
+#[path = "verification/track2d_properties.rs"]
+mod track2d_properties;

@@ -1,0 +1,58 @@
+//! Simply supported Rayleigh–Timoshenko beam: the first five natural frequencies of the FE
+//! model converge to the closed-form spectrum (common::timoshenko_ss_spectrum, both branches)
+//! within 0.5 %. Checks the stiffness, the consistent mass with rotary inertia and the
+//! assembly together.
+
+use super::common::{rel, timoshenko_ss_frequency, timoshenko_ss_spectrum};
+use slabtrack::assembly::{Block, assemble};
+use slabtrack::fem::timoshenko2d;
+use slabtrack::mesh::dofmap::kinds;
+use slabtrack::mesh::{Dof, DofMapBuilder};
+use slabtrack::solve::eigen::dense_generalized;
+
+fn fe_frequencies(ei: f64, kga: f64, rho_a: f64, rho_i: f64, length: f64, n_el: usize) -> Vec<f64> {
+    let mut b = DofMapBuilder::default();
+    let nodes: Vec<_> = (0..=n_el).map(|_| b.add_node(kinds::BEAM_2D)).collect();
+    b.fix(nodes[0], Dof::Uz).unwrap();
+    b.fix(nodes[n_el], Dof::Uz).unwrap();
+    let map = b.build().unwrap();
+    let le = length / n_el as f64;
+    let blocks: Vec<Block> = (0..n_el)
+        .map(|e| {
+            Block::new(vec![(nodes[e], Dof::Uz), (nodes[e], Dof::Ry), (nodes[e + 1], Dof::Uz), (nodes[e + 1], Dof::Ry)])
+                .with_stiffness(&timoshenko2d::stiffness(ei, kga, le))
+                .with_mass(&timoshenko2d::mass(ei, kga, le, rho_a, rho_i))
+        })
+        .collect();
+    let sys = assemble(&map, &blocks).unwrap();
+    let (values, _) = dense_generalized(&sys.stiffness.to_dense(), &sys.mass.to_dense()).unwrap();
+    values.iter().map(|l| l.sqrt() / (2.0 * std::f64::consts::PI)).collect()
+}
+
+#[test]
+fn timoshenko_simply_supported_first_five_frequencies() {
+    // UIC60 rail over one rail-seat span (the pinned–pinned span) and over 2 m, where shear and
+    // rotary inertia matter strongly.
+    let (ei, kga, rho_a, rho_i) = (6.4e6, 250e6, 60.0, 60.0 * 30.38e-6 / 76.7e-4);
+    for length in [0.65, 2.0] {
+        let fe = fe_frequencies(ei, kga, rho_a, rho_i, length, 40);
+        let spectrum = timoshenko_ss_spectrum(ei, kga, rho_a, rho_i, length, 5);
+        for n in 1..=5 {
+            let exact = spectrum[n - 1];
+            let e = rel(fe[n - 1], exact);
+            assert!(e < 0.005, "L = {length} m, mode {n}: FE {:.2} Hz, exact {exact:.2} Hz, error {:.3} %", fe[n - 1], 100.0 * e);
+        }
+    }
+    // The span of 0.65 m gives the pinned–pinned frequency quoted in the issue (about 943 Hz).
+    let pp = timoshenko_ss_frequency(ei, kga, rho_a, rho_i, 0.65, 1);
+    assert!((pp - 943.0).abs() < 5.0, "{pp}");
+}
+
+/// Convergence: the error of the fifth mode falls as the mesh is refined (10 → 20 → 40).
+#[test]
+fn timoshenko_simply_supported_converges_under_refinement() {
+    let (ei, kga, rho_a, rho_i) = (6.4e6, 250e6, 60.0, 0.2377);
+    let exact = timoshenko_ss_frequency(ei, kga, rho_a, rho_i, 2.0, 5);
+    let errors: Vec<f64> = [10, 20, 40].iter().map(|&n| rel(fe_frequencies(ei, kga, rho_a, rho_i, 2.0, n)[4], exact)).collect();
+    assert!(errors[1] < errors[0] / 3.0 && errors[2] < errors[1] / 3.0, "{errors:?}");
+}

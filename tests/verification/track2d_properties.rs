@@ -1,0 +1,136 @@
+//! Properties of the default 2D slab track (thesis sections 3.1, 4.1.1, 4.1.2, Table 3.1):
+//! mesh convergence, symmetry, reciprocity, the static limit of the receptance, and the
+//! resonances the thesis describes.
+
+use super::common::{default_case, rel, timoshenko_ss_frequency};
+use slabtrack::analysis::TrackModel2d;
+use slabtrack::analysis::model2d::Line;
+use slabtrack::analysis::receptance::{self, Response, excitation_x, transfer};
+use slabtrack::analysis::stiffness::track_stiffness;
+use slabtrack::model::analyses::{Excitation, ReceptanceSettings, StiffnessWindow};
+use slabtrack::model::track2d::Track2d;
+
+fn low_band() -> ReceptanceSettings {
+    ReceptanceSettings { f_max: 1200.0, ..Default::default() }
+}
+
+/// Static stiffness and the receptance peaks change by less than 0.5 % from 8 to 16 elements
+/// per bay (the discretisation has converged at the engineering scale).
+#[test]
+fn mesh_convergence_8_to_16_elements_per_bay() {
+    let run = |n: usize| {
+        let mut t = Track2d::default();
+        t.mesh.elements_per_bay = n;
+        let m = TrackModel2d::new(&t).unwrap();
+        let s = track_stiffness(&m, &StiffnessWindow::default()).unwrap().summary();
+        let r = receptance::summarize(&receptance::receptance(&m, &low_band()).unwrap());
+        (s, r)
+    };
+    let (s8, r8) = run(8);
+    let (s16, r16) = run(16);
+    for (a, b, what) in [(s8.min, s16.min, "min"), (s8.max, s16.max, "max"), (s8.mean, s16.mean, "mean")] {
+        assert!(rel(a, b) < 0.005, "stiffness {what}: {a} vs {b}");
+    }
+    for i in 0..2 {
+        let (a, b) = (r8.peaks[i].unwrap(), r16.peaks[i].unwrap());
+        assert!(rel(a.frequency, b.frequency) < 0.005, "peak {i}: {a:?} vs {b:?}");
+        assert!(rel(a.magnitude, b.magnitude) < 0.005, "peak {i}: {a:?} vs {b:?}");
+    }
+    let (a, b) = (r8.pinned_pinned_peak.unwrap(), r16.pinned_pinned_peak.unwrap());
+    assert!(rel(a.frequency, b.frequency) < 0.005, "pinned-pinned {a:?} vs {b:?}");
+}
+
+/// The track is symmetric about the middle seat (61 of 121): so is the stiffness pattern over
+/// seats 55–67, and it repeats with the seat spacing away from the ends.
+#[test]
+fn stiffness_pattern_symmetric_about_middle_seat() {
+    let m = TrackModel2d::new(&Track2d::default()).unwrap();
+    let s = track_stiffness(&m, &StiffnessWindow::default()).unwrap();
+    let n = s.stiffness.len();
+    for i in 0..n {
+        assert!(rel(s.stiffness[i], s.stiffness[n - 1 - i]) < 1e-9, "x = {} m", s.x[i]);
+    }
+    // Maxima over the seats, minima at midspans.
+    let sum = s.summary();
+    let spacing = 0.65;
+    let frac = |x: f64| (x / spacing).fract().min(1.0 - (x / spacing).fract());
+    assert!(frac(sum.x_max) < 1e-9, "max at x = {}", sum.x_max);
+    assert!((frac(sum.x_min) - 0.5).abs() < 1e-9, "min at x = {}", sum.x_min);
+}
+
+/// Maxwell–Betti reciprocity: the slab response at b to a force on the rail at a equals the
+/// rail response at a to a force on the slab at b, at every frequency (K, C, M symmetric).
+#[test]
+fn receptance_reciprocity_rail_slab() {
+    let m = TrackModel2d::new(&Track2d::default()).unwrap();
+    let a = m.point(Line::Rail, 39.0).unwrap();
+    let b = m.point(Line::Slab, 41.1).unwrap();
+    let freqs = [0.0, 50.0, 137.0, 600.0, 950.0, 1400.0];
+    let h = transfer(&m, &[a.clone(), b.clone()], &[a, b], &freqs).unwrap();
+    for (f, hf) in freqs.iter().zip(&h) {
+        let (ab, ba) = (hf[0][1], hf[1][0]);
+        assert!((ab - ba).norm() < 1e-9 * ab.norm(), "{f} Hz: {ab:?} vs {ba:?}");
+    }
+}
+
+/// At 0 Hz the receptance is the static compliance: H(0) = 1 / k(x) of the stiffness analysis
+/// (thesis section 3.3.1), computed by a different solver (complex LU versus Cholesky).
+#[test]
+fn zero_hz_receptance_equals_static_compliance() {
+    let m = TrackModel2d::new(&Track2d::default()).unwrap();
+    let settings = ReceptanceSettings { f_max: 10.0, f_step: 10.0, ..Default::default() };
+    let curves = receptance::receptance(&m, &settings).unwrap();
+    let s = track_stiffness(&m, &StiffnessWindow { first_seat: 61, last_seat: 62 }).unwrap();
+    for (exc, k) in [(Excitation::Seat, s.stiffness[0]), (Excitation::Midspan, s.stiffness[s.stiffness.len() / 2])] {
+        let c = curves.iter().find(|c| c.excitation == exc && c.response == Response::RailDirect).unwrap();
+        assert!(c.value[0].im.abs() < 1e-15, "{exc:?}");
+        assert!(rel(c.value[0].re, 1.0 / k) < 1e-9, "{exc:?}: {} vs {}", c.value[0].re, 1.0 / k);
+    }
+    assert!((excitation_x(&m, 61, Excitation::Midspan) - 39.325).abs() < 1e-12);
+}
+
+/// Section 4.1.1: two low resonances of the direct receptance, rail and slab in phase at the
+/// first and out of phase at the second, and the pinned–pinned resonance between 900 and
+/// 1000 Hz, close to the simply supported Timoshenko rail span of 0.65 m (about 943 Hz).
+#[test]
+fn default_track_resonances() {
+    let case = default_case();
+    let m = TrackModel2d::new(&case.track).unwrap();
+    let curves = receptance::receptance(&m, case.analyses.receptance.as_ref().unwrap()).unwrap();
+    let s = receptance::summarize(&curves);
+    let (p1, p2) = (s.peaks[0].unwrap(), s.peaks[1].unwrap());
+    assert!(p1.frequency > 30.0 && p1.frequency < p2.frequency && p2.frequency < 400.0, "{p1:?} {p2:?}");
+    let seat = |r: Response| curves.iter().find(|c| c.excitation == Excitation::Seat && c.response == r).unwrap();
+    let (rail, slab) = (seat(Response::RailDirect), seat(Response::SlabCross));
+    let phase_gap = |f: f64| {
+        let i = f.round() as usize;
+        let d = (rail.value[i] / slab.value[i]).arg().abs();
+        d.min(2.0 * std::f64::consts::PI - d)
+    };
+    assert!(phase_gap(p1.frequency) < std::f64::consts::FRAC_PI_2, "first peak not in phase");
+    assert!(phase_gap(p2.frequency) > std::f64::consts::FRAC_PI_2, "second peak not out of phase");
+    let pp = s.pinned_pinned_peak.unwrap().frequency;
+    let dip = s.pinned_pinned_dip.unwrap().frequency;
+    assert!((900.0..1000.0).contains(&pp), "pinned-pinned peak at {pp} Hz");
+    assert!((900.0..1000.0).contains(&dip), "over-seat dip at {dip} Hz");
+    let t = &case.track.rail;
+    let exact = timoshenko_ss_frequency(t.bending_stiffness, t.shear_stiffness, t.mass_per_length, t.rotary_inertia, 0.65, 1);
+    assert!(rel(pp, exact) < 0.05, "pinned-pinned {pp} Hz vs simply supported span {exact} Hz");
+}
+
+/// A soft zone lowers the track stiffness over it; a zone of factor 1 changes nothing.
+#[test]
+fn soft_zone_lowers_local_stiffness() {
+    use slabtrack::model::track2d::{VariationKind, Zone};
+    let base = Track2d::default();
+    let mut soft = base.clone();
+    soft.foundation.variation = VariationKind::Zones;
+    soft.foundation.zones = vec![Zone { from: 36.0, to: 42.0, factor: 0.25 }];
+    let w = StiffnessWindow::default();
+    let k0 = track_stiffness(&TrackModel2d::new(&base).unwrap(), &w).unwrap().summary();
+    let k1 = track_stiffness(&TrackModel2d::new(&soft).unwrap(), &w).unwrap().summary();
+    assert!(k1.mean < 0.95 * k0.mean, "{} vs {}", k1.mean, k0.mean);
+    soft.foundation.zones[0].factor = 1.0;
+    let k2 = track_stiffness(&TrackModel2d::new(&soft).unwrap(), &w).unwrap().summary();
+    assert!(rel(k2.mean, k0.mean) < 1e-12);
+}
