@@ -100,7 +100,13 @@ pub fn weighted_nn(beta: f64, length: f64, q_w: [f64; 4], q_psi: f64) -> Mat4 {
 }
 
 /// Consistent Rayleigh–Timoshenko mass matrix (translational and rotary inertia).
-pub fn mass(bending_stiffness: f64, shear_stiffness: f64, length: f64, mass_per_length: f64, rotary_inertia: f64) -> Mat4 {
+pub fn mass(
+    bending_stiffness: f64,
+    shear_stiffness: f64,
+    length: f64,
+    mass_per_length: f64,
+    rotary_inertia: f64,
+) -> Mat4 {
     let beta = shear_parameter(bending_stiffness, shear_stiffness, length);
     weighted_nn(beta, length, [mass_per_length; 4], rotary_inertia)
 }
@@ -171,17 +177,25 @@ mod tests {
             let x = points[g] * l;
             let n = shape(beta, l, x);
             let (np, nm) = (shape(beta, l, x + h), shape(beta, l, x - h));
-            let dpsi: Vec<f64> = (0..4).map(|i| (np.psi[i] - nm.psi[i]) / (2.0 * h)).collect();
+            let dpsi: Vec<f64> = (0..4)
+                .map(|i| (np.psi[i] - nm.psi[i]) / (2.0 * h))
+                .collect();
             let gamma: Vec<f64> = (0..4).map(|i| n.dw[i] - n.psi[i]).collect();
             for i in 0..4 {
                 for j in 0..4 {
-                    q[i][j] += weights[g] * l * (EI * dpsi[i] * dpsi[j] + KGA * gamma[i] * gamma[j]);
+                    q[i][j] +=
+                        weights[g] * l * (EI * dpsi[i] * dpsi[j] + KGA * gamma[i] * gamma[j]);
                 }
             }
         }
         for i in 0..4 {
             for j in 0..4 {
-                assert!((q[i][j] - k[i][j]).abs() < 1e-6 * k[0][0] * l * l, "({i},{j}) {} vs {}", q[i][j], k[i][j]);
+                assert!(
+                    (q[i][j] - k[i][j]).abs() < 1e-6 * k[0][0] * l * l,
+                    "({i},{j}) {} vs {}",
+                    q[i][j],
+                    k[i][j]
+                );
             }
         }
     }

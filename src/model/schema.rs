@@ -25,8 +25,10 @@ impl std::fmt::Display for Value {
             Value::Text(s) => f.write_str(s),
             Value::Texts(v) => write!(f, "[{}]", v.join(", ")),
             Value::Zones(z) => {
-                let parts: Vec<String> =
-                    z.iter().map(|z| format!("{{from: {}, to: {}, factor: {}}}", z.from, z.to, z.factor)).collect();
+                let parts: Vec<String> = z
+                    .iter()
+                    .map(|z| format!("{{from: {}, to: {}, factor: {}}}", z.from, z.to, z.factor))
+                    .collect();
                 write!(f, "[{}]", parts.join(", "))
             }
         }
@@ -48,8 +50,14 @@ pub struct Range {
 }
 
 impl Range {
-    pub const POSITIVE: Range = Range { min: Bound::Exclusive(0.0), max: Bound::Unbounded };
-    pub const NON_NEGATIVE: Range = Range { min: Bound::Inclusive(0.0), max: Bound::Unbounded };
+    pub const POSITIVE: Range = Range {
+        min: Bound::Exclusive(0.0),
+        max: Bound::Unbounded,
+    };
+    pub const NON_NEGATIVE: Range = Range {
+        min: Bound::Inclusive(0.0),
+        max: Bound::Unbounded,
+    };
 
     pub fn contains(&self, v: f64) -> bool {
         let lo = match self.min {
@@ -84,8 +92,13 @@ impl std::fmt::Display for Range {
 /// The type of a parameter and what it accepts.
 #[derive(Debug, Clone, Copy)]
 pub enum Kind {
-    Real { dim: Dimension, range: Range },
-    Int { range: Range },
+    Real {
+        dim: Dimension,
+        range: Range,
+    },
+    Int {
+        range: Range,
+    },
     Choice(&'static [&'static str]),
     ChoiceList(&'static [&'static str]),
     /// A list of `{from, to, factor}` maps (lengths in m).
@@ -100,7 +113,10 @@ impl Kind {
             Kind::Int { range } => ("integer".into(), range.to_string()),
             Kind::Choice(c) => ("choice".into(), c.join(" | ")),
             Kind::ChoiceList(c) => ("list".into(), format!("subset of {}", c.join(", "))),
-            Kind::Zones => ("zones".into(), "list of {from: m, to: m, factor: > 0}".into()),
+            Kind::Zones => (
+                "zones".into(),
+                "list of {from: m, to: m, factor: > 0}".into(),
+            ),
         }
     }
 }
@@ -134,15 +150,28 @@ fn text(v: Value) -> String {
 }
 
 const fn pos(dim: Dimension) -> Kind {
-    Kind::Real { dim, range: Range::POSITIVE }
+    Kind::Real {
+        dim,
+        range: Range::POSITIVE,
+    }
 }
 const fn nonneg(dim: Dimension) -> Kind {
-    Kind::Real { dim, range: Range::NON_NEGATIVE }
+    Kind::Real {
+        dim,
+        range: Range::NON_NEGATIVE,
+    }
 }
-const SEAT: Kind = Kind::Int { range: Range { min: Bound::Inclusive(1.0), max: Bound::Unbounded } };
+const SEAT: Kind = Kind::Int {
+    range: Range {
+        min: Bound::Inclusive(1.0),
+        max: Bound::Unbounded,
+    },
+};
 
 fn stiffness_window(c: &mut CaseConfig) -> &mut StiffnessWindow {
-    c.analyses.track_stiffness.get_or_insert_with(Default::default)
+    c.analyses
+        .track_stiffness
+        .get_or_insert_with(Default::default)
 }
 fn receptance(c: &mut CaseConfig) -> &mut ReceptanceSettings {
     c.analyses.receptance.get_or_insert_with(Default::default)
@@ -150,98 +179,285 @@ fn receptance(c: &mut CaseConfig) -> &mut ReceptanceSettings {
 
 /// Every parameter. Paths under `analyses.` belong to an analysis; setting one requests it.
 pub static PARAMS: &[ParamDef] = &[
-    ParamDef { path: "rail.bending_stiffness", kind: pos(Dimension::BENDING_STIFFNESS), doc: "EI of the rail",
-        get: |c| Value::Real(c.track.rail.bending_stiffness), set: |c, v| c.track.rail.bending_stiffness = real(v) },
-    ParamDef { path: "rail.shear_stiffness", kind: pos(Dimension::FORCE), doc: "k'GA of the rail",
-        get: |c| Value::Real(c.track.rail.shear_stiffness), set: |c, v| c.track.rail.shear_stiffness = real(v) },
-    ParamDef { path: "rail.mass_per_length", kind: pos(Dimension::MASS_PER_LENGTH), doc: "rail mass per metre",
-        get: |c| Value::Real(c.track.rail.mass_per_length), set: |c, v| c.track.rail.mass_per_length = real(v) },
-    ParamDef { path: "rail.rotary_inertia", kind: nonneg(Dimension::ROTARY_INERTIA_PER_LENGTH),
+    ParamDef {
+        path: "rail.bending_stiffness",
+        kind: pos(Dimension::BENDING_STIFFNESS),
+        doc: "EI of the rail",
+        get: |c| Value::Real(c.track.rail.bending_stiffness),
+        set: |c, v| c.track.rail.bending_stiffness = real(v),
+    },
+    ParamDef {
+        path: "rail.shear_stiffness",
+        kind: pos(Dimension::FORCE),
+        doc: "k'GA of the rail",
+        get: |c| Value::Real(c.track.rail.shear_stiffness),
+        set: |c, v| c.track.rail.shear_stiffness = real(v),
+    },
+    ParamDef {
+        path: "rail.mass_per_length",
+        kind: pos(Dimension::MASS_PER_LENGTH),
+        doc: "rail mass per metre",
+        get: |c| Value::Real(c.track.rail.mass_per_length),
+        set: |c, v| c.track.rail.mass_per_length = real(v),
+    },
+    ParamDef {
+        path: "rail.rotary_inertia",
+        kind: nonneg(Dimension::ROTARY_INERTIA_PER_LENGTH),
         doc: "rotary inertia per metre rho I (default 60 kg/m x I/A of a 60E1 rail)",
-        get: |c| Value::Real(c.track.rail.rotary_inertia), set: |c, v| c.track.rail.rotary_inertia = real(v) },
-    ParamDef { path: "slab.bending_stiffness", kind: pos(Dimension::BENDING_STIFFNESS), doc: "EI of the slab",
-        get: |c| Value::Real(c.track.slab.bending_stiffness), set: |c, v| c.track.slab.bending_stiffness = real(v) },
-    ParamDef { path: "slab.shear_stiffness", kind: pos(Dimension::FORCE), doc: "k'GA of the slab",
-        get: |c| Value::Real(c.track.slab.shear_stiffness), set: |c, v| c.track.slab.shear_stiffness = real(v) },
-    ParamDef { path: "slab.mass_per_length", kind: pos(Dimension::MASS_PER_LENGTH), doc: "slab mass per metre",
-        get: |c| Value::Real(c.track.slab.mass_per_length), set: |c, v| c.track.slab.mass_per_length = real(v) },
-    ParamDef { path: "slab.width", kind: pos(Dimension::LENGTH), doc: "slab width b_s; multiplies the bed modulus",
-        get: |c| Value::Real(c.track.slab.width), set: |c, v| c.track.slab.width = real(v) },
-    ParamDef { path: "slab.height", kind: pos(Dimension::LENGTH), doc: "slab height h_s; rotary inertia is m h^2/12",
-        get: |c| Value::Real(c.track.slab.height), set: |c, v| c.track.slab.height = real(v) },
-    ParamDef { path: "pads.stiffness", kind: pos(Dimension::STIFFNESS), doc: "rail pad stiffness per rail seat",
-        get: |c| Value::Real(c.track.pads.stiffness), set: |c, v| c.track.pads.stiffness = real(v) },
-    ParamDef { path: "pads.damping", kind: nonneg(Dimension::DAMPING), doc: "rail pad viscous damping per rail seat",
-        get: |c| Value::Real(c.track.pads.damping), set: |c, v| c.track.pads.damping = real(v) },
-    ParamDef { path: "foundation.stiffness", kind: pos(Dimension::BED_MODULUS), doc: "Winkler bed modulus k_w (per unit area)",
-        get: |c| Value::Real(c.track.foundation.stiffness), set: |c, v| c.track.foundation.stiffness = real(v) },
-    ParamDef { path: "foundation.damping", kind: nonneg(Dimension::BED_DAMPING), doc: "Winkler bed damping c_w (per unit area)",
-        get: |c| Value::Real(c.track.foundation.damping), set: |c, v| c.track.foundation.damping = real(v) },
-    ParamDef { path: "foundation.formulation", kind: Kind::Choice(&["consistent", "lumped"]),
+        get: |c| Value::Real(c.track.rail.rotary_inertia),
+        set: |c, v| c.track.rail.rotary_inertia = real(v),
+    },
+    ParamDef {
+        path: "slab.bending_stiffness",
+        kind: pos(Dimension::BENDING_STIFFNESS),
+        doc: "EI of the slab",
+        get: |c| Value::Real(c.track.slab.bending_stiffness),
+        set: |c, v| c.track.slab.bending_stiffness = real(v),
+    },
+    ParamDef {
+        path: "slab.shear_stiffness",
+        kind: pos(Dimension::FORCE),
+        doc: "k'GA of the slab",
+        get: |c| Value::Real(c.track.slab.shear_stiffness),
+        set: |c, v| c.track.slab.shear_stiffness = real(v),
+    },
+    ParamDef {
+        path: "slab.mass_per_length",
+        kind: pos(Dimension::MASS_PER_LENGTH),
+        doc: "slab mass per metre",
+        get: |c| Value::Real(c.track.slab.mass_per_length),
+        set: |c, v| c.track.slab.mass_per_length = real(v),
+    },
+    ParamDef {
+        path: "slab.width",
+        kind: pos(Dimension::LENGTH),
+        doc: "slab width b_s; multiplies the bed modulus",
+        get: |c| Value::Real(c.track.slab.width),
+        set: |c, v| c.track.slab.width = real(v),
+    },
+    ParamDef {
+        path: "slab.height",
+        kind: pos(Dimension::LENGTH),
+        doc: "slab height h_s; rotary inertia is m h^2/12",
+        get: |c| Value::Real(c.track.slab.height),
+        set: |c, v| c.track.slab.height = real(v),
+    },
+    ParamDef {
+        path: "pads.stiffness",
+        kind: pos(Dimension::STIFFNESS),
+        doc: "rail pad stiffness per rail seat",
+        get: |c| Value::Real(c.track.pads.stiffness),
+        set: |c, v| c.track.pads.stiffness = real(v),
+    },
+    ParamDef {
+        path: "pads.damping",
+        kind: nonneg(Dimension::DAMPING),
+        doc: "rail pad viscous damping per rail seat",
+        get: |c| Value::Real(c.track.pads.damping),
+        set: |c, v| c.track.pads.damping = real(v),
+    },
+    ParamDef {
+        path: "foundation.stiffness",
+        kind: pos(Dimension::BED_MODULUS),
+        doc: "Winkler bed modulus k_w (per unit area)",
+        get: |c| Value::Real(c.track.foundation.stiffness),
+        set: |c, v| c.track.foundation.stiffness = real(v),
+    },
+    ParamDef {
+        path: "foundation.damping",
+        kind: nonneg(Dimension::BED_DAMPING),
+        doc: "Winkler bed damping c_w (per unit area)",
+        get: |c| Value::Real(c.track.foundation.damping),
+        set: |c, v| c.track.foundation.damping = real(v),
+    },
+    ParamDef {
+        path: "foundation.formulation",
+        kind: Kind::Choice(&["consistent", "lumped"]),
         doc: "consistent: integrated with the shape functions; lumped: one spring-dashpot per slab node",
-        get: |c| Value::Text(match c.track.foundation.formulation {
-            FoundationFormulation::Consistent => "consistent".into(),
-            FoundationFormulation::Lumped => "lumped".into(),
-        }),
-        set: |c, v| c.track.foundation.formulation = match text(v).as_str() {
-            "lumped" => FoundationFormulation::Lumped,
-            _ => FoundationFormulation::Consistent,
-        } },
-    ParamDef { path: "foundation.variation", kind: Kind::Choice(&["uniform", "zones", "random"]),
+        get: |c| {
+            Value::Text(match c.track.foundation.formulation {
+                FoundationFormulation::Consistent => "consistent".into(),
+                FoundationFormulation::Lumped => "lumped".into(),
+            })
+        },
+        set: |c, v| {
+            c.track.foundation.formulation = match text(v).as_str() {
+                "lumped" => FoundationFormulation::Lumped,
+                _ => FoundationFormulation::Consistent,
+            }
+        },
+    },
+    ParamDef {
+        path: "foundation.variation",
+        kind: Kind::Choice(&["uniform", "zones", "random"]),
         doc: "variation of the bed modulus along the track",
-        get: |c| Value::Text(match c.track.foundation.variation {
-            VariationKind::Uniform => "uniform".into(),
-            VariationKind::Zones => "zones".into(),
-            VariationKind::Random => "random".into(),
-        }),
-        set: |c, v| c.track.foundation.variation = match text(v).as_str() {
-            "zones" => VariationKind::Zones,
-            "random" => VariationKind::Random,
-            _ => VariationKind::Uniform,
-        } },
-    ParamDef { path: "foundation.zones", kind: Kind::Zones,
+        get: |c| {
+            Value::Text(match c.track.foundation.variation {
+                VariationKind::Uniform => "uniform".into(),
+                VariationKind::Zones => "zones".into(),
+                VariationKind::Random => "random".into(),
+            })
+        },
+        set: |c, v| {
+            c.track.foundation.variation = match text(v).as_str() {
+                "zones" => VariationKind::Zones,
+                "random" => VariationKind::Random,
+                _ => VariationKind::Uniform,
+            }
+        },
+    },
+    ParamDef {
+        path: "foundation.zones",
+        kind: Kind::Zones,
         doc: "with variation: zones, factors on the bed modulus over x-ranges (overlaps multiply)",
         get: |c| Value::Zones(c.track.foundation.zones.clone()),
-        set: |c, v| if let Value::Zones(z) = v { c.track.foundation.zones = z } },
-    ParamDef { path: "foundation.random.cov", kind: Kind::Real { dim: Dimension::NONE, range: Range { min: Bound::Inclusive(0.0), max: Bound::Inclusive(2.0) } },
+        set: |c, v| {
+            if let Value::Zones(z) = v {
+                c.track.foundation.zones = z
+            }
+        },
+    },
+    ParamDef {
+        path: "foundation.random.cov",
+        kind: Kind::Real {
+            dim: Dimension::NONE,
+            range: Range {
+                min: Bound::Inclusive(0.0),
+                max: Bound::Inclusive(2.0),
+            },
+        },
         doc: "with variation: random, coefficient of variation of the lognormal factor",
-        get: |c| Value::Real(c.track.foundation.random.cov), set: |c, v| c.track.foundation.random.cov = real(v) },
-    ParamDef { path: "foundation.random.correlation_length", kind: pos(Dimension::LENGTH),
+        get: |c| Value::Real(c.track.foundation.random.cov),
+        set: |c, v| c.track.foundation.random.cov = real(v),
+    },
+    ParamDef {
+        path: "foundation.random.correlation_length",
+        kind: pos(Dimension::LENGTH),
         doc: "with variation: random, correlation length of exp(-|dx|/L)",
         get: |c| Value::Real(c.track.foundation.random.correlation_length),
-        set: |c, v| c.track.foundation.random.correlation_length = real(v) },
-    ParamDef { path: "foundation.random.seed", kind: Kind::Int { range: Range::NON_NEGATIVE },
+        set: |c, v| c.track.foundation.random.correlation_length = real(v),
+    },
+    ParamDef {
+        path: "foundation.random.seed",
+        kind: Kind::Int {
+            range: Range::NON_NEGATIVE,
+        },
         doc: "with variation: random, seed of the field",
-        get: |c| Value::Int(c.track.foundation.random.seed as i64), set: |c, v| c.track.foundation.random.seed = int(v) as u64 },
-    ParamDef { path: "geometry.bays", kind: Kind::Int { range: Range { min: Bound::Inclusive(2.0), max: Bound::Inclusive(10000.0) } },
+        get: |c| Value::Int(c.track.foundation.random.seed as i64),
+        set: |c, v| c.track.foundation.random.seed = int(v) as u64,
+    },
+    ParamDef {
+        path: "geometry.bays",
+        kind: Kind::Int {
+            range: Range {
+                min: Bound::Inclusive(2.0),
+                max: Bound::Inclusive(10000.0),
+            },
+        },
         doc: "number of rail-seat spacings; seats = bays + 1",
-        get: |c| Value::Int(c.track.geometry.bays as i64), set: |c, v| c.track.geometry.bays = int(v) },
-    ParamDef { path: "geometry.seat_spacing", kind: pos(Dimension::LENGTH), doc: "rail-seat spacing",
-        get: |c| Value::Real(c.track.geometry.seat_spacing), set: |c, v| c.track.geometry.seat_spacing = real(v) },
-    ParamDef { path: "mesh.elements_per_bay", kind: Kind::Int { range: Range { min: Bound::Inclusive(1.0), max: Bound::Inclusive(256.0) } },
+        get: |c| Value::Int(c.track.geometry.bays as i64),
+        set: |c, v| c.track.geometry.bays = int(v),
+    },
+    ParamDef {
+        path: "geometry.seat_spacing",
+        kind: pos(Dimension::LENGTH),
+        doc: "rail-seat spacing",
+        get: |c| Value::Real(c.track.geometry.seat_spacing),
+        set: |c, v| c.track.geometry.seat_spacing = real(v),
+    },
+    ParamDef {
+        path: "mesh.elements_per_bay",
+        kind: Kind::Int {
+            range: Range {
+                min: Bound::Inclusive(1.0),
+                max: Bound::Inclusive(256.0),
+            },
+        },
         doc: "beam elements per rail-seat spacing (rail and slab)",
-        get: |c| Value::Int(c.track.mesh.elements_per_bay as i64), set: |c, v| c.track.mesh.elements_per_bay = int(v) },
-    ParamDef { path: "analyses.track_stiffness.first_seat", kind: SEAT, doc: "first rail seat of the stiffness window",
-        get: |c| Value::Int(c.analyses.track_stiffness.clone().unwrap_or_default().first_seat as i64),
-        set: |c, v| stiffness_window(c).first_seat = int(v) },
-    ParamDef { path: "analyses.track_stiffness.last_seat", kind: SEAT, doc: "last rail seat of the stiffness window",
-        get: |c| Value::Int(c.analyses.track_stiffness.clone().unwrap_or_default().last_seat as i64),
-        set: |c, v| stiffness_window(c).last_seat = int(v) },
-    ParamDef { path: "analyses.receptance.seat", kind: SEAT, doc: "excitation seat (midspan: between it and the next)",
+        get: |c| Value::Int(c.track.mesh.elements_per_bay as i64),
+        set: |c, v| c.track.mesh.elements_per_bay = int(v),
+    },
+    ParamDef {
+        path: "analyses.track_stiffness.first_seat",
+        kind: SEAT,
+        doc: "first rail seat of the stiffness window",
+        get: |c| {
+            Value::Int(
+                c.analyses
+                    .track_stiffness
+                    .clone()
+                    .unwrap_or_default()
+                    .first_seat as i64,
+            )
+        },
+        set: |c, v| stiffness_window(c).first_seat = int(v),
+    },
+    ParamDef {
+        path: "analyses.track_stiffness.last_seat",
+        kind: SEAT,
+        doc: "last rail seat of the stiffness window",
+        get: |c| {
+            Value::Int(
+                c.analyses
+                    .track_stiffness
+                    .clone()
+                    .unwrap_or_default()
+                    .last_seat as i64,
+            )
+        },
+        set: |c, v| stiffness_window(c).last_seat = int(v),
+    },
+    ParamDef {
+        path: "analyses.receptance.seat",
+        kind: SEAT,
+        doc: "excitation seat (midspan: between it and the next)",
         get: |c| Value::Int(c.analyses.receptance.clone().unwrap_or_default().seat as i64),
-        set: |c, v| receptance(c).seat = int(v) },
-    ParamDef { path: "analyses.receptance.excitations", kind: Kind::ChoiceList(Excitation::NAMES),
+        set: |c, v| receptance(c).seat = int(v),
+    },
+    ParamDef {
+        path: "analyses.receptance.excitations",
+        kind: Kind::ChoiceList(Excitation::NAMES),
         doc: "where the force acts: over the seat and/or at midspan",
-        get: |c| Value::Texts(c.analyses.receptance.clone().unwrap_or_default().excitations.iter().map(|e| e.name().to_string()).collect()),
-        set: |c, v| if let Value::Texts(t) = v {
-            receptance(c).excitations = t.iter().filter_map(|s| Excitation::from_name(s)).collect()
-        } },
-    ParamDef { path: "analyses.receptance.f_min", kind: nonneg(Dimension::FREQUENCY), doc: "lowest frequency",
-        get: |c| Value::Real(c.analyses.receptance.clone().unwrap_or_default().f_min), set: |c, v| receptance(c).f_min = real(v) },
-    ParamDef { path: "analyses.receptance.f_max", kind: pos(Dimension::FREQUENCY), doc: "highest frequency",
-        get: |c| Value::Real(c.analyses.receptance.clone().unwrap_or_default().f_max), set: |c, v| receptance(c).f_max = real(v) },
-    ParamDef { path: "analyses.receptance.f_step", kind: pos(Dimension::FREQUENCY), doc: "frequency step",
-        get: |c| Value::Real(c.analyses.receptance.clone().unwrap_or_default().f_step), set: |c, v| receptance(c).f_step = real(v) },
+        get: |c| {
+            Value::Texts(
+                c.analyses
+                    .receptance
+                    .clone()
+                    .unwrap_or_default()
+                    .excitations
+                    .iter()
+                    .map(|e| e.name().to_string())
+                    .collect(),
+            )
+        },
+        set: |c, v| {
+            if let Value::Texts(t) = v {
+                receptance(c).excitations =
+                    t.iter().filter_map(|s| Excitation::from_name(s)).collect()
+            }
+        },
+    },
+    ParamDef {
+        path: "analyses.receptance.f_min",
+        kind: nonneg(Dimension::FREQUENCY),
+        doc: "lowest frequency",
+        get: |c| Value::Real(c.analyses.receptance.clone().unwrap_or_default().f_min),
+        set: |c, v| receptance(c).f_min = real(v),
+    },
+    ParamDef {
+        path: "analyses.receptance.f_max",
+        kind: pos(Dimension::FREQUENCY),
+        doc: "highest frequency",
+        get: |c| Value::Real(c.analyses.receptance.clone().unwrap_or_default().f_max),
+        set: |c, v| receptance(c).f_max = real(v),
+    },
+    ParamDef {
+        path: "analyses.receptance.f_step",
+        kind: pos(Dimension::FREQUENCY),
+        doc: "frequency step",
+        get: |c| Value::Real(c.analyses.receptance.clone().unwrap_or_default().f_step),
+        set: |c, v| receptance(c).f_step = real(v),
+    },
 ];
 
 pub fn find(path: &str) -> Option<&'static ParamDef> {
@@ -264,13 +480,27 @@ pub fn enable_analysis(c: &mut CaseConfig, name: &str) {
 pub fn check(def: &ParamDef, value: &Value) -> Result<(), String> {
     match (&def.kind, value) {
         (Kind::Real { dim, range }, Value::Real(v)) => {
-            if range.contains(*v) { Ok(()) } else { Err(format!("{v} {dim} is outside the allowed range {range} {dim}")) }
+            if range.contains(*v) {
+                Ok(())
+            } else {
+                Err(format!(
+                    "{v} {dim} is outside the allowed range {range} {dim}"
+                ))
+            }
         }
         (Kind::Int { range }, Value::Int(v)) => {
-            if range.contains(*v as f64) { Ok(()) } else { Err(format!("{v} is outside the allowed range {range}")) }
+            if range.contains(*v as f64) {
+                Ok(())
+            } else {
+                Err(format!("{v} is outside the allowed range {range}"))
+            }
         }
         (Kind::Choice(c), Value::Text(s)) => {
-            if c.contains(&s.as_str()) { Ok(()) } else { Err(format!("`{s}` is not one of {}", c.join(", "))) }
+            if c.contains(&s.as_str()) {
+                Ok(())
+            } else {
+                Err(format!("`{s}` is not one of {}", c.join(", ")))
+            }
         }
         (Kind::ChoiceList(c), Value::Texts(list)) => {
             if list.is_empty() {
@@ -283,9 +513,15 @@ pub fn check(def: &ParamDef, value: &Value) -> Result<(), String> {
         }
         (Kind::Zones, Value::Zones(zones)) => zones.iter().enumerate().try_for_each(|(i, z)| {
             if !(z.from.is_finite() && z.to.is_finite() && z.from < z.to) {
-                Err(format!("zone {i}: needs from < to (got {} to {})", z.from, z.to))
+                Err(format!(
+                    "zone {i}: needs from < to (got {} to {})",
+                    z.from, z.to
+                ))
             } else if !(z.factor.is_finite() && z.factor > 0.0) {
-                Err(format!("zone {i}: factor {} is outside the allowed range (0, inf)", z.factor))
+                Err(format!(
+                    "zone {i}: factor {} is outside the allowed range (0, inf)",
+                    z.factor
+                ))
             } else {
                 Ok(())
             }
@@ -300,32 +536,69 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
     let seats = c.track.seats();
     if let Some(w) = &c.analyses.track_stiffness {
         if w.last_seat > seats {
-            out.push(("analyses.track_stiffness.last_seat", format!("seat {} is outside the track (seats 1 to {seats})", w.last_seat)));
+            out.push((
+                "analyses.track_stiffness.last_seat",
+                format!(
+                    "seat {} is outside the track (seats 1 to {seats})",
+                    w.last_seat
+                ),
+            ));
         }
         if w.first_seat > w.last_seat {
-            out.push(("analyses.track_stiffness.first_seat", format!("first seat {} is after last seat {}", w.first_seat, w.last_seat)));
+            out.push((
+                "analyses.track_stiffness.first_seat",
+                format!(
+                    "first seat {} is after last seat {}",
+                    w.first_seat, w.last_seat
+                ),
+            ));
         }
     }
     if let Some(r) = &c.analyses.receptance {
-        let max_seat = if r.excitations.contains(&Excitation::Midspan) { seats - 1 } else { seats };
+        let max_seat = if r.excitations.contains(&Excitation::Midspan) {
+            seats - 1
+        } else {
+            seats
+        };
         if r.seat > max_seat {
-            out.push(("analyses.receptance.seat", format!("seat {} is outside the allowed range [1, {max_seat}] for this track", r.seat)));
+            out.push((
+                "analyses.receptance.seat",
+                format!(
+                    "seat {} is outside the allowed range [1, {max_seat}] for this track",
+                    r.seat
+                ),
+            ));
         }
         if r.f_max <= r.f_min {
-            out.push(("analyses.receptance.f_max", format!("f_max {} Hz must exceed f_min {} Hz", r.f_max, r.f_min)));
+            out.push((
+                "analyses.receptance.f_max",
+                format!("f_max {} Hz must exceed f_min {} Hz", r.f_max, r.f_min),
+            ));
         }
         if r.f_step > 0.0 && (r.f_max - r.f_min) / r.f_step > 1.0e6 {
-            out.push(("analyses.receptance.f_step", "more than 10^6 frequencies requested".to_string()));
+            out.push((
+                "analyses.receptance.f_step",
+                "more than 10^6 frequencies requested".to_string(),
+            ));
         }
     }
     let f = &c.track.foundation;
     if f.variation == VariationKind::Zones && f.zones.is_empty() {
-        out.push(("foundation.zones", "variation is `zones` but no zones are given".to_string()));
+        out.push((
+            "foundation.zones",
+            "variation is `zones` but no zones are given".to_string(),
+        ));
     }
     let length = c.track.length();
     for (i, z) in f.zones.iter().enumerate() {
         if z.to <= 0.0 || z.from >= length {
-            out.push(("foundation.zones", format!("zone {i} ({} to {} m) lies outside the track [0, {length}] m", z.from, z.to)));
+            out.push((
+                "foundation.zones",
+                format!(
+                    "zone {i} ({} to {} m) lies outside the track [0, {length}] m",
+                    z.from, z.to
+                ),
+            ));
         }
     }
     out

@@ -130,18 +130,36 @@ impl Default for Track2d {
                 mass_per_length: 60.0,
                 rotary_inertia: 60.0 * RAIL_SECOND_MOMENT / RAIL_AREA,
             },
-            slab: Slab { bending_stiffness: 30e6, shear_stiffness: 2.1e9, mass_per_length: 580.0, width: 1.2, height: 0.2 },
-            pads: Pads { stiffness: 40e6, damping: 10e3 },
+            slab: Slab {
+                bending_stiffness: 30e6,
+                shear_stiffness: 2.1e9,
+                mass_per_length: 580.0,
+                width: 1.2,
+                height: 0.2,
+            },
+            pads: Pads {
+                stiffness: 40e6,
+                damping: 10e3,
+            },
             foundation: Foundation {
                 stiffness: 100e6,
                 damping: 82e3,
                 formulation: FoundationFormulation::Consistent,
                 variation: VariationKind::Uniform,
                 zones: Vec::new(),
-                random: RandomField { cov: 0.2, correlation_length: 2.0, seed: 1 },
+                random: RandomField {
+                    cov: 0.2,
+                    correlation_length: 2.0,
+                    seed: 1,
+                },
             },
-            geometry: Geometry { bays: 120, seat_spacing: 0.65 },
-            mesh: Mesh2d { elements_per_bay: 4 },
+            geometry: Geometry {
+                bays: 120,
+                seat_spacing: 0.65,
+            },
+            mesh: Mesh2d {
+                elements_per_bay: 4,
+            },
         }
     }
 }

@@ -1,6 +1,9 @@
-//! Steady-state harmonic response (K + i omega C - omega^2 M) u = F (thesis eq. 3.3) by sparse
-//! LU of the complex dynamic stiffness, with the symbolic analysis done once for all frequencies.
+//! Steady-state harmonic response (K + i omega C - omega^2 M) u = F (thesis eq. 3.3), one
+//! factorization per frequency for all right-hand sides. A thin banded system (the 2D track)
+//! goes to the banded LU of [`super::banded`]; any other to faer's sparse LU, whose symbolic
+//! analysis is done once for all frequencies.
 
+use super::banded::{BandLu, bandwidths};
 use crate::assembly::System;
 use crate::error::{Error, Result};
 use faer::linalg::solvers::Solve;
@@ -9,34 +12,115 @@ use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::{Mat, c64};
 use rayon::prelude::*;
 
+/// Which factorization to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Banded when the bandwidth is small, sparse LU otherwise.
+    Auto,
+    Banded,
+    SparseLu,
+}
+
+/// Largest kl + ku for which [`Method::Auto`] picks the banded solver.
+const MAX_AUTO_BANDWIDTH: usize = 64;
+
+enum Factorization {
+    Banded { kl: usize, ku: usize },
+    Sparse(SymbolicLu<usize>),
+}
+
 pub struct HarmonicSolver<'a> {
     system: &'a System,
-    symbolic: SymbolicLu<usize>,
+    factorization: Factorization,
+}
+
+/// Per-thread storage reused from one frequency to the next.
+pub struct Workspace {
+    band: Option<BandLu>,
+    values: Vec<c64>,
 }
 
 impl<'a> HarmonicSolver<'a> {
     pub fn new(system: &'a System) -> Result<Self> {
-        let symbolic = SymbolicLu::try_new(system.stiffness.symbolic()).map_err(|e| Error::Assembly(format!("{e:?}")))?;
-        Ok(HarmonicSolver { system, symbolic })
+        Self::with_method(system, Method::Auto)
     }
 
-    /// Values of the dynamic stiffness K - omega^2 M + i omega C on the shared pattern.
-    fn dynamic_stiffness(&self, omega: f64) -> Vec<c64> {
-        let s = self.system;
-        let (k, c, m) = (s.stiffness.val(), s.damping.val(), s.mass.val());
-        (0..k.len()).map(|i| c64::new(k[i] - omega * omega * m[i], omega * c[i])).collect()
+    pub fn with_method(system: &'a System, method: Method) -> Result<Self> {
+        let (kl, ku) = bandwidths(system.stiffness.symbolic());
+        let banded = match method {
+            Method::Auto => kl + ku <= MAX_AUTO_BANDWIDTH,
+            Method::Banded => true,
+            Method::SparseLu => false,
+        };
+        let factorization = if banded {
+            Factorization::Banded { kl, ku }
+        } else {
+            Factorization::Sparse(
+                SymbolicLu::try_new(system.stiffness.symbolic())
+                    .map_err(|e| Error::Assembly(format!("{e:?}")))?,
+            )
+        };
+        Ok(HarmonicSolver {
+            system,
+            factorization,
+        })
+    }
+
+    pub fn workspace(&self) -> Workspace {
+        let n = self.system.n();
+        let band = match self.factorization {
+            Factorization::Banded { kl, ku } => Some(BandLu::new(n, kl, ku)),
+            Factorization::Sparse(_) => None,
+        };
+        Workspace {
+            band,
+            values: Vec::new(),
+        }
     }
 
     /// u(f) for every column of `rhs` at frequency `f` [Hz].
-    pub fn solve(&self, frequency: f64, rhs: &Mat<c64>) -> Result<Mat<c64>> {
-        let values = self.dynamic_stiffness(2.0 * std::f64::consts::PI * frequency);
-        let a = SparseColMatRef::new(self.system.stiffness.symbolic(), &values);
-        let lu = Lu::try_new_with_symbolic(self.symbolic.clone(), a)
-            .map_err(|e| Error::HarmonicSolve { frequency_hz: frequency, reason: format!("{e:?}") })?;
-        let u = lu.solve(rhs);
-        let finite = (0..u.ncols()).all(|j| (0..u.nrows()).all(|i| u[(i, j)].re.is_finite() && u[(i, j)].im.is_finite()));
+    pub fn solve(&self, ws: &mut Workspace, frequency: f64, rhs: &Mat<c64>) -> Result<Mat<c64>> {
+        let omega = 2.0 * std::f64::consts::PI * frequency;
+        let s = self.system;
+        let (k, c, m) = (s.stiffness.val(), s.damping.val(), s.mass.val());
+        ws.values.clear();
+        ws.values
+            .extend((0..k.len()).map(|i| c64::new(k[i] - omega * omega * m[i], omega * c[i])));
+        let a = SparseColMatRef::new(s.stiffness.symbolic(), &ws.values);
+        let fail = |reason: String| Error::HarmonicSolve {
+            frequency_hz: frequency,
+            reason,
+        };
+        let u = match (&self.factorization, ws.band.as_mut()) {
+            (Factorization::Banded { .. }, Some(lu)) => {
+                lu.factor(a).map_err(|e| {
+                    fail(format!(
+                        "singular dynamic stiffness (zero pivot in column {})",
+                        e.column
+                    ))
+                })?;
+                let mut u = rhs.clone();
+                for j in 0..u.ncols() {
+                    let col = u
+                        .col_mut(j)
+                        .try_as_col_major_mut()
+                        .expect("owned columns are contiguous")
+                        .as_slice_mut();
+                    lu.solve_in_place(col);
+                }
+                u
+            }
+            (Factorization::Sparse(symbolic), _) => Lu::try_new_with_symbolic(symbolic.clone(), a)
+                .map_err(|e| fail(format!("{e:?}")))?
+                .solve(rhs),
+            (Factorization::Banded { .. }, None) => unreachable!("workspace made by this solver"),
+        };
+        let finite = (0..u.ncols())
+            .all(|j| (0..u.nrows()).all(|i| u[(i, j)].re.is_finite() && u[(i, j)].im.is_finite()));
         if !finite {
-            return Err(Error::HarmonicSolve { frequency_hz: frequency, reason: "non-finite response (singular at this frequency?)".into() });
+            return Err(fail(
+                "non-finite response (singular at this frequency?)".into(),
+            ));
         }
         Ok(u)
     }
@@ -48,6 +132,12 @@ impl<'a> HarmonicSolver<'a> {
         rhs: &Mat<c64>,
         observe: impl Fn(&Mat<c64>) -> T + Sync,
     ) -> Result<Vec<T>> {
-        frequencies.par_iter().map(|&f| self.solve(f, rhs).map(|u| observe(&u))).collect()
+        frequencies
+            .par_iter()
+            .map_init(
+                || self.workspace(),
+                |ws, &f| self.solve(ws, f, rhs).map(|u| observe(&u)),
+            )
+            .collect()
     }
 }

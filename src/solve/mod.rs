@@ -1,5 +1,6 @@
 //! Linear-algebra algorithms on assembled matrices. Knows nothing of railways.
 
+pub mod banded;
 pub mod eigen;
 pub mod harmonic;
 pub mod statics;
