@@ -9,24 +9,17 @@ use std::hint::black_box;
 
 fn track2d(c: &mut Criterion) {
     slabtrack::solve::sequential_kernels();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     let track = Track2d::default();
     let model = TrackModel2d::new(&track).unwrap();
     let mut g = c.benchmark_group("track2d_default");
     g.sample_size(10);
-    g.bench_function("assembly", |b| {
-        b.iter(|| TrackModel2d::new(black_box(&track)).unwrap())
-    });
+    g.bench_function("assembly", |b| b.iter(|| TrackModel2d::new(black_box(&track)).unwrap()));
     g.bench_function("stiffness_window_55_67", |b| {
         b.iter(|| stiffness::track_stiffness(&model, &StiffnessWindow::default()).unwrap())
     });
     g.bench_function("receptance_1501_freqs_1_thread", |b| {
-        b.iter(|| {
-            pool.install(|| receptance::receptance(&model, &ReceptanceSettings::default()).unwrap())
-        })
+        b.iter(|| pool.install(|| receptance::receptance(&model, &ReceptanceSettings::default()).unwrap()))
     });
     g.bench_function("whole_case_1_thread", |b| {
         b.iter(|| {

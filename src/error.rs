@@ -20,44 +20,28 @@ pub struct SpecIssue {
 
 impl std::fmt::Display for SpecIssue {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "line {}, column {}: `{}`: {}",
-            self.span.line, self.span.column, self.path, self.message
-        )
+        write!(f, "line {}, column {}: `{}`: {}", self.span.line, self.span.column, self.path, self.message)
     }
 }
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     #[error("{}: cannot read: {source}", file.display())]
-    Read {
-        file: PathBuf,
-        source: std::io::Error,
-    },
+    Read { file: PathBuf, source: std::io::Error },
 
     #[error("{}: {message}", file.display())]
     Yaml { file: PathBuf, message: String },
 
     #[error("{}: {} problem(s):\n{}", file.display(), issues.len(), issues.iter().map(|i| format!("  {}:{i}", file.display())).collect::<Vec<_>>().join("\n"))]
-    Spec {
-        file: PathBuf,
-        issues: Vec<SpecIssue>,
-    },
+    Spec { file: PathBuf, issues: Vec<SpecIssue> },
 
     #[error("invalid parameter `{path}` = {value}: {reason}")]
-    InvalidParameter {
-        path: String,
-        value: String,
-        reason: String,
-    },
+    InvalidParameter { path: String, value: String, reason: String },
 
     #[error("matrix assembly failed: {0}")]
     Assembly(String),
 
-    #[error(
-        "the stiffness matrix is not positive definite (pivot of equation {equation}); is the track supported?"
-    )]
+    #[error("the stiffness matrix is not positive definite (pivot of equation {equation}); is the track supported?")]
     NotPositiveDefinite { equation: usize },
 
     #[error("linear solve failed at {frequency_hz} Hz: {reason}")]
@@ -67,10 +51,7 @@ pub enum Error {
     NonFinite { what: String },
 
     #[error("{}: {source}", path.display())]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Io { path: PathBuf, source: std::io::Error },
 
     #[error("{}: cannot write table: {reason}", path.display())]
     Table { path: PathBuf, reason: String },

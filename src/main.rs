@@ -9,11 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(
-    name = "study",
-    version,
-    about = "Parameter studies of slab-track dynamics"
-)]
+#[command(name = "study", version, about = "Parameter studies of slab-track dynamics")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -43,31 +39,17 @@ enum Command {
 }
 
 fn load(spec: &Path) -> Result<(slabtrack::study::Plan, String)> {
-    let text = std::fs::read_to_string(spec)
-        .with_context(|| format!("{}: cannot read", spec.display()))?;
-    let hash: String = Sha256::digest(text.as_bytes())
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect();
+    let text = std::fs::read_to_string(spec).with_context(|| format!("{}: cannot read", spec.display()))?;
+    let hash: String = Sha256::digest(text.as_bytes()).iter().map(|b| format!("{b:02x}")).collect();
     Ok((slabtrack::study::load_str(&text, spec)?, hash))
 }
 
 fn print_params() {
     let defaults = CaseConfig::default();
-    println!(
-        "{:<40} {:<10} {:<14} {:<28} meaning",
-        "path", "unit", "default", "allowed"
-    );
+    println!("{:<40} {:<10} {:<14} {:<28} meaning", "path", "unit", "default", "allowed");
     for def in schema::PARAMS {
         let (unit, range) = def.kind.describe();
-        println!(
-            "{:<40} {:<10} {:<14} {:<28} {}",
-            def.path,
-            unit,
-            (def.get)(&defaults).to_string(),
-            range,
-            def.doc
-        );
+        println!("{:<40} {:<10} {:<14} {:<28} {}", def.path, unit, (def.get)(&defaults).to_string(), range, def.doc);
     }
 }
 
@@ -94,22 +76,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
             println!("{}: ok, {} case(s)", spec.display(), plan.cases.len());
         }
         Command::Plan { spec } => print_plan(&load(&spec)?.0),
-        Command::Run {
-            spec,
-            out,
-            jobs,
-            quiet,
-        } => {
+        Command::Run { spec, out, jobs, quiet } => {
             let (plan, spec_hash) = load(&spec)?;
             let out_dir = out.unwrap_or_else(|| Path::new("results").join(&plan.name));
-            let report = run_study(
-                &plan,
-                &RunOptions {
-                    out_dir,
-                    threads: jobs,
-                    spec_hash,
-                },
-            )?;
+            let report = run_study(&plan, &RunOptions { out_dir, threads: jobs, spec_hash })?;
             if !quiet {
                 println!(
                     "{}: {} case(s) ok, {} failed; tables in {}",

@@ -25,18 +25,10 @@ pub type PointOperator = Vec<(usize, f64)>;
 
 impl TrackModel2d {
     pub fn new(track: &Track2d) -> Result<Self> {
-        let mesh = Track2dMesh::new(
-            track.geometry.bays,
-            track.geometry.seat_spacing,
-            track.mesh.elements_per_bay,
-        );
+        let mesh = Track2dMesh::new(track.geometry.bays, track.geometry.seat_spacing, track.mesh.elements_per_bay);
         let blocks = assembly::track2d::blocks(track, &mesh);
         let system = assembly::assemble(&mesh.dofs, &blocks)?;
-        Ok(TrackModel2d {
-            track: track.clone(),
-            mesh,
-            system,
-        })
+        Ok(TrackModel2d { track: track.clone(), mesh, system })
     }
 
     fn line(&self, line: Line) -> (&[BeamElement], BeamSection) {
@@ -61,28 +53,13 @@ impl TrackModel2d {
         let (elements, section) = self.line(line);
         let p = self.mesh.locate(x);
         let e = &elements[p.element];
-        let beta = timoshenko2d::shear_parameter(
-            section.bending_stiffness,
-            section.shear_stiffness,
-            e.length,
-        );
+        let beta = timoshenko2d::shear_parameter(section.bending_stiffness, section.shear_stiffness, e.length);
         let n = timoshenko2d::shape(beta, e.length, p.local_x);
-        let dofs = [
-            (e.nodes[0], Dof::Uz),
-            (e.nodes[0], Dof::Ry),
-            (e.nodes[1], Dof::Uz),
-            (e.nodes[1], Dof::Ry),
-        ];
+        let dofs = [(e.nodes[0], Dof::Uz), (e.nodes[0], Dof::Ry), (e.nodes[1], Dof::Uz), (e.nodes[1], Dof::Ry)];
         let mut op = PointOperator::new();
         for (k, &(node, dof)) in dofs.iter().enumerate() {
             if n.w[k] != 0.0 {
-                op.extend(
-                    self.mesh
-                        .dofs
-                        .terms(node, dof)
-                        .iter()
-                        .map(|&(eq, c)| (eq, c * n.w[k])),
-                );
+                op.extend(self.mesh.dofs.terms(node, dof).iter().map(|&(eq, c)| (eq, c * n.w[k])));
             }
         }
         Ok(op)

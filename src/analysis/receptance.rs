@@ -58,35 +58,15 @@ pub fn transfer(
     }
     let solver = HarmonicSolver::new(&model.system)?;
     solver.sweep(frequencies, &rhs, |u| {
-        (0..inputs.len())
-            .map(|j| {
-                outputs
-                    .iter()
-                    .map(|op| apply(op, |eq| u[(eq, j)]))
-                    .collect()
-            })
-            .collect()
+        (0..inputs.len()).map(|j| outputs.iter().map(|op| apply(op, |eq| u[(eq, j)])).collect()).collect()
     })
 }
 
-pub fn receptance(
-    model: &TrackModel2d,
-    settings: &ReceptanceSettings,
-) -> Result<Vec<ReceptanceCurve>> {
+pub fn receptance(model: &TrackModel2d, settings: &ReceptanceSettings) -> Result<Vec<ReceptanceCurve>> {
     let frequencies = settings.frequencies();
-    let xs: Vec<f64> = settings
-        .excitations
-        .iter()
-        .map(|&e| excitation_x(model, settings.seat, e))
-        .collect();
-    let rail = xs
-        .iter()
-        .map(|&x| model.point(Line::Rail, x))
-        .collect::<Result<Vec<_>>>()?;
-    let slab = xs
-        .iter()
-        .map(|&x| model.point(Line::Slab, x))
-        .collect::<Result<Vec<_>>>()?;
+    let xs: Vec<f64> = settings.excitations.iter().map(|&e| excitation_x(model, settings.seat, e)).collect();
+    let rail = xs.iter().map(|&x| model.point(Line::Rail, x)).collect::<Result<Vec<_>>>()?;
+    let slab = xs.iter().map(|&x| model.point(Line::Slab, x)).collect::<Result<Vec<_>>>()?;
     let outputs: Vec<PointOperator> = rail.iter().chain(slab.iter()).cloned().collect();
     let h = transfer(model, &rail, &outputs, &frequencies)?;
     let m = xs.len();
@@ -94,12 +74,7 @@ pub fn receptance(
     for (j, &excitation) in settings.excitations.iter().enumerate() {
         for (response, out) in [(Response::RailDirect, j), (Response::SlabCross, m + j)] {
             let value = h.iter().map(|hf| hf[j][out]).collect();
-            curves.push(ReceptanceCurve {
-                response,
-                excitation,
-                frequency: frequencies.clone(),
-                value,
-            });
+            curves.push(ReceptanceCurve { response, excitation, frequency: frequencies.clone(), value });
         }
     }
     Ok(curves)
@@ -115,15 +90,8 @@ pub struct Extremum {
 fn refine(f: &[f64], a: &[f64], i: usize) -> Extremum {
     let (y0, y1, y2) = (a[i - 1], a[i], a[i + 1]);
     let denom = y0 - 2.0 * y1 + y2;
-    let d = if denom != 0.0 {
-        0.5 * (y0 - y2) / denom
-    } else {
-        0.0
-    };
-    Extremum {
-        frequency: f[i] + d * (f[i + 1] - f[i]),
-        magnitude: y1 - 0.25 * (y0 - y2) * d,
-    }
+    let d = if denom != 0.0 { 0.5 * (y0 - y2) / denom } else { 0.0 };
+    Extremum { frequency: f[i] + d * (f[i + 1] - f[i]), magnitude: y1 - 0.25 * (y0 - y2) * d }
 }
 
 impl ReceptanceCurve {
@@ -166,24 +134,17 @@ pub struct ReceptanceSummary {
 }
 
 pub fn summarize(curves: &[ReceptanceCurve]) -> ReceptanceSummary {
-    let direct = |e: Excitation| {
-        curves
-            .iter()
-            .find(|c| c.response == Response::RailDirect && c.excitation == e)
-    };
+    let direct = |e: Excitation| curves.iter().find(|c| c.response == Response::RailDirect && c.excitation == e);
     let main = direct(Excitation::Seat).or_else(|| direct(Excitation::Midspan));
     let mut s = ReceptanceSummary::default();
     if let Some(c) = main {
         let p = c.peaks();
         s.peaks = [p.first().copied(), p.get(1).copied()];
     }
-    let above = |v: Vec<Extremum>| {
-        v.into_iter()
-            .filter(|e| e.frequency >= PINNED_PINNED_SEARCH_FROM_HZ)
-    };
-    s.pinned_pinned_peak = direct(Excitation::Midspan)
-        .and_then(|c| above(c.peaks()).max_by(|a, b| a.magnitude.total_cmp(&b.magnitude)));
-    s.pinned_pinned_dip = direct(Excitation::Seat)
-        .and_then(|c| above(c.dips()).min_by(|a, b| a.magnitude.total_cmp(&b.magnitude)));
+    let above = |v: Vec<Extremum>| v.into_iter().filter(|e| e.frequency >= PINNED_PINNED_SEARCH_FROM_HZ);
+    s.pinned_pinned_peak =
+        direct(Excitation::Midspan).and_then(|c| above(c.peaks()).max_by(|a, b| a.magnitude.total_cmp(&b.magnitude)));
+    s.pinned_pinned_dip =
+        direct(Excitation::Seat).and_then(|c| above(c.dips()).min_by(|a, b| a.magnitude.total_cmp(&b.magnitude)));
     s
 }

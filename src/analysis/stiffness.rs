@@ -19,10 +19,7 @@ pub fn track_stiffness(model: &TrackModel2d, window: &StiffnessWindow) -> Result
     let first = mesh.seat_index[window.first_seat - 1];
     let last = mesh.seat_index[window.last_seat - 1];
     let x: Vec<f64> = mesh.x[first..=last].to_vec();
-    let ops = x
-        .iter()
-        .map(|&x| model.point(Line::Rail, x))
-        .collect::<Result<Vec<_>>>()?;
+    let ops = x.iter().map(|&x| model.point(Line::Rail, x)).collect::<Result<Vec<_>>>()?;
     let n = model.system.n();
     let mut rhs = Mat::<f64>::zeros(n, ops.len());
     for (j, op) in ops.iter().enumerate() {
@@ -31,15 +28,9 @@ pub fn track_stiffness(model: &TrackModel2d, window: &StiffnessWindow) -> Result
         }
     }
     let u = StaticSolver::new(&model.system.stiffness)?.solve(&rhs);
-    let stiffness: Vec<f64> = ops
-        .iter()
-        .enumerate()
-        .map(|(j, op)| 1.0 / apply(op, |eq| u[(eq, j)]))
-        .collect();
+    let stiffness: Vec<f64> = ops.iter().enumerate().map(|(j, op)| 1.0 / apply(op, |eq| u[(eq, j)])).collect();
     if stiffness.iter().any(|k| !k.is_finite() || *k <= 0.0) {
-        return Err(Error::NonFinite {
-            what: "track stiffness".into(),
-        });
+        return Err(Error::NonFinite { what: "track stiffness".into() });
     }
     Ok(TrackStiffness { x, stiffness })
 }

@@ -19,10 +19,7 @@ pub struct Block {
 
 impl Block {
     pub fn new(dofs: Vec<(NodeId, Dof)>) -> Self {
-        Block {
-            dofs,
-            ..Default::default()
-        }
+        Block { dofs, ..Default::default() }
     }
     pub fn with_stiffness<const N: usize>(mut self, k: &[[f64; N]; N]) -> Self {
         self.stiffness = k.iter().flatten().copied().collect();
@@ -64,19 +61,11 @@ pub struct Pattern {
 fn scatter(dofs: &DofMap, blocks: &[Block], mut emit: impl FnMut(usize, usize, f64, f64, f64)) {
     for b in blocks {
         let n = b.dofs.len();
-        let terms: Vec<&[(usize, f64)]> = b
-            .dofs
-            .iter()
-            .map(|&(node, dof)| dofs.terms(node, dof))
-            .collect();
+        let terms: Vec<&[(usize, f64)]> = b.dofs.iter().map(|&(node, dof)| dofs.terms(node, dof)).collect();
         let at = |v: &Vec<f64>, i: usize, j: usize| if v.is_empty() { 0.0 } else { v[i * n + j] };
         for i in 0..n {
             for j in 0..n {
-                let (k, c, m) = (
-                    at(&b.stiffness, i, j),
-                    at(&b.damping, i, j),
-                    at(&b.mass, i, j),
-                );
+                let (k, c, m) = (at(&b.stiffness, i, j), at(&b.damping, i, j), at(&b.mass, i, j));
                 for &(ei, ci) in terms[i] {
                     for &(ej, cj) in terms[j] {
                         let s = ci * cj;
@@ -94,13 +83,9 @@ impl Pattern {
         let mut pairs = Vec::new();
         scatter(dofs, blocks, |i, j, _, _, _| pairs.push(Pair::new(i, j)));
         let n_entries = pairs.len();
-        let (symbolic, argsort) = SymbolicSparseColMat::try_new_from_indices(n, n, &pairs)
-            .map_err(|e| Error::Assembly(format!("{e:?}")))?;
-        Ok(Pattern {
-            symbolic,
-            argsort,
-            n_entries,
-        })
+        let (symbolic, argsort) =
+            SymbolicSparseColMat::try_new_from_indices(n, n, &pairs).map_err(|e| Error::Assembly(format!("{e:?}")))?;
+        Ok(Pattern { symbolic, argsort, n_entries })
     }
 
     /// Assembles K, C, M for blocks with the same structure as those the pattern was built from.
@@ -114,14 +99,9 @@ impl Pattern {
             m.push(mv);
         });
         if k.len() != self.n_entries {
-            return Err(Error::Assembly(format!(
-                "{} entries for a pattern of {}",
-                k.len(),
-                self.n_entries
-            )));
+            return Err(Error::Assembly(format!("{} entries for a pattern of {}", k.len(), self.n_entries)));
         }
-        let build =
-            |v: &[f64]| SparseColMat::new_from_argsort(self.symbolic.clone(), &self.argsort, v);
+        let build = |v: &[f64]| SparseColMat::new_from_argsort(self.symbolic.clone(), &self.argsort, v);
         let err = |e| Error::Assembly(format!("{e:?}"));
         Ok(System {
             stiffness: build(&k).map_err(err)?,
@@ -153,9 +133,7 @@ mod tests {
         b.fix(n[0], Dof::Uz).unwrap();
         b.tie(n[3], Dof::Uz, vec![(n[2], Dof::Uz, 2.0)]).unwrap();
         let map = b.build().unwrap();
-        let s = |a, c, k| {
-            Block::new(vec![(a, Dof::Uz), (c, Dof::Uz)]).with_stiffness(&crate::fem::spring(k))
-        };
+        let s = |a, c, k| Block::new(vec![(a, Dof::Uz), (c, Dof::Uz)]).with_stiffness(&crate::fem::spring(k));
         let blocks = vec![s(n[0], n[1], 3.0), s(n[1], n[2], 5.0), s(n[2], n[3], 7.0)];
         let sys = assemble(&map, &blocks).unwrap();
         let k = sys.stiffness.to_dense();
@@ -164,11 +142,7 @@ mod tests {
         let expected = [[8.0, -5.0], [-5.0, 12.0]];
         for i in 0..2 {
             for j in 0..2 {
-                assert!(
-                    (k[(i, j)] - expected[i][j]).abs() < 1e-14,
-                    "K[{i},{j}] = {}",
-                    k[(i, j)]
-                );
+                assert!((k[(i, j)] - expected[i][j]).abs() < 1e-14, "K[{i},{j}] = {}", k[(i, j)]);
             }
         }
     }

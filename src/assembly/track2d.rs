@@ -8,21 +8,12 @@ use crate::model::foundation::FactorField;
 use crate::model::track2d::{BeamSection, FoundationFormulation, Track2d};
 
 fn beam_dofs(e: &BeamElement) -> Vec<(usize, Dof)> {
-    vec![
-        (e.nodes[0], Dof::Uz),
-        (e.nodes[0], Dof::Ry),
-        (e.nodes[1], Dof::Uz),
-        (e.nodes[1], Dof::Ry),
-    ]
+    vec![(e.nodes[0], Dof::Uz), (e.nodes[0], Dof::Ry), (e.nodes[1], Dof::Uz), (e.nodes[1], Dof::Ry)]
 }
 
 fn beam_block(e: &BeamElement, s: &BeamSection) -> Block {
     Block::new(beam_dofs(e))
-        .with_stiffness(&timoshenko2d::stiffness(
-            s.bending_stiffness,
-            s.shear_stiffness,
-            e.length,
-        ))
+        .with_stiffness(&timoshenko2d::stiffness(s.bending_stiffness, s.shear_stiffness, e.length))
         .with_mass(&timoshenko2d::mass(
             s.bending_stiffness,
             s.shear_stiffness,
@@ -53,17 +44,10 @@ impl Bed {
 /// Consistent Winkler bed on one slab element: ∫ k(x) N_wᵀ N_w dx and ∫ c N_wᵀ N_w dx.
 pub fn consistent_bed_block(e: &BeamElement, s: &BeamSection, bed: &Bed) -> Block {
     let beta = timoshenko2d::shear_parameter(s.bending_stiffness, s.shear_stiffness, e.length);
-    let k_at = GAUSS4
-        .0
-        .map(|p| bed.stiffness_per_length * bed.factor.at(e.x_start + p * e.length));
+    let k_at = GAUSS4.0.map(|p| bed.stiffness_per_length * bed.factor.at(e.x_start + p * e.length));
     Block::new(beam_dofs(e))
         .with_stiffness(&timoshenko2d::weighted_nn(beta, e.length, k_at, 0.0))
-        .with_damping(&timoshenko2d::weighted_nn(
-            beta,
-            e.length,
-            [bed.damping_per_length; 4],
-            0.0,
-        ))
+        .with_damping(&timoshenko2d::weighted_nn(beta, e.length, [bed.damping_per_length; 4], 0.0))
 }
 
 /// All blocks of the 2D track.
@@ -71,27 +55,17 @@ pub fn blocks(track: &Track2d, mesh: &Track2dMesh) -> Vec<Block> {
     let rail = &track.rail;
     let slab = track.slab.section();
     let bed = Bed::new(track);
-    let mut out: Vec<Block> = mesh
-        .rail_elements
-        .iter()
-        .map(|e| beam_block(e, rail))
-        .collect();
+    let mut out: Vec<Block> = mesh.rail_elements.iter().map(|e| beam_block(e, rail)).collect();
     out.extend(mesh.slab_elements.iter().map(|e| beam_block(e, &slab)));
     for &i in &mesh.seat_index {
         let dofs = vec![(mesh.rail_nodes[i], Dof::Uz), (mesh.slab_nodes[i], Dof::Uz)];
         out.push(
-            Block::new(dofs)
-                .with_stiffness(&spring(track.pads.stiffness))
-                .with_damping(&spring(track.pads.damping)),
+            Block::new(dofs).with_stiffness(&spring(track.pads.stiffness)).with_damping(&spring(track.pads.damping)),
         );
     }
     match track.foundation.formulation {
         FoundationFormulation::Consistent => {
-            out.extend(
-                mesh.slab_elements
-                    .iter()
-                    .map(|e| consistent_bed_block(e, &slab, &bed)),
-            );
+            out.extend(mesh.slab_elements.iter().map(|e| consistent_bed_block(e, &slab, &bed)));
         }
         FoundationFormulation::Lumped => {
             let le = mesh.element_length;
@@ -100,11 +74,7 @@ pub fn blocks(track: &Track2d, mesh: &Track2dMesh) -> Vec<Block> {
                 let tributary = if i == 0 || i == last { 0.5 * le } else { le };
                 let k = bed.stiffness_per_length * bed.factor.at(mesh.x[i]) * tributary;
                 let c = bed.damping_per_length * tributary;
-                out.push(
-                    Block::new(vec![(node, Dof::Uz)])
-                        .with_stiffness(&[[k]])
-                        .with_damping(&[[c]]),
-                );
+                out.push(Block::new(vec![(node, Dof::Uz)]).with_stiffness(&[[k]]).with_damping(&[[c]]));
             }
         }
     }
@@ -114,8 +84,5 @@ pub fn blocks(track: &Track2d, mesh: &Track2dMesh) -> Vec<Block> {
 /// Bed modulus actually used at each slab node [N/m^3] (the output `foundation` table).
 pub fn bed_modulus_at_nodes(track: &Track2d, mesh: &Track2dMesh) -> Vec<f64> {
     let field = FactorField::new(&track.foundation, track.length());
-    mesh.x
-        .iter()
-        .map(|&x| track.foundation.stiffness * field.at(x))
-        .collect()
+    mesh.x.iter().map(|&x| track.foundation.stiffness * field.at(x)).collect()
 }

@@ -17,15 +17,12 @@ pub struct CaseOutput {
 
 impl CaseOutput {
     fn put(&mut self, name: &str, v: Option<f64>) {
-        self.summaries
-            .push((name.to_string(), v.map_or(Scalar::Null, Scalar::F64)));
+        self.summaries.push((name.to_string(), v.map_or(Scalar::Null, Scalar::F64)));
     }
 }
 
 fn stiffness_table(s: &TrackStiffness) -> Table {
-    Table::default()
-        .f64("x_m", s.x.clone())
-        .f64("stiffness_n_per_m", s.stiffness.clone())
+    Table::default().f64("x_m", s.x.clone()).f64("stiffness_n_per_m", s.stiffness.clone())
 }
 
 fn receptance_table(curves: &[ReceptanceCurve]) -> Table {
@@ -40,10 +37,7 @@ fn receptance_table(curves: &[ReceptanceCurve]) -> Table {
                 .f64("re_m_per_n", c.value.iter().map(|z| z.re).collect())
                 .f64("im_m_per_n", c.value.iter().map(|z| z.im).collect())
                 .f64("abs_m_per_n", c.value.iter().map(|z| z.norm()).collect())
-                .f64(
-                    "phase_rad",
-                    c.value.iter().map(|z| z.im.atan2(z.re)).collect(),
-                ),
+                .f64("phase_rad", c.value.iter().map(|z| z.im.atan2(z.re)).collect()),
         );
     }
     t
@@ -54,12 +48,7 @@ pub fn run_case(config: &CaseConfig) -> Result<CaseOutput> {
     let model = TrackModel2d::new(&config.track)?;
     let mut out = CaseOutput::default();
     let bed = bed_modulus_at_nodes(&config.track, &model.mesh);
-    out.tables.push((
-        "foundation",
-        Table::default()
-            .f64("x_m", model.mesh.x.clone())
-            .f64("bed_modulus_n_per_m3", bed),
-    ));
+    out.tables.push(("foundation", Table::default().f64("x_m", model.mesh.x.clone()).f64("bed_modulus_n_per_m3", bed)));
     if let Some(window) = &config.analyses.track_stiffness {
         let s = stiffness::track_stiffness(&model, window)?;
         let sum = s.summary();
@@ -74,27 +63,12 @@ pub fn run_case(config: &CaseConfig) -> Result<CaseOutput> {
         let curves = receptance::receptance(&model, settings)?;
         let s = receptance::summarize(&curves);
         for (i, p) in s.peaks.iter().enumerate() {
-            out.put(
-                &format!("receptance_peak{}_hz", i + 1),
-                p.map(|p| p.frequency),
-            );
-            out.put(
-                &format!("receptance_peak{}_m_per_n", i + 1),
-                p.map(|p| p.magnitude),
-            );
+            out.put(&format!("receptance_peak{}_hz", i + 1), p.map(|p| p.frequency));
+            out.put(&format!("receptance_peak{}_m_per_n", i + 1), p.map(|p| p.magnitude));
         }
-        out.put(
-            "pinned_pinned_hz",
-            s.pinned_pinned_peak.map(|p| p.frequency),
-        );
-        out.put(
-            "pinned_pinned_m_per_n",
-            s.pinned_pinned_peak.map(|p| p.magnitude),
-        );
-        out.put(
-            "pinned_pinned_dip_hz",
-            s.pinned_pinned_dip.map(|p| p.frequency),
-        );
+        out.put("pinned_pinned_hz", s.pinned_pinned_peak.map(|p| p.frequency));
+        out.put("pinned_pinned_m_per_n", s.pinned_pinned_peak.map(|p| p.magnitude));
+        out.put("pinned_pinned_dip_hz", s.pinned_pinned_dip.map(|p| p.frequency));
         out.tables.push(("receptance", receptance_table(&curves)));
     }
     Ok(out)

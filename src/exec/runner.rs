@@ -39,13 +39,8 @@ pub struct StudyReport {
 fn run_one(case: &Case) -> CaseResult {
     let start = Instant::now();
     let outcome = std::panic::catch_unwind(|| run_case(&case.config)).unwrap_or_else(|p| {
-        let msg = p
-            .downcast_ref::<String>()
-            .cloned()
-            .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()));
-        Err(Error::NonFinite {
-            what: format!("internal error (panic): {}", msg.unwrap_or_default()),
-        })
+        let msg = p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()));
+        Err(Error::NonFinite { what: format!("internal error (panic): {}", msg.unwrap_or_default()) })
     });
     CaseResult {
         index: case.index,
@@ -91,48 +86,23 @@ pub fn run_study(plan: &Plan, opts: &RunOptions) -> Result<StudyReport> {
     if let Some(n) = opts.threads {
         builder = builder.num_threads(n);
     }
-    let pool = builder
-        .build()
-        .map_err(|e| Error::Assembly(format!("thread pool: {e}")))?;
+    let pool = builder.build().map_err(|e| Error::Assembly(format!("thread pool: {e}")))?;
     let results: Vec<CaseResult> = pool.install(|| plan.cases.par_iter().map(run_one).collect());
     write_tables(plan, &results, opts)?;
-    let failed: Vec<_> = results
-        .iter()
-        .filter_map(|r| {
-            r.outcome
-                .as_ref()
-                .err()
-                .map(|e| (r.index, r.id.clone(), e.clone()))
-        })
-        .collect();
-    Ok(StudyReport {
-        ok: results.len() - failed.len(),
-        failed,
-        out_dir: opts.out_dir.clone(),
-    })
+    let failed: Vec<_> =
+        results.iter().filter_map(|r| r.outcome.as_ref().err().map(|e| (r.index, r.id.clone(), e.clone()))).collect();
+    Ok(StudyReport { ok: results.len() - failed.len(), failed, out_dir: opts.out_dir.clone() })
 }
 
 fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Result<()> {
     output::manifest::create_dir(&opts.out_dir)?;
     let meta = vec![
-        (
-            "slabtrack_version".to_string(),
-            crate::ENGINE_VERSION.to_string(),
-        ),
+        ("slabtrack_version".to_string(), crate::ENGINE_VERSION.to_string()),
         ("study".to_string(), plan.name.clone()),
         ("spec_sha256".to_string(), opts.spec_hash.clone()),
     ];
-    let records: Vec<_> = plan
-        .cases
-        .iter()
-        .zip(results)
-        .map(|(c, r)| case_record(c, r))
-        .collect();
-    output::parquet::write(
-        &opts.out_dir.join("cases.parquet"),
-        &Table::from_records(&records),
-        &meta,
-    )?;
+    let records: Vec<_> = plan.cases.iter().zip(results).map(|(c, r)| case_record(c, r)).collect();
+    output::parquet::write(&opts.out_dir.join("cases.parquet"), &Table::from_records(&records), &meta)?;
     let mut long: Vec<(&'static str, Table)> = Vec::new();
     for r in results {
         let Ok(out) = &r.outcome else { continue };
@@ -154,12 +124,7 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
         .map(|(c, r)| {
             let params: serde_json::Map<String, serde_json::Value> = schema::PARAMS
                 .iter()
-                .map(|d| {
-                    (
-                        d.path.to_string(),
-                        serde_json::Value::String((d.get)(&c.config).to_string()),
-                    )
-                })
+                .map(|d| (d.path.to_string(), serde_json::Value::String((d.get)(&c.config).to_string())))
                 .collect();
             serde_json::json!({
                 "case_id": c.id, "case_index": c.index,

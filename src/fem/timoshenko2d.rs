@@ -177,25 +177,17 @@ mod tests {
             let x = points[g] * l;
             let n = shape(beta, l, x);
             let (np, nm) = (shape(beta, l, x + h), shape(beta, l, x - h));
-            let dpsi: Vec<f64> = (0..4)
-                .map(|i| (np.psi[i] - nm.psi[i]) / (2.0 * h))
-                .collect();
+            let dpsi: Vec<f64> = (0..4).map(|i| (np.psi[i] - nm.psi[i]) / (2.0 * h)).collect();
             let gamma: Vec<f64> = (0..4).map(|i| n.dw[i] - n.psi[i]).collect();
             for i in 0..4 {
                 for j in 0..4 {
-                    q[i][j] +=
-                        weights[g] * l * (EI * dpsi[i] * dpsi[j] + KGA * gamma[i] * gamma[j]);
+                    q[i][j] += weights[g] * l * (EI * dpsi[i] * dpsi[j] + KGA * gamma[i] * gamma[j]);
                 }
             }
         }
         for i in 0..4 {
             for j in 0..4 {
-                assert!(
-                    (q[i][j] - k[i][j]).abs() < 1e-6 * k[0][0] * l * l,
-                    "({i},{j}) {} vs {}",
-                    q[i][j],
-                    k[i][j]
-                );
+                assert!((q[i][j] - k[i][j]).abs() < 1e-6 * k[0][0] * l * l, "({i},{j}) {} vs {}", q[i][j], k[i][j]);
             }
         }
     }

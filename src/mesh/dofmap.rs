@@ -48,9 +48,7 @@ pub struct DofMapBuilder {
 pub enum DofError {
     #[error("node {node} has no DOF {dof:?}")]
     NoSuchDof { node: NodeId, dof: Dof },
-    #[error(
-        "constraint on node {node} {dof:?} refers to a DOF that is itself constrained or prescribed"
-    )]
+    #[error("constraint on node {node} {dof:?} refers to a DOF that is itself constrained or prescribed")]
     ChainedConstraint { node: NodeId, dof: Dof },
 }
 
@@ -62,10 +60,7 @@ impl DofMapBuilder {
     }
 
     fn slot(&mut self, node: NodeId, dof: Dof) -> Result<&mut Status, DofError> {
-        let i = self.node_dofs[node]
-            .iter()
-            .position(|&d| d == dof)
-            .ok_or(DofError::NoSuchDof { node, dof })?;
+        let i = self.node_dofs[node].iter().position(|&d| d == dof).ok_or(DofError::NoSuchDof { node, dof })?;
         Ok(&mut self.status[node][i])
     }
 
@@ -76,12 +71,7 @@ impl DofMapBuilder {
     }
 
     /// Ties u(node, dof) = Σ c_i u(master_i); masters must stay free.
-    pub fn tie(
-        &mut self,
-        node: NodeId,
-        dof: Dof,
-        masters: Vec<(NodeId, Dof, f64)>,
-    ) -> Result<(), DofError> {
+    pub fn tie(&mut self, node: NodeId, dof: Dof, masters: Vec<(NodeId, Dof, f64)>) -> Result<(), DofError> {
         *self.slot(node, dof)? = Status::Tied(masters);
         Ok(())
     }
@@ -115,11 +105,8 @@ impl DofMapBuilder {
                                 .iter()
                                 .position(|&x| x == d)
                                 .ok_or(DofError::NoSuchDof { node: m, dof: d })?;
-                            let eq =
-                                equation[offsets[m] + i].ok_or(DofError::ChainedConstraint {
-                                    node,
-                                    dof: self.node_dofs[node][k],
-                                })?;
+                            let eq = equation[offsets[m] + i]
+                                .ok_or(DofError::ChainedConstraint { node, dof: self.node_dofs[node][k] })?;
                             v.push((eq, c));
                         }
                         v
@@ -128,12 +115,7 @@ impl DofMapBuilder {
                 terms.push(t);
             }
         }
-        Ok(DofMap {
-            node_dofs: self.node_dofs,
-            offsets,
-            terms,
-            n_eq,
-        })
+        Ok(DofMap { node_dofs: self.node_dofs, offsets, terms, n_eq })
     }
 }
 
@@ -159,10 +141,8 @@ impl DofMap {
     /// # Panics
     /// If the node does not carry `dof` (a bug in the mesh generator, not an input error).
     pub fn terms(&self, node: NodeId, dof: Dof) -> &[(usize, f64)] {
-        let i = self.node_dofs[node]
-            .iter()
-            .position(|&d| d == dof)
-            .unwrap_or_else(|| panic!("node {node} has no {dof:?}"));
+        let i =
+            self.node_dofs[node].iter().position(|&d| d == dof).unwrap_or_else(|| panic!("node {node} has no {dof:?}"));
         &self.terms[self.offsets[node] + i]
     }
 
@@ -185,15 +165,8 @@ mod tests {
         let a = b.add_node(kinds::BEAM_2D);
         let s = b.add_node(kinds::SOLID);
         b.fix(a, Dof::Ry).unwrap();
-        b.tie(s, Dof::Uz, vec![(a, Dof::Uz, 1.0), (s, Dof::Ux, 0.5)])
-            .unwrap();
-        assert_eq!(
-            b.fix(a, Dof::Rx),
-            Err(DofError::NoSuchDof {
-                node: a,
-                dof: Dof::Rx
-            })
-        );
+        b.tie(s, Dof::Uz, vec![(a, Dof::Uz, 1.0), (s, Dof::Ux, 0.5)]).unwrap();
+        assert_eq!(b.fix(a, Dof::Rx), Err(DofError::NoSuchDof { node: a, dof: Dof::Rx }));
         let m = b.build().unwrap();
         assert_eq!(m.n_equations(), 3);
         assert_eq!(m.terms(a, Dof::Uz), &[(0, 1.0)]);

@@ -55,13 +55,7 @@ impl Track2dMesh {
         let dofs = b.build().expect("no constraints in the 2D track");
         let x: Vec<f64> = (0..=n_el).map(|i| i as f64 * le).collect();
         let line = |nodes: &[NodeId]| -> Vec<BeamElement> {
-            (0..n_el)
-                .map(|e| BeamElement {
-                    nodes: [nodes[e], nodes[e + 1]],
-                    x_start: x[e],
-                    length: le,
-                })
-                .collect()
+            (0..n_el).map(|e| BeamElement { nodes: [nodes[e], nodes[e + 1]], x_start: x[e], length: le }).collect()
         };
         Track2dMesh {
             rail_elements: line(&rail_nodes),
@@ -85,10 +79,7 @@ impl Track2dMesh {
             e += 1;
         }
         let local_x = (x - self.x[e]).clamp(0.0, self.element_length);
-        LinePoint {
-            element: e,
-            local_x,
-        }
+        LinePoint { element: e, local_x }
     }
 }
 

@@ -9,10 +9,7 @@ pub struct StiffnessWindow {
 
 impl Default for StiffnessWindow {
     fn default() -> Self {
-        StiffnessWindow {
-            first_seat: 55,
-            last_seat: 67,
-        }
+        StiffnessWindow { first_seat: 55, last_seat: 67 }
     }
 }
 
@@ -67,9 +64,7 @@ impl Default for ReceptanceSettings {
 impl ReceptanceSettings {
     pub fn frequencies(&self) -> Vec<f64> {
         let n = ((self.f_max - self.f_min) / self.f_step + 1e-9).floor() as usize + 1;
-        (0..n)
-            .map(|i| self.f_min + i as f64 * self.f_step)
-            .collect()
+        (0..n).map(|i| self.f_min + i as f64 * self.f_step).collect()
     }
 }
 

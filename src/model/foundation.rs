@@ -54,11 +54,7 @@ impl FactorField {
     pub fn at(&self, x: f64) -> f64 {
         match self {
             FactorField::Uniform => 1.0,
-            FactorField::Zones(zones) => zones
-                .iter()
-                .filter(|z| x >= z.from && x < z.to)
-                .map(|z| z.factor)
-                .product(),
+            FactorField::Zones(zones) => zones.iter().filter(|z| x >= z.from && x < z.to).map(|z| z.factor).product(),
             FactorField::Sampled { spacing, values } => {
                 let s = (x / spacing).clamp(0.0, (values.len() - 2) as f64);
                 let i = s.floor() as usize;
@@ -75,50 +71,26 @@ mod tests {
     use crate::model::track2d::{RandomField, Track2d};
 
     fn foundation(variation: VariationKind, zones: Vec<Zone>, random: RandomField) -> Foundation {
-        Foundation {
-            variation,
-            zones,
-            random,
-            ..Track2d::default().foundation
-        }
+        Foundation { variation, zones, random, ..Track2d::default().foundation }
     }
 
     /// The generated lognormal field must have the requested mean (1) and coefficient of
     /// variation, and its correlation at lag L_c must be near exp(-1) in log space.
     #[test]
     fn lognormal_field_statistics() {
-        let v = foundation(
-            VariationKind::Random,
-            vec![],
-            RandomField {
-                cov: 0.3,
-                correlation_length: 0.5,
-                seed: 7,
-            },
-        );
+        let v = foundation(VariationKind::Random, vec![], RandomField { cov: 0.3, correlation_length: 0.5, seed: 7 });
         let field = FactorField::new(&v, 2000.0);
-        let FactorField::Sampled { spacing, values } = &field else {
-            unreachable!()
-        };
+        let FactorField::Sampled { spacing, values } = &field else { unreachable!() };
         let n = values.len() as f64;
         let mean = values.iter().sum::<f64>() / n;
         let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
         assert!((mean - 1.0).abs() < 0.02, "mean {mean}");
-        assert!(
-            (var.sqrt() / mean - 0.3).abs() < 0.03,
-            "cov {}",
-            var.sqrt() / mean
-        );
+        assert!((var.sqrt() / mean - 0.3).abs() < 0.03, "cov {}", var.sqrt() / mean);
         let logs: Vec<f64> = values.iter().map(|v| v.ln()).collect();
         let lm = logs.iter().sum::<f64>() / n;
         let lv = logs.iter().map(|l| (l - lm).powi(2)).sum::<f64>() / n;
         let lag = (0.5 / spacing).round() as usize;
-        let c = logs
-            .windows(lag + 1)
-            .map(|w| (w[0] - lm) * (w[lag] - lm))
-            .sum::<f64>()
-            / (n - lag as f64)
-            / lv;
+        let c = logs.windows(lag + 1).map(|w| (w[0] - lm) * (w[lag] - lm)).sum::<f64>() / (n - lag as f64) / lv;
         assert!((c - (-1.0f64).exp()).abs() < 0.05, "correlation at L_c {c}");
         let again = FactorField::new(&v, 2000.0);
         assert_eq!(field.at(123.4), again.at(123.4), "same seed, same field");
@@ -126,18 +98,7 @@ mod tests {
 
     #[test]
     fn zones_multiply_where_they_overlap() {
-        let z = vec![
-            Zone {
-                from: 10.0,
-                to: 20.0,
-                factor: 0.5,
-            },
-            Zone {
-                from: 15.0,
-                to: 30.0,
-                factor: 4.0,
-            },
-        ];
+        let z = vec![Zone { from: 10.0, to: 20.0, factor: 0.5 }, Zone { from: 15.0, to: 30.0, factor: 4.0 }];
         let random = Track2d::default().foundation.random;
         let f = FactorField::new(&foundation(VariationKind::Zones, z, random), 78.0);
         assert_eq!(f.at(5.0), 1.0);

@@ -25,10 +25,8 @@ impl std::fmt::Display for Value {
             Value::Text(s) => f.write_str(s),
             Value::Texts(v) => write!(f, "[{}]", v.join(", ")),
             Value::Zones(z) => {
-                let parts: Vec<String> = z
-                    .iter()
-                    .map(|z| format!("{{from: {}, to: {}, factor: {}}}", z.from, z.to, z.factor))
-                    .collect();
+                let parts: Vec<String> =
+                    z.iter().map(|z| format!("{{from: {}, to: {}, factor: {}}}", z.from, z.to, z.factor)).collect();
                 write!(f, "[{}]", parts.join(", "))
             }
         }
@@ -50,14 +48,8 @@ pub struct Range {
 }
 
 impl Range {
-    pub const POSITIVE: Range = Range {
-        min: Bound::Exclusive(0.0),
-        max: Bound::Unbounded,
-    };
-    pub const NON_NEGATIVE: Range = Range {
-        min: Bound::Inclusive(0.0),
-        max: Bound::Unbounded,
-    };
+    pub const POSITIVE: Range = Range { min: Bound::Exclusive(0.0), max: Bound::Unbounded };
+    pub const NON_NEGATIVE: Range = Range { min: Bound::Inclusive(0.0), max: Bound::Unbounded };
 
     pub fn contains(&self, v: f64) -> bool {
         let lo = match self.min {
@@ -113,10 +105,7 @@ impl Kind {
             Kind::Int { range } => ("integer".into(), range.to_string()),
             Kind::Choice(c) => ("choice".into(), c.join(" | ")),
             Kind::ChoiceList(c) => ("list".into(), format!("subset of {}", c.join(", "))),
-            Kind::Zones => (
-                "zones".into(),
-                "list of {from: m, to: m, factor: > 0}".into(),
-            ),
+            Kind::Zones => ("zones".into(), "list of {from: m, to: m, factor: > 0}".into()),
         }
     }
 }
@@ -150,28 +139,15 @@ fn text(v: Value) -> String {
 }
 
 const fn pos(dim: Dimension) -> Kind {
-    Kind::Real {
-        dim,
-        range: Range::POSITIVE,
-    }
+    Kind::Real { dim, range: Range::POSITIVE }
 }
 const fn nonneg(dim: Dimension) -> Kind {
-    Kind::Real {
-        dim,
-        range: Range::NON_NEGATIVE,
-    }
+    Kind::Real { dim, range: Range::NON_NEGATIVE }
 }
-const SEAT: Kind = Kind::Int {
-    range: Range {
-        min: Bound::Inclusive(1.0),
-        max: Bound::Unbounded,
-    },
-};
+const SEAT: Kind = Kind::Int { range: Range { min: Bound::Inclusive(1.0), max: Bound::Unbounded } };
 
 fn stiffness_window(c: &mut CaseConfig) -> &mut StiffnessWindow {
-    c.analyses
-        .track_stiffness
-        .get_or_insert_with(Default::default)
+    c.analyses.track_stiffness.get_or_insert_with(Default::default)
 }
 fn receptance(c: &mut CaseConfig) -> &mut ReceptanceSettings {
     c.analyses.receptance.get_or_insert_with(Default::default)
@@ -321,10 +297,7 @@ pub static PARAMS: &[ParamDef] = &[
         path: "foundation.random.cov",
         kind: Kind::Real {
             dim: Dimension::NONE,
-            range: Range {
-                min: Bound::Inclusive(0.0),
-                max: Bound::Inclusive(2.0),
-            },
+            range: Range { min: Bound::Inclusive(0.0), max: Bound::Inclusive(2.0) },
         },
         doc: "with variation: random, coefficient of variation of the lognormal factor",
         get: |c| Value::Real(c.track.foundation.random.cov),
@@ -339,21 +312,14 @@ pub static PARAMS: &[ParamDef] = &[
     },
     ParamDef {
         path: "foundation.random.seed",
-        kind: Kind::Int {
-            range: Range::NON_NEGATIVE,
-        },
+        kind: Kind::Int { range: Range::NON_NEGATIVE },
         doc: "with variation: random, seed of the field",
         get: |c| Value::Int(c.track.foundation.random.seed as i64),
         set: |c, v| c.track.foundation.random.seed = int(v) as u64,
     },
     ParamDef {
         path: "geometry.bays",
-        kind: Kind::Int {
-            range: Range {
-                min: Bound::Inclusive(2.0),
-                max: Bound::Inclusive(10000.0),
-            },
-        },
+        kind: Kind::Int { range: Range { min: Bound::Inclusive(2.0), max: Bound::Inclusive(10000.0) } },
         doc: "number of rail-seat spacings; seats = bays + 1",
         get: |c| Value::Int(c.track.geometry.bays as i64),
         set: |c, v| c.track.geometry.bays = int(v),
@@ -367,12 +333,7 @@ pub static PARAMS: &[ParamDef] = &[
     },
     ParamDef {
         path: "mesh.elements_per_bay",
-        kind: Kind::Int {
-            range: Range {
-                min: Bound::Inclusive(1.0),
-                max: Bound::Inclusive(256.0),
-            },
-        },
+        kind: Kind::Int { range: Range { min: Bound::Inclusive(1.0), max: Bound::Inclusive(256.0) } },
         doc: "beam elements per rail-seat spacing (rail and slab)",
         get: |c| Value::Int(c.track.mesh.elements_per_bay as i64),
         set: |c, v| c.track.mesh.elements_per_bay = int(v),
@@ -381,30 +342,14 @@ pub static PARAMS: &[ParamDef] = &[
         path: "analyses.track_stiffness.first_seat",
         kind: SEAT,
         doc: "first rail seat of the stiffness window",
-        get: |c| {
-            Value::Int(
-                c.analyses
-                    .track_stiffness
-                    .clone()
-                    .unwrap_or_default()
-                    .first_seat as i64,
-            )
-        },
+        get: |c| Value::Int(c.analyses.track_stiffness.clone().unwrap_or_default().first_seat as i64),
         set: |c, v| stiffness_window(c).first_seat = int(v),
     },
     ParamDef {
         path: "analyses.track_stiffness.last_seat",
         kind: SEAT,
         doc: "last rail seat of the stiffness window",
-        get: |c| {
-            Value::Int(
-                c.analyses
-                    .track_stiffness
-                    .clone()
-                    .unwrap_or_default()
-                    .last_seat as i64,
-            )
-        },
+        get: |c| Value::Int(c.analyses.track_stiffness.clone().unwrap_or_default().last_seat as i64),
         set: |c, v| stiffness_window(c).last_seat = int(v),
     },
     ParamDef {
@@ -432,8 +377,7 @@ pub static PARAMS: &[ParamDef] = &[
         },
         set: |c, v| {
             if let Value::Texts(t) = v {
-                receptance(c).excitations =
-                    t.iter().filter_map(|s| Excitation::from_name(s)).collect()
+                receptance(c).excitations = t.iter().filter_map(|s| Excitation::from_name(s)).collect()
             }
         },
     },
@@ -483,9 +427,7 @@ pub fn check(def: &ParamDef, value: &Value) -> Result<(), String> {
             if range.contains(*v) {
                 Ok(())
             } else {
-                Err(format!(
-                    "{v} {dim} is outside the allowed range {range} {dim}"
-                ))
+                Err(format!("{v} {dim} is outside the allowed range {range} {dim}"))
             }
         }
         (Kind::Int { range }, Value::Int(v)) => {
@@ -513,15 +455,9 @@ pub fn check(def: &ParamDef, value: &Value) -> Result<(), String> {
         }
         (Kind::Zones, Value::Zones(zones)) => zones.iter().enumerate().try_for_each(|(i, z)| {
             if !(z.from.is_finite() && z.to.is_finite() && z.from < z.to) {
-                Err(format!(
-                    "zone {i}: needs from < to (got {} to {})",
-                    z.from, z.to
-                ))
+                Err(format!("zone {i}: needs from < to (got {} to {})", z.from, z.to))
             } else if !(z.factor.is_finite() && z.factor > 0.0) {
-                Err(format!(
-                    "zone {i}: factor {} is outside the allowed range (0, inf)",
-                    z.factor
-                ))
+                Err(format!("zone {i}: factor {} is outside the allowed range (0, inf)", z.factor))
             } else {
                 Ok(())
             }
@@ -538,66 +474,41 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
         if w.last_seat > seats {
             out.push((
                 "analyses.track_stiffness.last_seat",
-                format!(
-                    "seat {} is outside the track (seats 1 to {seats})",
-                    w.last_seat
-                ),
+                format!("seat {} is outside the track (seats 1 to {seats})", w.last_seat),
             ));
         }
         if w.first_seat > w.last_seat {
             out.push((
                 "analyses.track_stiffness.first_seat",
-                format!(
-                    "first seat {} is after last seat {}",
-                    w.first_seat, w.last_seat
-                ),
+                format!("first seat {} is after last seat {}", w.first_seat, w.last_seat),
             ));
         }
     }
     if let Some(r) = &c.analyses.receptance {
-        let max_seat = if r.excitations.contains(&Excitation::Midspan) {
-            seats - 1
-        } else {
-            seats
-        };
+        let max_seat = if r.excitations.contains(&Excitation::Midspan) { seats - 1 } else { seats };
         if r.seat > max_seat {
             out.push((
                 "analyses.receptance.seat",
-                format!(
-                    "seat {} is outside the allowed range [1, {max_seat}] for this track",
-                    r.seat
-                ),
+                format!("seat {} is outside the allowed range [1, {max_seat}] for this track", r.seat),
             ));
         }
         if r.f_max <= r.f_min {
-            out.push((
-                "analyses.receptance.f_max",
-                format!("f_max {} Hz must exceed f_min {} Hz", r.f_max, r.f_min),
-            ));
+            out.push(("analyses.receptance.f_max", format!("f_max {} Hz must exceed f_min {} Hz", r.f_max, r.f_min)));
         }
         if r.f_step > 0.0 && (r.f_max - r.f_min) / r.f_step > 1.0e6 {
-            out.push((
-                "analyses.receptance.f_step",
-                "more than 10^6 frequencies requested".to_string(),
-            ));
+            out.push(("analyses.receptance.f_step", "more than 10^6 frequencies requested".to_string()));
         }
     }
     let f = &c.track.foundation;
     if f.variation == VariationKind::Zones && f.zones.is_empty() {
-        out.push((
-            "foundation.zones",
-            "variation is `zones` but no zones are given".to_string(),
-        ));
+        out.push(("foundation.zones", "variation is `zones` but no zones are given".to_string()));
     }
     let length = c.track.length();
     for (i, z) in f.zones.iter().enumerate() {
         if z.to <= 0.0 || z.from >= length {
             out.push((
                 "foundation.zones",
-                format!(
-                    "zone {i} ({} to {} m) lies outside the track [0, {length}] m",
-                    z.from, z.to
-                ),
+                format!("zone {i} ({} to {} m) lies outside the track [0, {length}] m", z.from, z.to),
             ));
         }
     }

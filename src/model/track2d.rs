@@ -137,29 +137,17 @@ impl Default for Track2d {
                 width: 1.2,
                 height: 0.2,
             },
-            pads: Pads {
-                stiffness: 40e6,
-                damping: 10e3,
-            },
+            pads: Pads { stiffness: 40e6, damping: 10e3 },
             foundation: Foundation {
                 stiffness: 100e6,
                 damping: 82e3,
                 formulation: FoundationFormulation::Consistent,
                 variation: VariationKind::Uniform,
                 zones: Vec::new(),
-                random: RandomField {
-                    cov: 0.2,
-                    correlation_length: 2.0,
-                    seed: 1,
-                },
+                random: RandomField { cov: 0.2, correlation_length: 2.0, seed: 1 },
             },
-            geometry: Geometry {
-                bays: 120,
-                seat_spacing: 0.65,
-            },
-            mesh: Mesh2d {
-                elements_per_bay: 4,
-            },
+            geometry: Geometry { bays: 120, seat_spacing: 0.65 },
+            mesh: Mesh2d { elements_per_bay: 4 },
         }
     }
 }

@@ -15,11 +15,7 @@ pub struct Dimension {
 
 impl Dimension {
     const fn new(kg: i32, m: i32, s: i32) -> Self {
-        Dimension {
-            kg2: 2 * kg,
-            m2: 2 * m,
-            s2: 2 * s,
-        }
+        Dimension { kg2: 2 * kg, m2: 2 * m, s2: 2 * s }
     }
     pub const NONE: Dimension = Dimension::new(0, 0, 0);
     pub const LENGTH: Dimension = Dimension::new(0, 1, 0);
@@ -45,11 +41,7 @@ impl Dimension {
     /// kg m^2
     pub const MOMENT_OF_INERTIA: Dimension = Dimension::new(1, 2, 0);
     /// N/m^1.5 (Hertz constant)
-    pub const HERTZ_CONSTANT: Dimension = Dimension {
-        kg2: 2,
-        m2: -1,
-        s2: -4,
-    };
+    pub const HERTZ_CONSTANT: Dimension = Dimension { kg2: 2, m2: -1, s2: -4 };
 
     fn mul(self, o: Dimension, power2: i32) -> Dimension {
         // power2 is the exponent of `o` times two.
@@ -80,11 +72,7 @@ impl Dimension {
             (Dimension::MOMENT_OF_INERTIA, "kg m^2"),
             (Dimension::HERTZ_CONSTANT, "N/m^1.5"),
         ];
-        NAMED
-            .iter()
-            .find(|(d, _)| *d == self)
-            .map(|(_, s)| *s)
-            .unwrap_or("(derived SI unit)")
+        NAMED.iter().find(|(d, _)| *d == self).map(|(_, s)| *s).unwrap_or("(derived SI unit)")
     }
 }
 
@@ -99,10 +87,7 @@ impl fmt::Display for Dimension {
 pub enum UnitError {
     NotANumber(String),
     UnknownUnit(String),
-    WrongDimension {
-        found: Dimension,
-        expected: Dimension,
-    },
+    WrongDimension { found: Dimension, expected: Dimension },
 }
 
 impl fmt::Display for UnitError {
@@ -131,16 +116,8 @@ const SYMBOLS: &[(&str, f64, Dimension)] = &[
     ("rad", 1.0, Dimension::NONE),
 ];
 
-const PREFIXES: &[(&str, f64)] = &[
-    ("G", 1e9),
-    ("M", 1e6),
-    ("k", 1e3),
-    ("c", 1e-2),
-    ("m", 1e-3),
-    ("u", 1e-6),
-    ("µ", 1e-6),
-    ("n", 1e-9),
-];
+const PREFIXES: &[(&str, f64)] =
+    &[("G", 1e9), ("M", 1e6), ("k", 1e3), ("c", 1e-2), ("m", 1e-3), ("u", 1e-6), ("µ", 1e-6), ("n", 1e-9)];
 
 fn symbol(s: &str) -> Option<(f64, Dimension)> {
     if let Some(&(_, f, d)) = SYMBOLS.iter().find(|(sym, _, _)| *sym == s) {
@@ -148,10 +125,7 @@ fn symbol(s: &str) -> Option<(f64, Dimension)> {
     }
     PREFIXES.iter().find_map(|(p, pf)| {
         let rest = s.strip_prefix(p)?;
-        SYMBOLS
-            .iter()
-            .find(|(sym, _, _)| *sym == rest)
-            .map(|&(_, f, d)| (pf * f, d))
+        SYMBOLS.iter().find(|(sym, _, _)| *sym == rest).map(|&(_, f, d)| (pf * f, d))
     })
 }
 
@@ -183,10 +157,7 @@ pub fn parse_unit(expr: &str) -> Result<(f64, Dimension), UnitError> {
     let mut scale = 1.0;
     let mut dim = Dimension::NONE;
     for (part, sign) in [(num, 1), (den.unwrap_or(""), -1)] {
-        for token in part
-            .split(|c: char| c.is_whitespace() || c == '*' || c == '·')
-            .filter(|t| !t.is_empty())
-        {
+        for token in part.split(|c: char| c.is_whitespace() || c == '*' || c == '·').filter(|t| !t.is_empty()) {
             let (f, d) = factor(token)?;
             scale *= if sign > 0 { f } else { 1.0 / f };
             dim = dim.mul(d, 2 * sign);
@@ -201,34 +172,21 @@ pub fn parse_quantity(text: &str, expected: Dimension) -> Result<f64, UnitError>
     let split = text
         .char_indices()
         .find(|&(i, c)| {
-            !(c.is_ascii_digit()
-                || c == '.'
-                || c == '+'
-                || c == '-'
-                || c == 'e'
-                || c == 'E'
-                || c == '_')
+            !(c.is_ascii_digit() || c == '.' || c == '+' || c == '-' || c == 'e' || c == 'E' || c == '_')
                 || ((c == 'e' || c == 'E')
-                    && !text[i + 1..]
-                        .starts_with(|n: char| n.is_ascii_digit() || n == '-' || n == '+'))
+                    && !text[i + 1..].starts_with(|n: char| n.is_ascii_digit() || n == '-' || n == '+'))
         })
         .map(|(i, _)| i)
         .unwrap_or(text.len());
     let (number, unit) = text.split_at(split);
-    let value: f64 = number
-        .replace('_', "")
-        .parse()
-        .map_err(|_| UnitError::NotANumber(text.to_string()))?;
+    let value: f64 = number.replace('_', "").parse().map_err(|_| UnitError::NotANumber(text.to_string()))?;
     let unit = unit.trim();
     if unit.is_empty() {
         return Ok(value);
     }
     let (scale, dim) = parse_unit(unit)?;
     if dim != expected {
-        return Err(UnitError::WrongDimension {
-            found: dim,
-            expected,
-        });
+        return Err(UnitError::WrongDimension { found: dim, expected });
     }
     Ok(value * scale)
 }
@@ -268,18 +226,9 @@ mod tests {
     fn wrong_dimension_and_unknown_unit_are_rejected() {
         assert_eq!(
             parse_quantity("40 MN", Dimension::STIFFNESS),
-            Err(UnitError::WrongDimension {
-                found: Dimension::FORCE,
-                expected: Dimension::STIFFNESS
-            })
+            Err(UnitError::WrongDimension { found: Dimension::FORCE, expected: Dimension::STIFFNESS })
         );
-        assert!(matches!(
-            parse_quantity("40 furlongs", Dimension::LENGTH),
-            Err(UnitError::UnknownUnit(_))
-        ));
-        assert!(matches!(
-            parse_quantity("abc", Dimension::LENGTH),
-            Err(UnitError::NotANumber(_))
-        ));
+        assert!(matches!(parse_quantity("40 furlongs", Dimension::LENGTH), Err(UnitError::UnknownUnit(_))));
+        assert!(matches!(parse_quantity("abc", Dimension::LENGTH), Err(UnitError::NotANumber(_))));
     }
 }

@@ -18,21 +18,11 @@ fn to_arrow(table: &Table) -> Result<RecordBatch, arrow::error::ArrowError> {
     let mut arrays: Vec<ArrayRef> = Vec::new();
     for (name, col) in &table.columns {
         let (dt, nullable, array): (DataType, bool, ArrayRef) = match col {
-            Column::F64(v) => (
-                DataType::Float64,
-                v.iter().any(Option::is_none),
-                Arc::new(Float64Array::from(v.clone())),
-            ),
-            Column::I64(v) => (
-                DataType::Int64,
-                v.iter().any(Option::is_none),
-                Arc::new(Int64Array::from(v.clone())),
-            ),
-            Column::Str(v) => (
-                DataType::Utf8,
-                v.iter().any(Option::is_none),
-                Arc::new(StringArray::from(v.clone())),
-            ),
+            Column::F64(v) => {
+                (DataType::Float64, v.iter().any(Option::is_none), Arc::new(Float64Array::from(v.clone())))
+            }
+            Column::I64(v) => (DataType::Int64, v.iter().any(Option::is_none), Arc::new(Int64Array::from(v.clone()))),
+            Column::Str(v) => (DataType::Utf8, v.iter().any(Option::is_none), Arc::new(StringArray::from(v.clone()))),
         };
         fields.push(Field::new(name, dt, nullable));
         arrays.push(array);
@@ -42,35 +32,18 @@ fn to_arrow(table: &Table) -> Result<RecordBatch, arrow::error::ArrowError> {
 
 /// Writes `table` to `path` atomically, with `metadata` as Parquet key–value metadata.
 pub fn write(path: &Path, table: &Table, metadata: &[(String, String)]) -> Result<()> {
-    let fail = |reason: String| Error::Table {
-        path: path.to_path_buf(),
-        reason,
-    };
+    let fail = |reason: String| Error::Table { path: path.to_path_buf(), reason };
     let batch = to_arrow(table).map_err(|e| fail(e.to_string()))?;
     let props = WriterProperties::builder()
-        .set_compression(Compression::ZSTD(
-            ZstdLevel::try_new(3).map_err(|e| fail(e.to_string()))?,
-        ))
-        .set_key_value_metadata(Some(
-            metadata
-                .iter()
-                .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
-                .collect(),
-        ))
+        .set_compression(Compression::ZSTD(ZstdLevel::try_new(3).map_err(|e| fail(e.to_string()))?))
+        .set_key_value_metadata(Some(metadata.iter().map(|(k, v)| KeyValue::new(k.clone(), v.clone())).collect()))
         .build();
     let tmp = path.with_extension("parquet.tmp");
-    let io = |source| Error::Io {
-        path: tmp.clone(),
-        source,
-    };
+    let io = |source| Error::Io { path: tmp.clone(), source };
     let file = std::fs::File::create(&tmp).map_err(io)?;
-    let mut writer =
-        ArrowWriter::try_new(file, batch.schema(), Some(props)).map_err(|e| fail(e.to_string()))?;
+    let mut writer = ArrowWriter::try_new(file, batch.schema(), Some(props)).map_err(|e| fail(e.to_string()))?;
     writer.write(&batch).map_err(|e| fail(e.to_string()))?;
     let file = writer.into_inner().map_err(|e| fail(e.to_string()))?;
     file.sync_all().map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    std::fs::rename(&tmp, path).map_err(|source| Error::Io { path: path.to_path_buf(), source })
 }

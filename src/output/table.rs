@@ -75,10 +75,7 @@ impl Table {
     }
 
     pub fn with(mut self, name: &str, column: Column) -> Self {
-        debug_assert!(
-            self.columns.is_empty() || column.len() == self.rows(),
-            "column {name} has another length"
-        );
+        debug_assert!(self.columns.is_empty() || column.len() == self.rows(), "column {name} has another length");
         self.columns.push((name.to_string(), column));
         self
     }
@@ -96,13 +93,7 @@ impl Table {
     /// Puts a constant string column (e.g. `case_id`) first.
     pub fn keyed(mut self, name: &str, key: &str) -> Self {
         let n = self.rows();
-        self.columns.insert(
-            0,
-            (
-                name.to_string(),
-                Column::Str(vec![Some(key.to_string()); n]),
-            ),
-        );
+        self.columns.insert(0, (name.to_string(), Column::Str(vec![Some(key.to_string()); n])));
         self
     }
 
@@ -149,10 +140,7 @@ impl Table {
                 }
             }
             for (name, col) in &mut t.columns {
-                let v = rec
-                    .iter()
-                    .find(|(n, _)| n == name)
-                    .map_or(&Scalar::Null, |(_, v)| v);
+                let v = rec.iter().find(|(n, _)| n == name).map_or(&Scalar::Null, |(_, v)| v);
                 if !col.push(v) {
                     col.push_nulls(1);
                 }
@@ -168,14 +156,8 @@ mod tests {
 
     #[test]
     fn records_with_different_columns_fill_nulls() {
-        let a = vec![
-            ("id".to_string(), Scalar::Str("a".into())),
-            ("k".to_string(), Scalar::F64(1.0)),
-        ];
-        let b = vec![
-            ("id".to_string(), Scalar::Str("b".into())),
-            ("err".to_string(), Scalar::Str("x".into())),
-        ];
+        let a = vec![("id".to_string(), Scalar::Str("a".into())), ("k".to_string(), Scalar::F64(1.0))];
+        let b = vec![("id".to_string(), Scalar::Str("b".into())), ("err".to_string(), Scalar::Str("x".into()))];
         let t = Table::from_records(&[a, b]);
         assert_eq!(t.rows(), 2);
         assert_eq!(t.columns[1].1, Column::F64(vec![Some(1.0), None]));

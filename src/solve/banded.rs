@@ -163,46 +163,31 @@ mod tests {
         let mut t = Vec::new();
         let mut s = 1u64;
         let mut rnd = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             ((s >> 33) as f64 / (1u64 << 31) as f64) - 0.5
         };
         for j in 0..n {
             for i in j.saturating_sub(ku)..=(j + kl).min(n - 1) {
-                let v = if i == j && j % 7 == 3 {
-                    c64::ZERO
-                } else {
-                    c64::new(rnd(), rnd())
-                };
+                let v = if i == j && j % 7 == 3 { c64::ZERO } else { c64::new(rnd(), rnd()) };
                 t.push(Triplet::new(i, j, v));
             }
         }
         let a = SparseColMat::<usize, c64>::try_new_from_triplets(n, n, &t).unwrap();
         assert_eq!(bandwidths(a.symbolic()), (kl, ku));
         let b: Vec<c64> = (0..n).map(|i| c64::new(i as f64, 1.0)).collect();
-        let reference = a
-            .sp_lu()
-            .unwrap()
-            .solve(faer::Mat::from_fn(n, 1, |i, _| b[i]));
+        let reference = a.sp_lu().unwrap().solve(faer::Mat::from_fn(n, 1, |i, _| b[i]));
         let mut lu = BandLu::new(n, kl, ku);
         lu.factor(a.as_ref()).unwrap();
         let mut x = b.clone();
         lu.solve_in_place(&mut x);
         for i in 0..n {
-            assert!(
-                (x[i] - reference[(i, 0)]).norm() < 1e-9 * reference[(i, 0)].norm().max(1.0),
-                "row {i}"
-            );
+            assert!((x[i] - reference[(i, 0)]).norm() < 1e-9 * reference[(i, 0)].norm().max(1.0), "row {i}");
         }
     }
 
     #[test]
     fn singular_matrix_is_reported() {
-        let t = [
-            Triplet::new(0, 0, c64::new(1.0, 0.0)),
-            Triplet::new(1, 0, c64::new(2.0, 0.0)),
-        ];
+        let t = [Triplet::new(0, 0, c64::new(1.0, 0.0)), Triplet::new(1, 0, c64::new(2.0, 0.0))];
         let a = SparseColMat::<usize, c64>::try_new_from_triplets(2, 2, &t).unwrap();
         let mut lu = BandLu::new(2, 1, 0);
         assert_eq!(lu.factor(a.as_ref()), Err(Singular { column: 1 }));

@@ -56,14 +56,10 @@ impl<'a> HarmonicSolver<'a> {
             Factorization::Banded { kl, ku }
         } else {
             Factorization::Sparse(
-                SymbolicLu::try_new(system.stiffness.symbolic())
-                    .map_err(|e| Error::Assembly(format!("{e:?}")))?,
+                SymbolicLu::try_new(system.stiffness.symbolic()).map_err(|e| Error::Assembly(format!("{e:?}")))?,
             )
         };
-        Ok(HarmonicSolver {
-            system,
-            factorization,
-        })
+        Ok(HarmonicSolver { system, factorization })
     }
 
     pub fn workspace(&self) -> Workspace {
@@ -72,10 +68,7 @@ impl<'a> HarmonicSolver<'a> {
             Factorization::Banded { kl, ku } => Some(BandLu::new(n, kl, ku)),
             Factorization::Sparse(_) => None,
         };
-        Workspace {
-            band,
-            values: Vec::new(),
-        }
+        Workspace { band, values: Vec::new() }
     }
 
     /// u(f) for every column of `rhs` at frequency `f` [Hz].
@@ -84,43 +77,29 @@ impl<'a> HarmonicSolver<'a> {
         let s = self.system;
         let (k, c, m) = (s.stiffness.val(), s.damping.val(), s.mass.val());
         ws.values.clear();
-        ws.values
-            .extend((0..k.len()).map(|i| c64::new(k[i] - omega * omega * m[i], omega * c[i])));
+        ws.values.extend((0..k.len()).map(|i| c64::new(k[i] - omega * omega * m[i], omega * c[i])));
         let a = SparseColMatRef::new(s.stiffness.symbolic(), &ws.values);
-        let fail = |reason: String| Error::HarmonicSolve {
-            frequency_hz: frequency,
-            reason,
-        };
+        let fail = |reason: String| Error::HarmonicSolve { frequency_hz: frequency, reason };
         let u = match (&self.factorization, ws.band.as_mut()) {
             (Factorization::Banded { .. }, Some(lu)) => {
-                lu.factor(a).map_err(|e| {
-                    fail(format!(
-                        "singular dynamic stiffness (zero pivot in column {})",
-                        e.column
-                    ))
-                })?;
+                lu.factor(a)
+                    .map_err(|e| fail(format!("singular dynamic stiffness (zero pivot in column {})", e.column)))?;
                 let mut u = rhs.clone();
                 for j in 0..u.ncols() {
-                    let col = u
-                        .col_mut(j)
-                        .try_as_col_major_mut()
-                        .expect("owned columns are contiguous")
-                        .as_slice_mut();
+                    let col = u.col_mut(j).try_as_col_major_mut().expect("owned columns are contiguous").as_slice_mut();
                     lu.solve_in_place(col);
                 }
                 u
             }
-            (Factorization::Sparse(symbolic), _) => Lu::try_new_with_symbolic(symbolic.clone(), a)
-                .map_err(|e| fail(format!("{e:?}")))?
-                .solve(rhs),
+            (Factorization::Sparse(symbolic), _) => {
+                Lu::try_new_with_symbolic(symbolic.clone(), a).map_err(|e| fail(format!("{e:?}")))?.solve(rhs)
+            }
             (Factorization::Banded { .. }, None) => unreachable!("workspace made by this solver"),
         };
-        let finite = (0..u.ncols())
-            .all(|j| (0..u.nrows()).all(|i| u[(i, j)].re.is_finite() && u[(i, j)].im.is_finite()));
+        let finite =
+            (0..u.ncols()).all(|j| (0..u.nrows()).all(|i| u[(i, j)].re.is_finite() && u[(i, j)].im.is_finite()));
         if !finite {
-            return Err(fail(
-                "non-finite response (singular at this frequency?)".into(),
-            ));
+            return Err(fail("non-finite response (singular at this frequency?)".into()));
         }
         Ok(u)
     }
@@ -134,10 +113,7 @@ impl<'a> HarmonicSolver<'a> {
     ) -> Result<Vec<T>> {
         frequencies
             .par_iter()
-            .map_init(
-                || self.workspace(),
-                |ws, &f| self.solve(ws, f, rhs).map(|u| observe(&u)),
-            )
+            .map_init(|| self.workspace(), |ws, &f| self.solve(ws, f, rhs).map(|u| observe(&u)))
             .collect()
     }
 }

@@ -14,9 +14,9 @@ pub struct StaticSolver {
 impl StaticSolver {
     pub fn new(stiffness: &SparseColMat<usize, f64>) -> Result<Self> {
         let llt = stiffness.sp_cholesky(Side::Lower).map_err(|e| match e {
-            faer::sparse::linalg::LltError::Numeric(
-                faer::linalg::solvers::LltError::NonPositivePivot { index },
-            ) => Error::NotPositiveDefinite { equation: index },
+            faer::sparse::linalg::LltError::Numeric(faer::linalg::solvers::LltError::NonPositivePivot { index }) => {
+                Error::NotPositiveDefinite { equation: index }
+            }
             other => Error::Assembly(format!("Cholesky factorization failed: {other:?}")),
         })?;
         Ok(StaticSolver { llt })

@@ -29,14 +29,8 @@ pub struct Plan {
 /// Canonical text of a case: every parameter (SI, shortest round-trip form) and the analyses.
 pub fn canonical(config: &CaseConfig) -> String {
     let mut s = format!("engine={}\n", crate::ENGINE_VERSION);
-    s += &format!(
-        "analyses.track_stiffness={}\n",
-        config.analyses.track_stiffness.is_some()
-    );
-    s += &format!(
-        "analyses.receptance={}\n",
-        config.analyses.receptance.is_some()
-    );
+    s += &format!("analyses.track_stiffness={}\n", config.analyses.track_stiffness.is_some());
+    s += &format!("analyses.receptance={}\n", config.analyses.receptance.is_some());
     for def in schema::PARAMS {
         let v = (def.get)(config);
         let text = match &v {
@@ -89,12 +83,8 @@ pub fn plan(spec: &StudySpec) -> Result<Plan, Vec<SpecIssue>> {
             choice[a] = rest % n;
             rest /= n;
         }
-        let settings: Vec<&Setting> = spec
-            .axes
-            .iter()
-            .zip(&choice)
-            .flat_map(|(axis, &c)| axis.alternatives[c].iter())
-            .collect();
+        let settings: Vec<&Setting> =
+            spec.axes.iter().zip(&choice).flat_map(|(axis, &c)| axis.alternatives[c].iter()).collect();
         let mut config = base.clone();
         apply(&mut config, &settings);
         for (path, message) in schema::cross_check(&config) {
@@ -104,47 +94,21 @@ pub fn plan(spec: &StudySpec) -> Result<Plan, Vec<SpecIssue>> {
                 .chain(spec.base.iter().rev().collect::<Vec<_>>().iter())
                 .find(|s| s.path == path)
                 .map_or(spec.span, |s| s.span);
-            let shown = if total > 1 {
-                format!("{path} (case {index})")
-            } else {
-                path.to_string()
-            };
-            issues.push(SpecIssue {
-                span,
-                path: shown,
-                message,
-            });
+            let shown = if total > 1 { format!("{path} (case {index})") } else { path.to_string() };
+            issues.push(SpecIssue { span, path: shown, message });
         }
-        let varied = varied_paths
-            .iter()
-            .map(|&p| (p, (schema::find(p).expect("registry path").get)(&config)))
-            .collect();
+        let varied =
+            varied_paths.iter().map(|&p| (p, (schema::find(p).expect("registry path").get)(&config))).collect();
         let id = case_id(&config);
         if let Some(other) = cases.iter().find(|c| c.id == id) {
             let span = settings.last().map_or(spec.span, |s| s.span);
             issues.push(SpecIssue {
                 span,
                 path: format!("case {index}"),
-                message: format!(
-                    "duplicate of case {}: both expand to the same parameters",
-                    other.index
-                ),
+                message: format!("duplicate of case {}: both expand to the same parameters", other.index),
             });
         }
-        cases.push(Case {
-            index,
-            id,
-            config,
-            varied,
-        });
+        cases.push(Case { index, id, config, varied });
     }
-    if issues.is_empty() {
-        Ok(Plan {
-            name: spec.name.clone(),
-            cases,
-            varied_paths,
-        })
-    } else {
-        Err(issues)
-    }
+    if issues.is_empty() { Ok(Plan { name: spec.name.clone(), cases, varied_paths }) } else { Err(issues) }
 }

@@ -50,16 +50,7 @@ pub struct StudySpec {
 }
 
 pub const MODELS: &[&str] = &["track2d"];
-const TOP_KEYS: &[&str] = &[
-    "study",
-    "description",
-    "model",
-    "base",
-    "analyses",
-    "grid",
-    "zip",
-    "cases",
-];
+const TOP_KEYS: &[&str] = &["study", "description", "model", "base", "analyses", "grid", "zip", "cases"];
 
 /// Collects issues while reading.
 struct Reader {
@@ -79,20 +70,12 @@ fn suggestion<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> 
 }
 
 fn join(prefix: &str, key: &str) -> String {
-    if prefix.is_empty() {
-        key.to_string()
-    } else {
-        format!("{prefix}.{key}")
-    }
+    if prefix.is_empty() { key.to_string() } else { format!("{prefix}.{key}") }
 }
 
 impl Reader {
     fn issue(&mut self, span: Span, path: impl Into<String>, message: impl Into<String>) {
-        self.issues.push(SpecIssue {
-            span,
-            path: path.into(),
-            message: message.into(),
-        });
+        self.issues.push(SpecIssue { span, path: path.into(), message: message.into() });
     }
 
     fn map<'n>(&mut self, node: &'n Node, path: &str) -> Option<&'n [(Key, Node)]> {
@@ -100,11 +83,7 @@ impl Reader {
             NodeKind::Map(m) => Some(m),
             NodeKind::Null => Some(&[]),
             other => {
-                self.issue(
-                    node.span,
-                    path,
-                    format!("expected a map, found {}", other.describe()),
-                );
+                self.issue(node.span, path, format!("expected a map, found {}", other.describe()));
                 None
             }
         }
@@ -114,11 +93,7 @@ impl Reader {
         match &node.kind {
             NodeKind::Str(s) => Some(s.clone()),
             other => {
-                self.issue(
-                    node.span,
-                    path,
-                    format!("expected a text, found {}", other.describe()),
-                );
+                self.issue(node.span, path, format!("expected a text, found {}", other.describe()));
                 None
             }
         }
@@ -145,39 +120,18 @@ impl Reader {
             let shown = join(shown_prefix, &key.name);
             if let Some(def) = schema::find(&path) {
                 if let Some(value) = self.value(def, child, &shown) {
-                    out.push(Setting {
-                        path: def.path,
-                        value,
-                        span: child.span,
-                    });
+                    out.push(Setting { path: def.path, value, span: child.span });
                 }
-            } else if schema::PARAMS
-                .iter()
-                .any(|p| p.path.starts_with(&format!("{path}.")))
-            {
+            } else if schema::PARAMS.iter().any(|p| p.path.starts_with(&format!("{path}."))) {
                 self.params(child, &path, &shown, out);
             } else {
                 let siblings: Vec<&str> = schema::PARAMS
                     .iter()
-                    .filter_map(|p| {
-                        p.path
-                            .strip_prefix(prefix)
-                            .map(|r| r.trim_start_matches('.'))
-                    })
+                    .filter_map(|p| p.path.strip_prefix(prefix).map(|r| r.trim_start_matches('.')))
                     .filter_map(|r| r.split('.').next())
                     .collect();
-                let hint = suggestion(
-                    &key.name,
-                    siblings
-                        .iter()
-                        .copied()
-                        .chain(schema::PARAMS.iter().map(|p| p.path)),
-                );
-                self.issue(
-                    key.span,
-                    shown,
-                    format!("unknown parameter{hint} (`study params` lists them all)"),
-                );
+                let hint = suggestion(&key.name, siblings.iter().copied().chain(schema::PARAMS.iter().map(|p| p.path)));
+                self.issue(key.span, shown, format!("unknown parameter{hint} (`study params` lists them all)"));
             }
         }
     }
@@ -200,10 +154,7 @@ impl Reader {
                     self.issue(
                         key.span,
                         shown,
-                        format!(
-                            "unknown analysis{hint}; known: {}",
-                            schema::ANALYSES.join(", ")
-                        ),
+                        format!("unknown analysis{hint}; known: {}", schema::ANALYSES.join(", ")),
                     );
                 }
             }
@@ -216,11 +167,7 @@ impl Reader {
         let found = schema::find(&key.name);
         if found.is_none() {
             let hint = suggestion(&key.name, schema::PARAMS.iter().map(|p| p.path));
-            self.issue(
-                key.span,
-                shown,
-                format!("unknown parameter path{hint} (`study params` lists them all)"),
-            );
+            self.issue(key.span, shown, format!("unknown parameter path{hint} (`study params` lists them all)"));
         }
         found
     }
@@ -244,11 +191,7 @@ impl Reader {
                 }
                 ok
             }
-            NodeKind::Map(_) => self
-                .range(def, node, shown)?
-                .into_iter()
-                .map(|v| (v, node.span))
-                .collect(),
+            NodeKind::Map(_) => self.range(def, node, shown)?.into_iter().map(|v| (v, node.span)).collect(),
             other => {
                 self.issue(
                     node.span,
@@ -261,25 +204,12 @@ impl Reader {
                 return None;
             }
         };
-        Some(
-            items
-                .into_iter()
-                .map(|(value, span)| Setting {
-                    path: def.path,
-                    value,
-                    span,
-                })
-                .collect(),
-        )
+        Some(items.into_iter().map(|(value, span)| Setting { path: def.path, value, span }).collect())
     }
 
     fn range(&mut self, def: &'static ParamDef, node: &Node, shown: &str) -> Option<Vec<Value>> {
         let Kind::Real { dim, .. } = def.kind else {
-            self.issue(
-                node.span,
-                shown,
-                "a range {from, to, num, scale} needs a real-valued parameter",
-            );
+            self.issue(node.span, shown, "a range {from, to, num, scale} needs a real-valued parameter");
             return None;
         };
         let entries = self.map(node, shown)?;
@@ -289,13 +219,7 @@ impl Reader {
             let p = join(shown, &key.name);
             match key.name.as_str() {
                 "from" | "to" => match convert(def.kind, child) {
-                    Ok(Value::Real(v)) => {
-                        *(if key.name == "from" {
-                            &mut from
-                        } else {
-                            &mut to
-                        }) = Some(v)
-                    }
+                    Ok(Value::Real(v)) => *(if key.name == "from" { &mut from } else { &mut to }) = Some(v),
                     Ok(_) => {}
                     Err(m) => self.issue(child.span, p, m),
                 },
@@ -304,29 +228,18 @@ impl Reader {
                     _ => self.issue(
                         child.span,
                         p,
-                        format!(
-                            "expected an integer in [2, 100000], found {}",
-                            child.kind.describe()
-                        ),
+                        format!("expected an integer in [2, 100000], found {}", child.kind.describe()),
                     ),
                 },
                 "scale" => match self.text(child, &p).as_deref() {
                     Some("linear") => log = false,
                     Some("log") => log = true,
-                    Some(other) => self.issue(
-                        child.span,
-                        p,
-                        format!("`{other}` is not one of linear, log"),
-                    ),
+                    Some(other) => self.issue(child.span, p, format!("`{other}` is not one of linear, log")),
                     None => {}
                 },
                 other => {
                     let hint = suggestion(other, ["from", "to", "num", "scale"]);
-                    self.issue(
-                        key.span,
-                        p,
-                        format!("unknown range key{hint}; a range has from, to, num, scale"),
-                    );
+                    self.issue(key.span, p, format!("unknown range key{hint}; a range has from, to, num, scale"));
                 }
             }
         }
@@ -338,21 +251,13 @@ impl Reader {
             return None;
         };
         if log && (a <= 0.0 || b <= 0.0) {
-            self.issue(
-                node.span,
-                shown,
-                format!("a log range needs positive ends (got {a} and {b} {dim})"),
-            );
+            self.issue(node.span, shown, format!("a log range needs positive ends (got {a} and {b} {dim})"));
             return None;
         }
         let values: Vec<Value> = (0..n)
             .map(|i| {
                 let t = i as f64 / (n - 1) as f64;
-                Value::Real(if log {
-                    a * (b / a).powf(t)
-                } else {
-                    a + (b - a) * t
-                })
+                Value::Real(if log { a * (b / a).powf(t) } else { a + (b - a) * t })
             })
             .collect();
         let mut ok = true;
@@ -378,9 +283,7 @@ impl Reader {
             if let Some(def) = self.dotted(key, &shown)
                 && let Some(settings) = self.values(def, child, &shown)
             {
-                axes.push(Axis {
-                    alternatives: settings.into_iter().map(|s| vec![s]).collect(),
-                });
+                axes.push(Axis { alternatives: settings.into_iter().map(|s| vec![s]).collect() });
             }
         }
         axes
@@ -388,11 +291,7 @@ impl Reader {
 
     fn zip(&mut self, node: &Node) -> Vec<Axis> {
         let NodeKind::List(groups) = &node.kind else {
-            self.issue(
-                node.span,
-                "zip",
-                format!("expected a list of groups, found {}", node.kind.describe()),
-            );
+            self.issue(node.span, "zip", format!("expected a list of groups, found {}", node.kind.describe()));
             return Vec::new();
         };
         let mut axes = Vec::new();
@@ -416,13 +315,15 @@ impl Reader {
             };
             if let Some((c, key)) = columns.iter().find(|c| c.0.len() != len) {
                 let first = &columns[0].1.name;
-                self.issue(key.span, join(&shown_group, &key.name), format!("has {} values but `{first}` has {len}; zipped lists must have equal lengths", c.len()));
+                self.issue(
+                    key.span,
+                    join(&shown_group, &key.name),
+                    format!("has {} values but `{first}` has {len}; zipped lists must have equal lengths", c.len()),
+                );
                 continue;
             }
             axes.push(Axis {
-                alternatives: (0..len)
-                    .map(|i| columns.iter().map(|c| c.0[i].clone()).collect())
-                    .collect(),
+                alternatives: (0..len).map(|i| columns.iter().map(|c| c.0[i].clone()).collect()).collect(),
             });
         }
         axes
@@ -433,10 +334,7 @@ impl Reader {
             self.issue(
                 node.span,
                 "cases",
-                format!(
-                    "expected a list of parameter sets, found {}",
-                    node.kind.describe()
-                ),
+                format!("expected a list of parameter sets, found {}", node.kind.describe()),
             );
             return None;
         };
@@ -456,17 +354,10 @@ impl Reader {
                         if let Some(def) = self.dotted(key, &s)
                             && let Some(v) = self.value(def, child, &s)
                         {
-                            settings.push(Setting {
-                                path: def.path,
-                                value: v,
-                                span: child.span,
-                            });
+                            settings.push(Setting { path: def.path, value: v, span: child.span });
                         }
                     } else {
-                        let single = Node {
-                            span: item.span,
-                            kind: NodeKind::Map(vec![(key.clone(), child.clone())]),
-                        };
+                        let single = Node { span: item.span, kind: NodeKind::Map(vec![(key.clone(), child.clone())]) };
                         self.params(&single, "", &shown, &mut settings);
                     }
                 }
@@ -486,13 +377,8 @@ pub fn convert(kind: Kind, node: &Node) -> Result<Value, String> {
         Kind::Real { dim, .. } => match &node.kind {
             NodeKind::Int(i) => Ok(Value::Real(*i as f64)),
             NodeKind::Float(f) => Ok(Value::Real(*f)),
-            NodeKind::Str(s) => parse_quantity(s, dim)
-                .map(Value::Real)
-                .map_err(|e| format!("{e} (unit {dim})")),
-            _ => Err(format!(
-                "expected a number (SI, {dim}) or a quantity with a unit, found {}",
-                found()
-            )),
+            NodeKind::Str(s) => parse_quantity(s, dim).map(Value::Real).map_err(|e| format!("{e} (unit {dim})")),
+            _ => Err(format!("expected a number (SI, {dim}) or a quantity with a unit, found {}", found())),
         },
         Kind::Int { .. } => match &node.kind {
             NodeKind::Int(i) => Ok(Value::Int(*i)),
@@ -500,11 +386,7 @@ pub fn convert(kind: Kind, node: &Node) -> Result<Value, String> {
         },
         Kind::Choice(options) => match &node.kind {
             NodeKind::Str(s) => Ok(Value::Text(s.clone())),
-            _ => Err(format!(
-                "expected one of {}, found {}",
-                options.join(", "),
-                found()
-            )),
+            _ => Err(format!("expected one of {}, found {}", options.join(", "), found())),
         },
         Kind::ChoiceList(options) => match &node.kind {
             NodeKind::Str(s) => Ok(Value::Texts(vec![s.clone()])),
@@ -512,26 +394,15 @@ pub fn convert(kind: Kind, node: &Node) -> Result<Value, String> {
                 .iter()
                 .map(|i| match &i.kind {
                     NodeKind::Str(s) => Ok(s.clone()),
-                    k => Err(format!(
-                        "expected one of {}, found {}",
-                        options.join(", "),
-                        k.describe()
-                    )),
+                    k => Err(format!("expected one of {}, found {}", options.join(", "), k.describe())),
                 })
                 .collect::<Result<Vec<_>, _>>()
                 .map(Value::Texts),
-            _ => Err(format!(
-                "expected a list of {}, found {}",
-                options.join(", "),
-                found()
-            )),
+            _ => Err(format!("expected a list of {}, found {}", options.join(", "), found())),
         },
         Kind::Zones => {
             let NodeKind::List(items) = &node.kind else {
-                return Err(format!(
-                    "expected a list of {{from, to, factor}}, found {}",
-                    found()
-                ));
+                return Err(format!("expected a list of {{from, to, factor}}, found {}", found()));
             };
             let mut zones = Vec::new();
             for (i, item) in items.iter().enumerate() {
@@ -554,13 +425,7 @@ pub fn convert(kind: Kind, node: &Node) -> Result<Value, String> {
                             ));
                         }
                     };
-                    match convert(
-                        Kind::Real {
-                            dim,
-                            range: schema::Range::NON_NEGATIVE,
-                        },
-                        child,
-                    )? {
+                    match convert(Kind::Real { dim, range: schema::Range::NON_NEGATIVE }, child)? {
                         Value::Real(v) => z[slot] = Some(v),
                         _ => unreachable!("convert of a real kind returns a real"),
                     }
@@ -593,12 +458,12 @@ pub fn read(doc: &Node) -> Result<StudySpec, Vec<SpecIssue>> {
             "study" => {
                 seen_study = true;
                 if let Some(name) = r.text(child, "study") {
-                    if name.is_empty()
-                        || !name
-                            .chars()
-                            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-                    {
-                        r.issue(child.span, "study", format!("`{name}` is not a valid study name (letters, digits, `_` and `-` only)"));
+                    if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+                        r.issue(
+                            child.span,
+                            "study",
+                            format!("`{name}` is not a valid study name (letters, digits, `_` and `-` only)"),
+                        );
                     }
                     spec.name = name;
                 }
@@ -637,34 +502,15 @@ pub fn read(doc: &Node) -> Result<StudySpec, Vec<SpecIssue>> {
             "cases" => spec.axes.extend(r.cases(child)),
             other => {
                 let hint = suggestion(other, TOP_KEYS.iter().copied());
-                r.issue(
-                    key.span,
-                    other,
-                    format!("unknown key{hint}; a study has {}", TOP_KEYS.join(", ")),
-                );
+                r.issue(key.span, other, format!("unknown key{hint}; a study has {}", TOP_KEYS.join(", ")));
             }
         }
     }
     if !seen_study {
-        r.issue(
-            doc.span,
-            "study",
-            "missing: every study needs a name (`study: <name>`)",
-        );
+        r.issue(doc.span, "study", "missing: every study needs a name (`study: <name>`)");
     }
     if spec.analyses.is_empty() && !spec.base.iter().any(|s| s.path.starts_with("analyses.")) {
-        r.issue(
-            doc.span,
-            "analyses",
-            format!(
-                "no analysis requested; choose from {}",
-                schema::ANALYSES.join(", ")
-            ),
-        );
+        r.issue(doc.span, "analyses", format!("no analysis requested; choose from {}", schema::ANALYSES.join(", ")));
     }
-    if r.issues.is_empty() {
-        Ok(spec)
-    } else {
-        Err(r.issues)
-    }
+    if r.issues.is_empty() { Ok(spec) } else { Err(r.issues) }
 }

@@ -29,10 +29,7 @@ pub struct Key {
 }
 
 fn span(loc: &serde_saphyr::Location) -> Span {
-    Span {
-        line: loc.line(),
-        column: loc.column(),
-    }
+    Span { line: loc.line(), column: loc.column() }
 }
 
 impl NodeKind {
@@ -53,10 +50,7 @@ impl NodeKind {
 impl<'de> Deserialize<'de> for Node {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let s = Spanned::<NodeKind>::deserialize(d)?;
-        Ok(Node {
-            span: span(&s.referenced),
-            kind: s.value,
-        })
+        Ok(Node { span: span(&s.referenced), kind: s.value })
     }
 }
 
@@ -86,9 +80,7 @@ impl<'de> Visitor<'de> for KindVisitor {
         Ok(NodeKind::Int(v))
     }
     fn visit_u64<E: de::Error>(self, v: u64) -> Result<NodeKind, E> {
-        i64::try_from(v)
-            .map(NodeKind::Int)
-            .map_err(|_| E::custom(format!("integer {v} is too large")))
+        i64::try_from(v).map(NodeKind::Int).map_err(|_| E::custom(format!("integer {v} is too large")))
     }
     fn visit_f64<E>(self, v: f64) -> Result<NodeKind, E> {
         Ok(NodeKind::Float(v))
@@ -110,13 +102,7 @@ impl<'de> Visitor<'de> for KindVisitor {
         let mut entries = Vec::new();
         while let Some(k) = map.next_key::<Spanned<String>>()? {
             let v = map.next_value::<Node>()?;
-            entries.push((
-                Key {
-                    name: k.value,
-                    span: span(&k.referenced),
-                },
-                v,
-            ));
+            entries.push((Key { name: k.value, span: span(&k.referenced) }, v));
         }
         Ok(NodeKind::Map(entries))
     }
@@ -134,20 +120,14 @@ mod tests {
     #[test]
     fn nodes_and_keys_carry_their_location() {
         let doc = parse("a: 1\nb:\n  c: 40 kN/mm\n  d: [1, 2.5]\n").unwrap();
-        let NodeKind::Map(top) = &doc.kind else {
-            panic!("{doc:?}")
-        };
+        let NodeKind::Map(top) = &doc.kind else { panic!("{doc:?}") };
         assert_eq!(top[0].0.name, "a");
         assert_eq!(top[0].1.kind, NodeKind::Int(1));
         assert_eq!(top[1].0.span.line, 2);
-        let NodeKind::Map(b) = &top[1].1.kind else {
-            panic!()
-        };
+        let NodeKind::Map(b) = &top[1].1.kind else { panic!() };
         assert_eq!(b[0].1.kind, NodeKind::Str("40 kN/mm".into()));
         assert_eq!((b[0].1.span.line, b[0].1.span.column), (3, 6));
-        let NodeKind::List(d) = &b[1].1.kind else {
-            panic!()
-        };
+        let NodeKind::List(d) = &b[1].1.kind else { panic!() };
         assert_eq!(d[1].kind, NodeKind::Float(2.5));
     }
 }

@@ -20,26 +20,12 @@ pub fn default_case() -> CaseConfig {
 /// (k'GA k^2 - rho A w^2)(EI k^2 + k'GA - rho I w^2) = (k'GA k)^2
 /// (Timoshenko 1921; e.g. Han, Benaroya & Wei, J. Sound Vib. 225 (1999) 935, eq. for the
 /// hinged-hinged beam).
-pub fn timoshenko_ss_frequency(
-    ei: f64,
-    kga: f64,
-    rho_a: f64,
-    rho_i: f64,
-    length: f64,
-    n: usize,
-) -> f64 {
+pub fn timoshenko_ss_frequency(ei: f64, kga: f64, rho_a: f64, rho_i: f64, length: f64, n: usize) -> f64 {
     timoshenko_ss_roots(ei, kga, rho_a, rho_i, length, n)[0]
 }
 
 /// Both roots [Hz] for wavenumber index n: the bending branch and the shear (second) branch.
-fn timoshenko_ss_roots(
-    ei: f64,
-    kga: f64,
-    rho_a: f64,
-    rho_i: f64,
-    length: f64,
-    n: usize,
-) -> [f64; 2] {
+fn timoshenko_ss_roots(ei: f64, kga: f64, rho_a: f64, rho_i: f64, length: f64, n: usize) -> [f64; 2] {
     let k = n as f64 * std::f64::consts::PI / length;
     let a = rho_a * rho_i;
     let b = -(rho_a * (ei * k * k + kga) + rho_i * kga * k * k);
@@ -52,14 +38,7 @@ fn timoshenko_ss_roots(
 /// The lowest `count` frequencies [Hz] of the whole simply supported spectrum: both branches
 /// for n >= 1, and the n = 0 shear mode (w = 0, psi constant) at sqrt(k'GA / rho I), which a
 /// short, thick span reaches early.
-pub fn timoshenko_ss_spectrum(
-    ei: f64,
-    kga: f64,
-    rho_a: f64,
-    rho_i: f64,
-    length: f64,
-    count: usize,
-) -> Vec<f64> {
+pub fn timoshenko_ss_spectrum(ei: f64, kga: f64, rho_a: f64, rho_i: f64, length: f64, count: usize) -> Vec<f64> {
     let mut f = vec![(kga / rho_i).sqrt() / (2.0 * std::f64::consts::PI)];
     for n in 1..=count {
         f.extend(timoshenko_ss_roots(ei, kga, rho_a, rho_i, length, n));

@@ -22,9 +22,7 @@ fn slab_deflection(formulation: FoundationFormulation, elements_per_bay: usize) 
     for &(eq, c) in &op {
         f[(eq, 0)] += c;
     }
-    let u = StaticSolver::new(&model.system.stiffness)
-        .unwrap()
-        .solve(&f);
+    let u = StaticSolver::new(&model.system.stiffness).unwrap().solve(&f);
     let k = t.foundation.stiffness * t.slab.width;
     let beta = (k / (4.0 * t.slab.bending_stiffness)).powf(0.25);
     (apply(&op, |eq| u[(eq, 0)]), beta / (2.0 * k))
@@ -32,15 +30,9 @@ fn slab_deflection(formulation: FoundationFormulation, elements_per_bay: usize) 
 
 #[test]
 fn hetenyi_beam_on_winkler_consistent_and_lumped() {
-    for formulation in [
-        FoundationFormulation::Consistent,
-        FoundationFormulation::Lumped,
-    ] {
+    for formulation in [FoundationFormulation::Consistent, FoundationFormulation::Lumped] {
         let (w, exact) = slab_deflection(formulation, 4);
-        assert!(
-            rel(w, exact) < 0.01,
-            "{formulation:?}: w = {w:e}, Hetényi {exact:e}"
-        );
+        assert!(rel(w, exact) < 0.01, "{formulation:?}: w = {w:e}, Hetényi {exact:e}");
     }
 }
 
@@ -52,10 +44,5 @@ fn hetenyi_lumped_converges_to_consistent() {
     let e = |n| rel(slab_deflection(FoundationFormulation::Lumped, n).0, exact);
     let (e1, e4) = (e(1), e(4));
     assert!(e4 < e1, "lumped error {e1} (1 el/bay) -> {e4} (4 el/bay)");
-    assert!(
-        rel(
-            slab_deflection(FoundationFormulation::Consistent, 1).0,
-            exact
-        ) < 0.002
-    );
+    assert!(rel(slab_deflection(FoundationFormulation::Consistent, 1).0, exact) < 0.002);
 }

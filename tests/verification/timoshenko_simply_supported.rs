@@ -19,22 +19,14 @@ fn fe_frequencies(ei: f64, kga: f64, rho_a: f64, rho_i: f64, length: f64, n_el: 
     let le = length / n_el as f64;
     let blocks: Vec<Block> = (0..n_el)
         .map(|e| {
-            Block::new(vec![
-                (nodes[e], Dof::Uz),
-                (nodes[e], Dof::Ry),
-                (nodes[e + 1], Dof::Uz),
-                (nodes[e + 1], Dof::Ry),
-            ])
-            .with_stiffness(&timoshenko2d::stiffness(ei, kga, le))
-            .with_mass(&timoshenko2d::mass(ei, kga, le, rho_a, rho_i))
+            Block::new(vec![(nodes[e], Dof::Uz), (nodes[e], Dof::Ry), (nodes[e + 1], Dof::Uz), (nodes[e + 1], Dof::Ry)])
+                .with_stiffness(&timoshenko2d::stiffness(ei, kga, le))
+                .with_mass(&timoshenko2d::mass(ei, kga, le, rho_a, rho_i))
         })
         .collect();
     let sys = assemble(&map, &blocks).unwrap();
     let (values, _) = dense_generalized(&sys.stiffness.to_dense(), &sys.mass.to_dense()).unwrap();
-    values
-        .iter()
-        .map(|l| l.sqrt() / (2.0 * std::f64::consts::PI))
-        .collect()
+    values.iter().map(|l| l.sqrt() / (2.0 * std::f64::consts::PI)).collect()
 }
 
 #[test]
@@ -66,12 +58,7 @@ fn timoshenko_simply_supported_first_five_frequencies() {
 fn timoshenko_simply_supported_converges_under_refinement() {
     let (ei, kga, rho_a, rho_i) = (6.4e6, 250e6, 60.0, 0.2377);
     let exact = timoshenko_ss_frequency(ei, kga, rho_a, rho_i, 2.0, 5);
-    let errors: Vec<f64> = [10, 20, 40]
-        .iter()
-        .map(|&n| rel(fe_frequencies(ei, kga, rho_a, rho_i, 2.0, n)[4], exact))
-        .collect();
-    assert!(
-        errors[1] < errors[0] / 3.0 && errors[2] < errors[1] / 3.0,
-        "{errors:?}"
-    );
+    let errors: Vec<f64> =
+        [10, 20, 40].iter().map(|&n| rel(fe_frequencies(ei, kga, rho_a, rho_i, 2.0, n)[4], exact)).collect();
+    assert!(errors[1] < errors[0] / 3.0 && errors[2] < errors[1] / 3.0, "{errors:?}");
 }

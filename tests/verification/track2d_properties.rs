@@ -11,10 +11,7 @@ use slabtrack::model::analyses::{Excitation, ReceptanceSettings, StiffnessWindow
 use slabtrack::model::track2d::Track2d;
 
 fn low_band() -> ReceptanceSettings {
-    ReceptanceSettings {
-        f_max: 1200.0,
-        ..Default::default()
-    }
+    ReceptanceSettings { f_max: 1200.0, ..Default::default() }
 }
 
 /// Static stiffness and the receptance peaks change by less than 0.5 % from 8 to 16 elements
@@ -25,40 +22,22 @@ fn mesh_convergence_8_to_16_elements_per_bay() {
         let mut t = Track2d::default();
         t.mesh.elements_per_bay = n;
         let m = TrackModel2d::new(&t).unwrap();
-        let s = track_stiffness(&m, &StiffnessWindow::default())
-            .unwrap()
-            .summary();
+        let s = track_stiffness(&m, &StiffnessWindow::default()).unwrap().summary();
         let r = receptance::summarize(&receptance::receptance(&m, &low_band()).unwrap());
         (s, r)
     };
     let (s8, r8) = run(8);
     let (s16, r16) = run(16);
-    for (a, b, what) in [
-        (s8.min, s16.min, "min"),
-        (s8.max, s16.max, "max"),
-        (s8.mean, s16.mean, "mean"),
-    ] {
+    for (a, b, what) in [(s8.min, s16.min, "min"), (s8.max, s16.max, "max"), (s8.mean, s16.mean, "mean")] {
         assert!(rel(a, b) < 0.005, "stiffness {what}: {a} vs {b}");
     }
     for i in 0..2 {
         let (a, b) = (r8.peaks[i].unwrap(), r16.peaks[i].unwrap());
-        assert!(
-            rel(a.frequency, b.frequency) < 0.005,
-            "peak {i}: {a:?} vs {b:?}"
-        );
-        assert!(
-            rel(a.magnitude, b.magnitude) < 0.005,
-            "peak {i}: {a:?} vs {b:?}"
-        );
+        assert!(rel(a.frequency, b.frequency) < 0.005, "peak {i}: {a:?} vs {b:?}");
+        assert!(rel(a.magnitude, b.magnitude) < 0.005, "peak {i}: {a:?} vs {b:?}");
     }
-    let (a, b) = (
-        r8.pinned_pinned_peak.unwrap(),
-        r16.pinned_pinned_peak.unwrap(),
-    );
-    assert!(
-        rel(a.frequency, b.frequency) < 0.005,
-        "pinned-pinned {a:?} vs {b:?}"
-    );
+    let (a, b) = (r8.pinned_pinned_peak.unwrap(), r16.pinned_pinned_peak.unwrap());
+    assert!(rel(a.frequency, b.frequency) < 0.005, "pinned-pinned {a:?} vs {b:?}");
 }
 
 /// The track is symmetric about the middle seat (61 of 121): so is the stiffness pattern over
@@ -69,22 +48,14 @@ fn stiffness_pattern_symmetric_about_middle_seat() {
     let s = track_stiffness(&m, &StiffnessWindow::default()).unwrap();
     let n = s.stiffness.len();
     for i in 0..n {
-        assert!(
-            rel(s.stiffness[i], s.stiffness[n - 1 - i]) < 1e-9,
-            "x = {} m",
-            s.x[i]
-        );
+        assert!(rel(s.stiffness[i], s.stiffness[n - 1 - i]) < 1e-9, "x = {} m", s.x[i]);
     }
     // Maxima over the seats, minima at midspans.
     let sum = s.summary();
     let spacing = 0.65;
     let frac = |x: f64| (x / spacing).fract().min(1.0 - (x / spacing).fract());
     assert!(frac(sum.x_max) < 1e-9, "max at x = {}", sum.x_max);
-    assert!(
-        (frac(sum.x_min) - 0.5).abs() < 1e-9,
-        "min at x = {}",
-        sum.x_min
-    );
+    assert!((frac(sum.x_min) - 0.5).abs() < 1e-9, "min at x = {}", sum.x_min);
 }
 
 /// Maxwell–Betti reciprocity: the slab response at b to a force on the rail at a equals the
@@ -98,10 +69,7 @@ fn receptance_reciprocity_rail_slab() {
     let h = transfer(&m, &[a.clone(), b.clone()], &[a, b], &freqs).unwrap();
     for (f, hf) in freqs.iter().zip(&h) {
         let (ab, ba) = (hf[0][1], hf[1][0]);
-        assert!(
-            (ab - ba).norm() < 1e-9 * ab.norm(),
-            "{f} Hz: {ab:?} vs {ba:?}"
-        );
+        assert!((ab - ba).norm() < 1e-9 * ab.norm(), "{f} Hz: {ab:?} vs {ba:?}");
     }
 }
 
@@ -110,35 +78,13 @@ fn receptance_reciprocity_rail_slab() {
 #[test]
 fn zero_hz_receptance_equals_static_compliance() {
     let m = TrackModel2d::new(&Track2d::default()).unwrap();
-    let settings = ReceptanceSettings {
-        f_max: 10.0,
-        f_step: 10.0,
-        ..Default::default()
-    };
+    let settings = ReceptanceSettings { f_max: 10.0, f_step: 10.0, ..Default::default() };
     let curves = receptance::receptance(&m, &settings).unwrap();
-    let s = track_stiffness(
-        &m,
-        &StiffnessWindow {
-            first_seat: 61,
-            last_seat: 62,
-        },
-    )
-    .unwrap();
-    for (exc, k) in [
-        (Excitation::Seat, s.stiffness[0]),
-        (Excitation::Midspan, s.stiffness[s.stiffness.len() / 2]),
-    ] {
-        let c = curves
-            .iter()
-            .find(|c| c.excitation == exc && c.response == Response::RailDirect)
-            .unwrap();
+    let s = track_stiffness(&m, &StiffnessWindow { first_seat: 61, last_seat: 62 }).unwrap();
+    for (exc, k) in [(Excitation::Seat, s.stiffness[0]), (Excitation::Midspan, s.stiffness[s.stiffness.len() / 2])] {
+        let c = curves.iter().find(|c| c.excitation == exc && c.response == Response::RailDirect).unwrap();
         assert!(c.value[0].im.abs() < 1e-15, "{exc:?}");
-        assert!(
-            rel(c.value[0].re, 1.0 / k) < 1e-9,
-            "{exc:?}: {} vs {}",
-            c.value[0].re,
-            1.0 / k
-        );
+        assert!(rel(c.value[0].re, 1.0 / k) < 1e-9, "{exc:?}: {} vs {}", c.value[0].re, 1.0 / k);
     }
     assert!((excitation_x(&m, 61, Excitation::Midspan) - 39.325).abs() < 1e-12);
 }
@@ -153,50 +99,24 @@ fn default_track_resonances() {
     let curves = receptance::receptance(&m, case.analyses.receptance.as_ref().unwrap()).unwrap();
     let s = receptance::summarize(&curves);
     let (p1, p2) = (s.peaks[0].unwrap(), s.peaks[1].unwrap());
-    assert!(
-        p1.frequency > 30.0 && p1.frequency < p2.frequency && p2.frequency < 400.0,
-        "{p1:?} {p2:?}"
-    );
-    let seat = |r: Response| {
-        curves
-            .iter()
-            .find(|c| c.excitation == Excitation::Seat && c.response == r)
-            .unwrap()
-    };
+    assert!(p1.frequency > 30.0 && p1.frequency < p2.frequency && p2.frequency < 400.0, "{p1:?} {p2:?}");
+    let seat = |r: Response| curves.iter().find(|c| c.excitation == Excitation::Seat && c.response == r).unwrap();
     let (rail, slab) = (seat(Response::RailDirect), seat(Response::SlabCross));
     let phase_gap = |f: f64| {
         let i = f.round() as usize;
         let d = (rail.value[i] / slab.value[i]).arg().abs();
         d.min(2.0 * std::f64::consts::PI - d)
     };
-    assert!(
-        phase_gap(p1.frequency) < std::f64::consts::FRAC_PI_2,
-        "first peak not in phase"
-    );
-    assert!(
-        phase_gap(p2.frequency) > std::f64::consts::FRAC_PI_2,
-        "second peak not out of phase"
-    );
+    assert!(phase_gap(p1.frequency) < std::f64::consts::FRAC_PI_2, "first peak not in phase");
+    assert!(phase_gap(p2.frequency) > std::f64::consts::FRAC_PI_2, "second peak not out of phase");
     let pp = s.pinned_pinned_peak.unwrap().frequency;
     let dip = s.pinned_pinned_dip.unwrap().frequency;
-    assert!(
-        (900.0..1000.0).contains(&pp),
-        "pinned-pinned peak at {pp} Hz"
-    );
+    assert!((900.0..1000.0).contains(&pp), "pinned-pinned peak at {pp} Hz");
     assert!((900.0..1000.0).contains(&dip), "over-seat dip at {dip} Hz");
     let t = &case.track.rail;
-    let exact = timoshenko_ss_frequency(
-        t.bending_stiffness,
-        t.shear_stiffness,
-        t.mass_per_length,
-        t.rotary_inertia,
-        0.65,
-        1,
-    );
-    assert!(
-        rel(pp, exact) < 0.05,
-        "pinned-pinned {pp} Hz vs simply supported span {exact} Hz"
-    );
+    let exact =
+        timoshenko_ss_frequency(t.bending_stiffness, t.shear_stiffness, t.mass_per_length, t.rotary_inertia, 0.65, 1);
+    assert!(rel(pp, exact) < 0.05, "pinned-pinned {pp} Hz vs simply supported span {exact} Hz");
 }
 
 /// A soft zone lowers the track stiffness over it; a zone of factor 1 changes nothing.
@@ -206,23 +126,13 @@ fn soft_zone_lowers_local_stiffness() {
     let base = Track2d::default();
     let mut soft = base.clone();
     soft.foundation.variation = VariationKind::Zones;
-    soft.foundation.zones = vec![Zone {
-        from: 36.0,
-        to: 42.0,
-        factor: 0.25,
-    }];
+    soft.foundation.zones = vec![Zone { from: 36.0, to: 42.0, factor: 0.25 }];
     let w = StiffnessWindow::default();
-    let k0 = track_stiffness(&TrackModel2d::new(&base).unwrap(), &w)
-        .unwrap()
-        .summary();
-    let k1 = track_stiffness(&TrackModel2d::new(&soft).unwrap(), &w)
-        .unwrap()
-        .summary();
+    let k0 = track_stiffness(&TrackModel2d::new(&base).unwrap(), &w).unwrap().summary();
+    let k1 = track_stiffness(&TrackModel2d::new(&soft).unwrap(), &w).unwrap().summary();
     assert!(k1.mean < 0.95 * k0.mean, "{} vs {}", k1.mean, k0.mean);
     soft.foundation.zones[0].factor = 1.0;
-    let k2 = track_stiffness(&TrackModel2d::new(&soft).unwrap(), &w)
-        .unwrap()
-        .summary();
+    let k2 = track_stiffness(&TrackModel2d::new(&soft).unwrap(), &w).unwrap().summary();
     assert!(rel(k2.mean, k0.mean) < 1e-12);
 }
 
@@ -241,17 +151,9 @@ fn banded_and_sparse_lu_agree_on_the_track() {
     let sparse = HarmonicSolver::with_method(&m.system, Method::SparseLu).unwrap();
     let (mut wb, mut ws) = (banded.workspace(), sparse.workspace());
     for f in [0.0, 63.0, 167.0, 500.0, 952.0, 1500.0] {
-        let (a, b) = (
-            banded.solve(&mut wb, f, &rhs).unwrap(),
-            sparse.solve(&mut ws, f, &rhs).unwrap(),
-        );
+        let (a, b) = (banded.solve(&mut wb, f, &rhs).unwrap(), sparse.solve(&mut ws, f, &rhs).unwrap());
         let scale = (0..a.nrows()).map(|i| b[(i, 0)].norm()).fold(0.0, f64::max);
-        let diff = (0..a.nrows())
-            .map(|i| (a[(i, 0)] - b[(i, 0)]).norm())
-            .fold(0.0, f64::max);
-        assert!(
-            diff < 1e-10 * scale,
-            "{f} Hz: max difference {diff:e} of {scale:e}"
-        );
+        let diff = (0..a.nrows()).map(|i| (a[(i, 0)] - b[(i, 0)]).norm()).fold(0.0, f64::max);
+        assert!(diff < 1e-10 * scale, "{f} Hz: max difference {diff:e} of {scale:e}");
     }
 }
