@@ -38,6 +38,11 @@ pub enum Error {
     #[error("invalid parameter `{path}` = {value}: {reason}")]
     InvalidParameter { path: String, value: String, reason: String },
 
+    #[error(
+        "the model would have {equations} equations, more than the limit of {limit}: reduce geometry.bays or mesh.elements_per_bay"
+    )]
+    TooLarge { equations: usize, limit: usize },
+
     #[error("matrix assembly failed: {0}")]
     Assembly(String),
 

@@ -2,11 +2,16 @@
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
 use sha2::{Digest, Sha256};
-use slabtrack::exec::{RunOptions, run_study};
+use slabtrack::exec::{Event, RunOptions, explain, run_study};
 use slabtrack::model::{CaseConfig, schema};
+use slabtrack::study::Plan;
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
 
 #[derive(Parser)]
 #[command(name = "study", version, about = "Parameter studies of slab-track dynamics")]
@@ -17,7 +22,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run a study and write its tables under results/<study>/ (or --out).
+    /// Run a study; tables go to results/<study>/ (or --out). Cached cases are not rerun.
     Run {
         spec: PathBuf,
         /// Output folder (default: results/<study name>).
@@ -26,19 +31,30 @@ enum Command {
         /// Worker threads (default: all cores).
         #[arg(short = 'j', long)]
         jobs: Option<usize>,
-        /// Print nothing but errors.
+        /// Rerun every case, cached or not.
         #[arg(long)]
+        force: bool,
+        /// Stop starting cases after the first failure.
+        #[arg(long)]
+        fail_fast: bool,
+        /// Say why each case runs (or is taken from the cache), then run.
+        #[arg(long)]
+        explain: bool,
+        /// Print nothing but errors.
+        #[arg(long, short)]
         quiet: bool,
     },
     /// Validate a study file without running it.
     Check { spec: PathBuf },
     /// Print the expanded case table without running.
     Plan { spec: PathBuf },
+    /// Print the case table of a finished study (a results folder).
+    Summary { results: PathBuf },
     /// List every parameter: path, unit, default, allowed range, meaning.
     Params,
 }
 
-fn load(spec: &Path) -> Result<(slabtrack::study::Plan, String)> {
+fn load(spec: &Path) -> Result<(Plan, String)> {
     let text = std::fs::read_to_string(spec).with_context(|| format!("{}: cannot read", spec.display()))?;
     let hash: String = Sha256::digest(text.as_bytes()).iter().map(|b| format!("{b:02x}")).collect();
     Ok((slabtrack::study::load_str(&text, spec)?, hash))
@@ -46,14 +62,14 @@ fn load(spec: &Path) -> Result<(slabtrack::study::Plan, String)> {
 
 fn print_params() {
     let defaults = CaseConfig::default();
-    println!("{:<40} {:<10} {:<14} {:<28} meaning", "path", "unit", "default", "allowed");
+    println!("{:<40} {:<10} {:<16} {:<30} meaning", "path", "unit", "default", "allowed");
     for def in schema::PARAMS {
         let (unit, range) = def.kind.describe();
-        println!("{:<40} {:<10} {:<14} {:<28} {}", def.path, unit, (def.get)(&defaults).to_string(), range, def.doc);
+        println!("{:<40} {:<10} {:<16} {:<30} {}", def.path, unit, (def.get)(&defaults).to_string(), range, def.doc);
     }
 }
 
-fn print_plan(plan: &slabtrack::study::Plan) {
+fn print_plan(plan: &Plan) {
     print!("{:>5}  {:<16}", "case", "case_id");
     for p in &plan.varied_paths {
         print!("  {p}");
@@ -68,6 +84,73 @@ fn print_plan(plan: &slabtrack::study::Plan) {
     }
 }
 
+/// Progress: a bar on a terminal, a log line every few seconds otherwise, nothing with --quiet.
+struct Progress {
+    bar: Option<ProgressBar>,
+    log: bool,
+    state: Mutex<(usize, usize, usize, usize, Instant)>,
+}
+
+impl Progress {
+    fn new(quiet: bool) -> Self {
+        let tty = std::io::stderr().is_terminal();
+        Progress { bar: None, log: !quiet && !tty, state: Mutex::new((0, 0, 0, 0, Instant::now())) }
+            .with_bar(!quiet && tty)
+    }
+    fn with_bar(mut self, on: bool) -> Self {
+        if on {
+            let bar = ProgressBar::new(0);
+            bar.set_style(
+                ProgressStyle::with_template("{bar:40} {pos}/{len} cases  {msg}  ETA {eta}").expect("valid template"),
+            );
+            bar.enable_steady_tick(Duration::from_millis(200));
+            self.bar = Some(bar);
+        }
+        self
+    }
+    fn event(&self, e: Event) {
+        let mut s = self.state.lock().expect("progress lock");
+        let (done, total, cached, failed, last_log) = &mut *s;
+        match e {
+            Event::Start { total: t, cached: c } => {
+                (*total, *cached, *done) = (t, c, c);
+                if let Some(b) = &self.bar {
+                    b.set_length(t as u64);
+                    b.set_position(c as u64);
+                }
+                if self.log {
+                    eprintln!("study: {t} case(s), {c} cached, {} to run", t - c);
+                }
+            }
+            Event::Finished { case, error, .. } => {
+                *done += 1;
+                if let Some(err) = error {
+                    *failed += 1;
+                    let line = format!("case {} ({}) failed: {err}", case.index, case.id);
+                    match &self.bar {
+                        Some(b) => b.println(line),
+                        None if self.log => eprintln!("{line}"),
+                        None => {}
+                    }
+                }
+            }
+        }
+        let msg = format!("{cached} cached, {failed} failed");
+        if let Some(b) = &self.bar {
+            b.set_position(*done as u64);
+            b.set_message(msg);
+        } else if self.log && (last_log.elapsed() > Duration::from_secs(10) || *done == *total) {
+            *last_log = Instant::now();
+            eprintln!("study: {done}/{total} done, {msg}");
+        }
+    }
+    fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
 fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
         Command::Params => print_params(),
@@ -76,22 +159,38 @@ fn run(cli: Cli) -> Result<ExitCode> {
             println!("{}: ok, {} case(s)", spec.display(), plan.cases.len());
         }
         Command::Plan { spec } => print_plan(&load(&spec)?.0),
-        Command::Run { spec, out, jobs, quiet } => {
+        Command::Summary { results } => println!("{}", slabtrack::output::summary::cases(&results)?),
+        Command::Run { spec, out, jobs, force, fail_fast, explain: why, quiet } => {
             let (plan, spec_hash) = load(&spec)?;
             let out_dir = out.unwrap_or_else(|| Path::new("results").join(&plan.name));
-            let report = run_study(&plan, &RunOptions { out_dir, threads: jobs, spec_hash })?;
+            let provenance = vec![
+                ("git_commit".to_string(), slabtrack::GIT_COMMIT.to_string()),
+                ("spec_file".to_string(), spec.display().to_string()),
+                ("spec_sha256".to_string(), spec_hash),
+            ];
+            let opts = RunOptions { out_dir, threads: jobs, force, fail_fast, provenance };
+            if why {
+                for (case, reason) in plan.cases.iter().zip(explain(&plan, &opts)?) {
+                    println!("case {:>4} {}: {}", case.index, case.id, reason.describe());
+                }
+            }
+            let progress = Progress::new(quiet);
+            let report = run_study(&plan, &opts, &|e| progress.event(e))?;
+            progress.finish();
             if !quiet {
                 println!(
-                    "{}: {} case(s) ok, {} failed; tables in {}",
+                    "{}: {} case(s) ok ({} from cache), {} failed; tables in {}",
                     plan.name,
                     report.ok,
+                    report.cached,
                     report.failed.len(),
                     report.out_dir.display()
                 );
             }
             if !report.failed.is_empty() {
+                eprintln!("{} case(s) failed:", report.failed.len());
                 for (index, id, error) in &report.failed {
-                    eprintln!("case {index} ({id}) failed: {error}");
+                    eprintln!("  case {index} ({id}): {error}");
                 }
                 return Ok(ExitCode::from(1));
             }

@@ -144,3 +144,177 @@ fn params_lists_every_parameter_with_unit_and_range() {
         "{out}"
     );
 }
+
+fn write_spec(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn cache_entries(out: &Path) -> usize {
+    std::fs::read_dir(out.join("cache"))
+        .map(|d| d.flatten().filter(|e| e.path().join("summary.json").is_file()).count())
+        .unwrap_or(0)
+}
+
+/// A run killed with SIGKILL in the middle leaves no corrupt table; the next run takes the
+/// finished cases from the cache (`--explain` says so) and computes only the rest.
+#[test]
+fn killed_run_resumes_without_recomputing_finished_cases() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        dir.path(),
+        "kill.yaml",
+        "study: kill\nbase: {geometry: {bays: 60}}\nanalyses:\n  receptance: {seat: 30, f_step: 0.5 Hz}\n\
+         grid:\n  pads.stiffness: {from: 20 MN/m, to: 120 MN/m, num: 8}\n",
+    );
+    let mut child = Command::new(env!("CARGO_BIN_EXE_study"))
+        .args(["run", spec.to_str().unwrap(), "--out", "out", "-j", "1", "--quiet"])
+        .current_dir(dir.path())
+        .spawn()
+        .unwrap();
+    let out = dir.path().join("out");
+    let start = std::time::Instant::now();
+    while cache_entries(&out) < 2 && start.elapsed().as_secs() < 120 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let finished = cache_entries(&out);
+    assert!((2..8).contains(&finished), "{finished} cases had finished when killed");
+    // Whatever is there is either absent or a complete table.
+    for table in ["cases", "receptance"] {
+        let p = out.join(format!("{table}.parquet"));
+        if p.exists() {
+            read(&p);
+        }
+    }
+    let o = study(&["run", spec.to_str().unwrap(), "--out", "out", "--explain"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let report = text(&o);
+    let cached = report.lines().filter(|l| l.contains(": cached:")).count();
+    assert!(cached >= finished, "{report}");
+    assert_eq!(report.lines().filter(|l| l.starts_with("case ")).count(), 8, "{report}");
+    assert!(report.contains(&format!("8 case(s) ok ({cached} from cache)")), "{report}");
+    let cases = read(&out.join("cases.parquet"));
+    assert_eq!(cases.height(), 8);
+    assert_eq!(read(&out.join("receptance.parquet")).height(), 8 * 4 * 3001);
+    let leftovers: Vec<_> =
+        walk(&out).into_iter().filter(|p| p.file_name().unwrap().to_string_lossy().contains(".tmp")).collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+fn walk(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            out.extend(walk(&p));
+        }
+        out.push(p);
+    }
+    out
+}
+
+/// A case that cannot be built (a model over the size limit) is recorded as failed with its
+/// error; the other cases finish; the exit code is 1 and the summary names the failed case.
+#[test]
+fn failing_case_is_recorded_and_the_others_finish() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        dir.path(),
+        "fail.yaml",
+        "study: fail\nbase: {geometry: {bays: 4000}}\nanalyses:\n  track_stiffness: {first_seat: 10, last_seat: 11}\n\
+         grid:\n  mesh.elements_per_bay: [1, 256, 2]\n",
+    );
+    let o = study(&["run", spec.to_str().unwrap(), "--out", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let msg = text(&o);
+    assert!(msg.contains("1 case(s) failed") && msg.contains("case 1 (") && msg.contains("equations"), "{msg}");
+    let cases = read(&dir.path().join("out/cases.parquet"));
+    let status = cases.column("status").unwrap().str().unwrap();
+    let statuses: Vec<_> = (0..3).map(|i| status.get(i).unwrap().to_string()).collect();
+    assert_eq!(statuses, ["ok", "failed", "ok"]);
+    let err = cases.column("error").unwrap().str().unwrap();
+    assert!(err.get(1).unwrap().contains("more than the limit"));
+    assert_eq!(err.get(0), None);
+    let ts = read(&dir.path().join("out/track_stiffness.parquet"));
+    assert_eq!(ts.height(), 2 + 3, "cases 0 and 2 only");
+}
+
+/// The same study gives bit-identical tables with one worker thread and with two.
+#[test]
+fn results_do_not_depend_on_the_number_of_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = repo("studies/smoke.yaml");
+    for (out, j) in [("j1", "1"), ("j2", "2")] {
+        let o = study(&["run", spec.to_str().unwrap(), "--out", out, "-j", j, "--quiet"], dir.path());
+        assert!(o.status.success(), "{}", text(&o));
+    }
+    for table in ["receptance", "track_stiffness", "foundation"] {
+        let a = read(&dir.path().join(format!("j1/{table}.parquet")));
+        let b = read(&dir.path().join(format!("j2/{table}.parquet")));
+        assert!(a.equals_missing(&b), "{table} differs");
+    }
+    let drop_time = |df: DataFrame| df.drop("elapsed_s").unwrap();
+    let a = drop_time(read(&dir.path().join("j1/cases.parquet")));
+    let b = drop_time(read(&dir.path().join("j2/cases.parquet")));
+    assert!(a.equals_missing(&b));
+}
+
+#[test]
+fn grid_zip_and_case_errors_are_all_reported_at_once() {
+    let msg = bad(
+        "study: t\nanalyses: {track_stiffness: {}}\ngrid:\n  foundation.stifness: [1, 2]\n  pads.stiffness: [40 MN]\n\
+         zip:\n  - {pads.damping: [1, 2], foundation.damping: [1, 2, 3]}\ncases:\n  - {mesh: {elements_per_bay: 2}}\n\
+         range_typo: 1\n",
+    );
+    assert!(msg.contains("4 problem(s)"), "{msg}");
+    assert!(msg.contains("`grid.foundation.stifness`") && msg.contains("did you mean `foundation.stiffness`"), "{msg}");
+    assert!(msg.contains("`grid.pads.stiffness[0]`") && msg.contains("expected N/m"), "{msg}");
+    assert!(msg.contains("zip[0].foundation.damping") && msg.contains("equal lengths"), "{msg}");
+    assert!(msg.contains("`range_typo`") && msg.contains("unknown key"), "{msg}");
+}
+
+#[test]
+fn empty_grid_duplicate_cases_and_bad_ranges_are_rejected() {
+    let msg = bad("study: t\nanalyses: {track_stiffness: {}}\ngrid: {}\n");
+    assert!(msg.contains("the grid is empty"), "{msg}");
+    let msg = bad("study: t\nanalyses: {track_stiffness: {}}\ngrid:\n  pads.stiffness: [40 MN/m, 40000 kN/m]\n");
+    assert!(msg.contains("duplicate of case 0"), "{msg}");
+    let msg = bad(
+        "study: t\nanalyses: {track_stiffness: {}}\ngrid:\n  pads.stiffness: {from: 0, to: 1e8, num: 3, scale: log}\n",
+    );
+    assert!(msg.contains("log range needs positive ends"), "{msg}");
+    let msg = bad("study: t\nanalyses: {track_stiffness: {}}\ngrid:\n  pads.stiffness: {from: 1e7, to: 1e8, num: 1}\n");
+    assert!(msg.contains("grid.pads.stiffness.num") && msg.contains("[2, 100000]"), "{msg}");
+}
+
+#[test]
+fn plan_prints_the_expanded_cases() {
+    let o = study(&["plan", repo("studies/smoke.yaml").to_str().unwrap()], Path::new("."));
+    assert!(o.status.success());
+    let out = text(&o);
+    assert!(out.contains("foundation.stiffness") && out.contains("50000000") && out.contains("200000000"), "{out}");
+    assert_eq!(out.lines().count(), 3, "{out}");
+}
+
+/// Odd documents are errors with a message, never a panic.
+#[test]
+fn odd_documents_never_panic() {
+    for doc in [
+        "",
+        "42",
+        "[1, 2]",
+        "study: t\nbase: 3\n",
+        "study: [a]\n",
+        "a: &x {b: *x}\n",
+        "study: t\nbase:\n  pads: {stiffness: .nan}\n",
+        "study: t\ngrid:\n  pads.stiffness: 5\n",
+        "study: t\nanalyses: {receptance: {excitations: []}}\n",
+        "study: t\nbase: {geometry: {bays: 99999999999999999999}}\n",
+    ] {
+        let msg = bad(doc);
+        assert!(msg.contains("error:") && !msg.contains("panicked"), "{doc:?}: {msg}");
+    }
+}

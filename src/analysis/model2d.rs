@@ -20,11 +20,18 @@ pub struct TrackModel2d {
     pub system: System,
 }
 
+/// Largest model built (about 1 GB of banded factors per worker thread).
+pub const MAX_EQUATIONS: usize = 4_000_000;
+
 /// A sparse row vector over equations: w(x) = Σ c_i u_i.
 pub type PointOperator = Vec<(usize, f64)>;
 
 impl TrackModel2d {
     pub fn new(track: &Track2d) -> Result<Self> {
+        let equations = 4 * track.geometry.bays * track.mesh.elements_per_bay;
+        if equations > MAX_EQUATIONS {
+            return Err(Error::TooLarge { equations, limit: MAX_EQUATIONS });
+        }
         let mesh = Track2dMesh::new(track.geometry.bays, track.geometry.seat_spacing, track.mesh.elements_per_bay);
         let blocks = assembly::track2d::blocks(track, &mesh);
         let system = assembly::assemble(&mesh.dofs, &blocks)?;

@@ -14,6 +14,9 @@ pub struct TrackStiffness {
     pub stiffness: Vec<f64>,
 }
 
+/// Right-hand sides solved together.
+const RHS_BLOCK: usize = 64;
+
 pub fn track_stiffness(model: &TrackModel2d, window: &StiffnessWindow) -> Result<TrackStiffness> {
     let mesh = &model.mesh;
     let first = mesh.seat_index[window.first_seat - 1];
@@ -21,14 +24,19 @@ pub fn track_stiffness(model: &TrackModel2d, window: &StiffnessWindow) -> Result
     let x: Vec<f64> = mesh.x[first..=last].to_vec();
     let ops = x.iter().map(|&x| model.point(Line::Rail, x)).collect::<Result<Vec<_>>>()?;
     let n = model.system.n();
-    let mut rhs = Mat::<f64>::zeros(n, ops.len());
-    for (j, op) in ops.iter().enumerate() {
-        for &(eq, c) in op {
-            rhs[(eq, j)] += c;
+    let solver = StaticSolver::new(&model.system.stiffness)?;
+    let mut stiffness = Vec::with_capacity(ops.len());
+    // Right-hand sides in blocks, so a long window on a fine mesh needs little memory.
+    for block in ops.chunks(RHS_BLOCK) {
+        let mut rhs = Mat::<f64>::zeros(n, block.len());
+        for (j, op) in block.iter().enumerate() {
+            for &(eq, c) in op {
+                rhs[(eq, j)] += c;
+            }
         }
+        let u = solver.solve(&rhs);
+        stiffness.extend(block.iter().enumerate().map(|(j, op)| 1.0 / apply(op, |eq| u[(eq, j)])));
     }
-    let u = StaticSolver::new(&model.system.stiffness)?.solve(&rhs);
-    let stiffness: Vec<f64> = ops.iter().enumerate().map(|(j, op)| 1.0 / apply(op, |eq| u[(eq, j)])).collect();
     if stiffness.iter().any(|k| !k.is_finite() || *k <= 0.0) {
         return Err(Error::NonFinite { what: "track stiffness".into() });
     }

@@ -6,19 +6,11 @@ use crate::analysis::stiffness::{self, TrackStiffness};
 use crate::assembly::track2d::bed_modulus_at_nodes;
 use crate::error::Result;
 use crate::model::CaseConfig;
+pub use crate::output::CaseOutput;
 use crate::output::{Scalar, Table};
 
-/// What a case produces: scalar summaries (columns of `cases`) and rows of the long tables.
-#[derive(Debug, Clone, Default)]
-pub struct CaseOutput {
-    pub summaries: Vec<(String, Scalar)>,
-    pub tables: Vec<(&'static str, Table)>,
-}
-
-impl CaseOutput {
-    fn put(&mut self, name: &str, v: Option<f64>) {
-        self.summaries.push((name.to_string(), v.map_or(Scalar::Null, Scalar::F64)));
-    }
+fn put(out: &mut CaseOutput, name: &str, v: Option<f64>) {
+    out.summaries.push((name.to_string(), v.map_or(Scalar::Null, Scalar::F64)));
 }
 
 fn stiffness_table(s: &TrackStiffness) -> Table {
@@ -48,28 +40,31 @@ pub fn run_case(config: &CaseConfig) -> Result<CaseOutput> {
     let model = TrackModel2d::new(&config.track)?;
     let mut out = CaseOutput::default();
     let bed = bed_modulus_at_nodes(&config.track, &model.mesh);
-    out.tables.push(("foundation", Table::default().f64("x_m", model.mesh.x.clone()).f64("bed_modulus_n_per_m3", bed)));
+    out.tables.push((
+        "foundation".into(),
+        Table::default().f64("x_m", model.mesh.x.clone()).f64("bed_modulus_n_per_m3", bed),
+    ));
     if let Some(window) = &config.analyses.track_stiffness {
         let s = stiffness::track_stiffness(&model, window)?;
         let sum = s.summary();
-        out.put("stiffness_min_n_per_m", Some(sum.min));
-        out.put("stiffness_min_x_m", Some(sum.x_min));
-        out.put("stiffness_max_n_per_m", Some(sum.max));
-        out.put("stiffness_max_x_m", Some(sum.x_max));
-        out.put("stiffness_mean_n_per_m", Some(sum.mean));
-        out.tables.push(("track_stiffness", stiffness_table(&s)));
+        put(&mut out, "stiffness_min_n_per_m", Some(sum.min));
+        put(&mut out, "stiffness_min_x_m", Some(sum.x_min));
+        put(&mut out, "stiffness_max_n_per_m", Some(sum.max));
+        put(&mut out, "stiffness_max_x_m", Some(sum.x_max));
+        put(&mut out, "stiffness_mean_n_per_m", Some(sum.mean));
+        out.tables.push(("track_stiffness".into(), stiffness_table(&s)));
     }
     if let Some(settings) = &config.analyses.receptance {
         let curves = receptance::receptance(&model, settings)?;
         let s = receptance::summarize(&curves);
         for (i, p) in s.peaks.iter().enumerate() {
-            out.put(&format!("receptance_peak{}_hz", i + 1), p.map(|p| p.frequency));
-            out.put(&format!("receptance_peak{}_m_per_n", i + 1), p.map(|p| p.magnitude));
+            put(&mut out, &format!("receptance_peak{}_hz", i + 1), p.map(|p| p.frequency));
+            put(&mut out, &format!("receptance_peak{}_m_per_n", i + 1), p.map(|p| p.magnitude));
         }
-        out.put("pinned_pinned_hz", s.pinned_pinned_peak.map(|p| p.frequency));
-        out.put("pinned_pinned_m_per_n", s.pinned_pinned_peak.map(|p| p.magnitude));
-        out.put("pinned_pinned_dip_hz", s.pinned_pinned_dip.map(|p| p.frequency));
-        out.tables.push(("receptance", receptance_table(&curves)));
+        put(&mut out, "pinned_pinned_hz", s.pinned_pinned_peak.map(|p| p.frequency));
+        put(&mut out, "pinned_pinned_m_per_n", s.pinned_pinned_peak.map(|p| p.magnitude));
+        put(&mut out, "pinned_pinned_dip_hz", s.pinned_pinned_dip.map(|p| p.frequency));
+        out.tables.push(("receptance".into(), receptance_table(&curves)));
     }
     Ok(out)
 }

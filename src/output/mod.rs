@@ -1,7 +1,10 @@
 //! The only layer that touches files: Parquet tables, written atomically.
 
-pub mod manifest;
+pub mod cache;
+pub mod files;
 pub mod parquet;
+pub mod summary;
 pub mod table;
 
+pub use cache::CaseOutput;
 pub use table::{Column, Scalar, Table};

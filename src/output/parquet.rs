@@ -47,3 +47,33 @@ pub fn write(path: &Path, table: &Table, metadata: &[(String, String)]) -> Resul
     file.sync_all().map_err(io)?;
     std::fs::rename(&tmp, path).map_err(|source| Error::Io { path: path.to_path_buf(), source })
 }
+
+/// Reads a table written by [`write`] (Float64, Int64 and Utf8 columns).
+pub fn read(path: &Path) -> Result<Table> {
+    use arrow::array::Array;
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    let fail = |reason: String| Error::Table { path: path.to_path_buf(), reason };
+    let file = std::fs::File::open(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+    let reader =
+        ParquetRecordBatchReaderBuilder::try_new(file).and_then(|b| b.build()).map_err(|e| fail(e.to_string()))?;
+    let mut table = Table::default();
+    for batch in reader {
+        let batch = batch.map_err(|e| fail(e.to_string()))?;
+        let mut part = Table::default();
+        for (field, array) in batch.schema().fields().iter().zip(batch.columns()) {
+            let any = array.as_any();
+            let column = if let Some(a) = any.downcast_ref::<Float64Array>() {
+                Column::F64((0..a.len()).map(|i| a.is_valid(i).then(|| a.value(i))).collect())
+            } else if let Some(a) = any.downcast_ref::<Int64Array>() {
+                Column::I64((0..a.len()).map(|i| a.is_valid(i).then(|| a.value(i))).collect())
+            } else if let Some(a) = any.downcast_ref::<StringArray>() {
+                Column::Str((0..a.len()).map(|i| a.is_valid(i).then(|| a.value(i).to_string())).collect())
+            } else {
+                return Err(fail(format!("column `{}` has unsupported type {}", field.name(), field.data_type())));
+            };
+            part = part.with(field.name(), column);
+        }
+        table.append(part);
+    }
+    Ok(table)
+}

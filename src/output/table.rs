@@ -127,24 +127,26 @@ impl Table {
     /// non-null value, a value of another type becomes null.
     pub fn from_records(records: &[Vec<(String, Scalar)>]) -> Table {
         let mut t = Table::default();
-        for (row, rec) in records.iter().enumerate() {
-            for (name, value) in rec {
-                if !t.columns.iter().any(|(n, _)| n == name) {
-                    let mut c = match value {
-                        Scalar::I64(_) => Column::I64(Vec::new()),
-                        Scalar::Str(_) => Column::Str(Vec::new()),
-                        _ => Column::F64(Vec::new()),
-                    };
-                    c.push_nulls(row);
-                    t.columns.push((name.clone(), c));
-                }
+        // Columns in first-seen order; the type of each from its first non-null value.
+        let mut names: Vec<&str> = Vec::new();
+        for (name, _) in records.iter().flatten() {
+            if !names.contains(&name.as_str()) {
+                names.push(name);
             }
-            for (name, col) in &mut t.columns {
-                let v = rec.iter().find(|(n, _)| n == name).map_or(&Scalar::Null, |(_, v)| v);
-                if !col.push(v) {
+        }
+        for name in names {
+            let cell = |rec: &'_ Vec<(String, Scalar)>| rec.iter().find(|(n, _)| n == name).map(|(_, v)| v.clone());
+            let mut col = match records.iter().filter_map(cell).find(|v| *v != Scalar::Null) {
+                Some(Scalar::I64(_)) => Column::I64(Vec::new()),
+                Some(Scalar::Str(_)) => Column::Str(Vec::new()),
+                _ => Column::F64(Vec::new()),
+            };
+            for rec in records {
+                if !col.push(&cell(rec).unwrap_or(Scalar::Null)) {
                     col.push_nulls(1);
                 }
             }
+            t.columns.push((name.to_string(), col));
         }
         t
     }
@@ -158,6 +160,9 @@ mod tests {
     fn records_with_different_columns_fill_nulls() {
         let a = vec![("id".to_string(), Scalar::Str("a".into())), ("k".to_string(), Scalar::F64(1.0))];
         let b = vec![("id".to_string(), Scalar::Str("b".into())), ("err".to_string(), Scalar::Str("x".into()))];
+        let c = vec![("id".to_string(), Scalar::Str("c".into())), ("err".to_string(), Scalar::Null)];
+        let t = Table::from_records(&[a.clone(), b.clone(), c]);
+        assert_eq!(t.columns[2].1, Column::Str(vec![None, Some("x".into()), None]));
         let t = Table::from_records(&[a, b]);
         assert_eq!(t.rows(), 2);
         assert_eq!(t.columns[1].1, Column::F64(vec![Some(1.0), None]));

@@ -1,4 +1,4 @@
-//! `manifest.json`: provenance of a study run, written atomically.
+//! Folders and small files, written atomically (temporary file, then rename).
 
 use crate::error::{Error, Result};
 use std::path::Path;
@@ -12,4 +12,16 @@ pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
 
 pub fn create_dir(path: &Path) -> Result<()> {
     std::fs::create_dir_all(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })
+}
+
+/// Removes `*.tmp` files a killed run left in `dir` (never a finished table).
+pub fn remove_partial_files(dir: &Path) -> Result<()> {
+    let entries = std::fs::read_dir(dir).map_err(|source| Error::Io { path: dir.to_path_buf(), source })?;
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.is_file() && path.extension().is_some_and(|e| e == "tmp") {
+            std::fs::remove_file(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
+        }
+    }
+    Ok(())
 }
