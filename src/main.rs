@@ -159,7 +159,22 @@ fn run(cli: Cli) -> Result<ExitCode> {
             println!("{}: ok, {} case(s)", spec.display(), plan.cases.len());
         }
         Command::Plan { spec } => print_plan(&load(&spec)?.0),
-        Command::Summary { results } => println!("{}", slabtrack::output::summary::cases(&results)?),
+        Command::Summary { results } => {
+            // SAFETY: no other thread exists yet; polars reads these when it formats the table.
+            unsafe {
+                for (k, v) in [
+                    ("POLARS_FMT_MAX_COLS", "100"),
+                    ("POLARS_FMT_MAX_ROWS", "1000"),
+                    ("POLARS_TABLE_WIDTH", "4000"),
+                    ("POLARS_FMT_STR_LEN", "40"),
+                ] {
+                    if std::env::var_os(k).is_none() {
+                        std::env::set_var(k, v);
+                    }
+                }
+            }
+            println!("{}", slabtrack::output::summary::cases(&results)?);
+        }
         Command::Run { spec, out, jobs, force, fail_fast, explain: why, quiet } => {
             let (plan, spec_hash) = load(&spec)?;
             let out_dir = out.unwrap_or_else(|| Path::new("results").join(&plan.name));

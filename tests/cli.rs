@@ -74,6 +74,22 @@ fn smoke_study_writes_tables_that_polars_reads() {
     assert_eq!(f.height(), 2 * 81);
     assert!(out.join("manifest.json").exists());
     assert!(!std::fs::read_dir(&out).unwrap().any(|e| e.unwrap().file_name().to_string_lossy().ends_with(".tmp")));
+
+    let o = study(&["summary", "out"], dir.path());
+    let summary = text(&o);
+    assert!(o.status.success(), "{summary}");
+    let ids = cases.column("case_id").unwrap().str().unwrap();
+    assert!(summary.contains(ids.get(0).unwrap()) && summary.contains("foundation.stiffness"), "{summary}");
+    assert!(!summary.contains("pads.stiffness"), "parameters that do not vary are left out: {summary}");
+}
+
+/// Every bundled study is valid.
+#[test]
+fn bundled_studies_check() {
+    for entry in std::fs::read_dir(repo("studies")).unwrap().flatten() {
+        let o = study(&["check", entry.path().to_str().unwrap()], Path::new("."));
+        assert!(o.status.success(), "{}: {}", entry.path().display(), text(&o));
+    }
 }
 
 fn bad(spec: &str) -> String {
