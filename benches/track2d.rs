@@ -19,14 +19,14 @@ fn track2d(c: &mut Criterion) {
         b.iter(|| stiffness::track_stiffness(&model, &StiffnessWindow::default()).unwrap())
     });
     g.bench_function("receptance_1501_freqs_1_thread", |b| {
-        b.iter(|| pool.install(|| receptance::receptance(&model, &ReceptanceSettings::default()).unwrap()))
+        b.iter(|| pool.install(|| receptance::receptance(&model, &ReceptanceSettings::default(), None).unwrap()))
     });
     g.bench_function("whole_case_1_thread", |b| {
         b.iter(|| {
             pool.install(|| {
                 let m = TrackModel2d::new(&track).unwrap();
                 stiffness::track_stiffness(&m, &StiffnessWindow::default()).unwrap();
-                receptance::receptance(&m, &ReceptanceSettings::default()).unwrap()
+                receptance::receptance(&m, &ReceptanceSettings::default(), None).unwrap()
             })
         })
     });

@@ -49,6 +49,12 @@ pub enum Error {
     #[error("the stiffness matrix is not positive definite (pivot of equation {equation}); is the track supported?")]
     NotPositiveDefinite { equation: usize },
 
+    #[error("zero pivot in the LDLt factorization (equation {equation}): the shift hits an eigenvalue")]
+    ZeroPivot { equation: usize },
+
+    #[error("eigen solver: {0}")]
+    Eigen(String),
+
     #[error("linear solve failed at {frequency_hz} Hz: {reason}")]
     HarmonicSolve { frequency_hz: f64, reason: String },
 

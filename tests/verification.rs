@@ -5,6 +5,8 @@
 mod common;
 #[path = "verification/hetenyi_beam_on_winkler.rs"]
 mod hetenyi_beam_on_winkler;
+#[path = "verification/modal_track2d.rs"]
+mod modal_track2d;
 #[path = "verification/timoshenko_simply_supported.rs"]
 mod timoshenko_simply_supported;
 #[path = "verification/track2d_properties.rs"]

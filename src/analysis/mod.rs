@@ -1,6 +1,7 @@
 //! Track analyses of the thesis (section 3.3.1): the 2D track model, static track stiffness
 //! at rail level, and receptances with their summaries.
 
+pub mod modal;
 pub mod model2d;
 pub mod receptance;
 pub mod stiffness;

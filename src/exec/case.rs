@@ -1,13 +1,18 @@
 //! One case: build the track, run the requested analyses, return summaries and long tables.
 
 use crate::analysis::TrackModel2d;
+use crate::analysis::modal::modal_basis;
 use crate::analysis::receptance::{self, ReceptanceCurve};
 use crate::analysis::stiffness::{self, TrackStiffness};
 use crate::assembly::track2d::bed_modulus_at_nodes;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::model::CaseConfig;
+use crate::model::analyses::ReceptanceMethod;
 pub use crate::output::CaseOutput;
 use crate::output::{Scalar, Table};
+use crate::solve::modal::ModalBasis;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
 
 fn put(out: &mut CaseOutput, name: &str, v: Option<f64>) {
     out.summaries.push((name.to_string(), v.map_or(Scalar::Null, Scalar::F64)));
@@ -35,8 +40,89 @@ fn receptance_table(curves: &[ReceptanceCurve]) -> Table {
     t
 }
 
-/// Runs one case. Pure: the same configuration gives the same output.
-pub fn run_case(config: &CaseConfig) -> Result<CaseOutput> {
+/// Real modes, then the complex modes with Im(lambda) >= 0 (one of each conjugate pair).
+fn modes_table(b: &ModalBasis) -> Table {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let mut kind = Vec::new();
+    let mut mode = Vec::new();
+    let (mut freq, mut zeta, mut re, mut im) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for (i, &l) in b.real.values.iter().enumerate() {
+        kind.push(Some("real".to_string()));
+        mode.push(Some(i as i64 + 1));
+        freq.push(Some(l.sqrt() / two_pi));
+        zeta.push(None);
+        re.push(None);
+        im.push(None);
+    }
+    let cm = &b.complex;
+    for (k, (n, l)) in cm.lambda.iter().enumerate().filter(|(_, l)| l.im >= 0.0).enumerate() {
+        let (f, z) = cm.frequency_and_damping(n);
+        kind.push(Some("complex".to_string()));
+        mode.push(Some(k as i64 + 1));
+        freq.push(Some(f));
+        zeta.push(Some(z));
+        re.push(Some(l.re));
+        im.push(Some(l.im));
+    }
+    use crate::output::Column;
+    Table::default()
+        .with("kind", Column::Str(kind))
+        .with("mode", Column::I64(mode))
+        .with("freq_hz", Column::F64(freq))
+        .with("damping_ratio", Column::F64(zeta))
+        .with("re_rad_per_s", Column::F64(re))
+        .with("im_rad_per_s", Column::F64(im))
+}
+
+type Shared = Arc<OnceLock<std::result::Result<Arc<ModalBasis>, String>>>;
+
+/// Modal bases shared by the cases of a study that have the same track: computed once per
+/// distinct track and modal settings, dropped when the last case that needs one is done.
+#[derive(Default)]
+pub struct ModalStore {
+    entries: Mutex<HashMap<String, (Shared, usize)>>,
+}
+
+/// The key of a case's modal basis, if it needs one.
+pub fn modal_key(config: &CaseConfig) -> Option<String> {
+    let modal = config.analyses.modes
+        || config.analyses.receptance.as_ref().is_some_and(|r| r.method == ReceptanceMethod::Modal);
+    modal.then(|| format!("{:?}|{:?}", config.track, config.modes))
+}
+
+impl ModalStore {
+    /// A store expecting the given cases (it counts how many need each basis).
+    pub fn for_cases<'a>(configs: impl IntoIterator<Item = &'a CaseConfig>) -> Self {
+        let mut entries = HashMap::new();
+        for key in configs.into_iter().filter_map(modal_key) {
+            entries.entry(key).or_insert_with(|| (Shared::default(), 0)).1 += 1;
+        }
+        ModalStore { entries: Mutex::new(entries) }
+    }
+
+    fn get(&self, config: &CaseConfig, model: &TrackModel2d) -> Result<Arc<ModalBasis>> {
+        let key = modal_key(config).expect("only cases that need a basis ask for one");
+        let shared = {
+            let mut map = self.entries.lock().expect("modal store lock");
+            let entry = map.entry(key.clone()).or_insert_with(|| (Shared::default(), 1));
+            entry.0.clone()
+        };
+        let result =
+            shared.get_or_init(|| modal_basis(model, &config.modes).map(Arc::new).map_err(|e| e.to_string())).clone();
+        let mut map = self.entries.lock().expect("modal store lock");
+        if let Some(entry) = map.get_mut(&key) {
+            entry.1 = entry.1.saturating_sub(1);
+            if entry.1 == 0 {
+                map.remove(&key);
+            }
+        }
+        result.map_err(Error::Eigen)
+    }
+}
+
+/// Runs one case. Pure: the same configuration gives the same output (the store only shares
+/// work between cases with the same track).
+pub fn run_case(config: &CaseConfig, store: &ModalStore) -> Result<CaseOutput> {
     let model = TrackModel2d::new(&config.track)?;
     let mut out = CaseOutput::default();
     let bed = bed_modulus_at_nodes(&config.track, &model.mesh);
@@ -44,6 +130,20 @@ pub fn run_case(config: &CaseConfig) -> Result<CaseOutput> {
         "foundation".into(),
         Table::default().f64("x_m", model.mesh.x.clone()).f64("bed_modulus_n_per_m3", bed),
     ));
+    let basis = match modal_key(config) {
+        Some(_) => Some(store.get(config, &model)?),
+        None => None,
+    };
+    if let Some(b) = &basis {
+        let r = &b.real;
+        out.summaries.push(("modes_count".into(), Scalar::I64(r.values.len() as i64)));
+        put(&mut out, "modes_max_hz", r.values.last().map(|l| l.sqrt() / (2.0 * std::f64::consts::PI)));
+        put(&mut out, "modes_max_residual", Some(r.max_residual));
+        put(&mut out, "modes_max_orthogonality_error", Some(r.max_orthogonality_error));
+        if config.analyses.modes {
+            out.tables.push(("modes".into(), modes_table(b)));
+        }
+    }
     if let Some(window) = &config.analyses.track_stiffness {
         let s = stiffness::track_stiffness(&model, window)?;
         let sum = s.summary();
@@ -55,7 +155,8 @@ pub fn run_case(config: &CaseConfig) -> Result<CaseOutput> {
         out.tables.push(("track_stiffness".into(), stiffness_table(&s)));
     }
     if let Some(settings) = &config.analyses.receptance {
-        let curves = receptance::receptance(&model, settings)?;
+        let modal = basis.as_deref().map(|b| (b, config.modes.static_correction));
+        let curves = receptance::receptance(&model, settings, modal)?;
         let s = receptance::summarize(&curves);
         for (i, p) in s.peaks.iter().enumerate() {
             put(&mut out, &format!("receptance_peak{}_hz", i + 1), p.map(|p| p.frequency));

@@ -3,7 +3,7 @@
 //! recorded with its error and the others finish. At the end `cases.parquet`, one long table
 //! per analysis and `manifest.json` are written, each atomically.
 
-use super::case::run_case;
+use super::case::{ModalStore, run_case};
 use crate::error::{Error, Result};
 use crate::model::schema::{self, Value};
 use crate::output::cache::Cache;
@@ -85,12 +85,13 @@ pub fn explain(plan: &Plan, opts: &RunOptions) -> Result<Vec<Reason>> {
         .collect())
 }
 
-fn compute(case: &Case) -> (std::result::Result<CaseOutput, String>, f64) {
+fn compute(case: &Case, store: &ModalStore) -> (std::result::Result<CaseOutput, String>, f64) {
     let start = Instant::now();
-    let outcome = std::panic::catch_unwind(|| run_case(&case.config)).unwrap_or_else(|p| {
-        let msg = p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()));
-        Err(Error::NonFinite { what: format!("internal error (panic): {}", msg.unwrap_or_default()) })
-    });
+    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_case(&case.config, store)))
+        .unwrap_or_else(|p| {
+            let msg = p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()));
+            Err(Error::NonFinite { what: format!("internal error (panic): {}", msg.unwrap_or_default()) })
+        });
     (outcome.map_err(|e| e.to_string()), start.elapsed().as_secs_f64())
 }
 
@@ -108,6 +109,8 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
     }
     let pool = builder.build().map_err(|e| Error::Assembly(format!("thread pool: {e}")))?;
     let stop = AtomicBool::new(false);
+    let to_run = plan.cases.iter().zip(&reasons).filter(|(_, r)| **r != Reason::Cached).map(|(c, _)| &c.config);
+    let store = ModalStore::for_cases(to_run);
     let run_one = |(case, reason): (&Case, &Reason)| -> Result<CaseResult> {
         let (outcome, elapsed_s, was_cached) = if *reason == Reason::Cached {
             let (out, elapsed) = cache.load(&case.id)?;
@@ -115,7 +118,7 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
         } else if stop.load(Ordering::SeqCst) {
             (Err("not run: --fail-fast stopped the study after a failure".to_string()), 0.0, false)
         } else {
-            let (outcome, elapsed) = compute(case);
+            let (outcome, elapsed) = compute(case, &store);
             match &outcome {
                 Ok(out) => cache.store(&case.id, out, elapsed)?,
                 Err(_) if opts.fail_fast => stop.store(true, Ordering::SeqCst),

@@ -47,6 +47,7 @@ pub struct ReceptanceSettings {
     pub f_min: f64,
     pub f_max: f64,
     pub f_step: f64,
+    pub method: ReceptanceMethod,
 }
 
 impl Default for ReceptanceSettings {
@@ -57,6 +58,7 @@ impl Default for ReceptanceSettings {
             f_min: 0.0,
             f_max: 1500.0,
             f_step: 1.0,
+            method: ReceptanceMethod::Direct,
         }
     }
 }
@@ -68,9 +70,35 @@ impl ReceptanceSettings {
     }
 }
 
+/// How the receptance is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReceptanceMethod {
+    /// Direct solution of the dynamic stiffness at every frequency.
+    Direct,
+    /// Superposition of the complex modes below `modes.f_max` (with the static correction if on).
+    Modal,
+}
+
+/// The truncated modal basis of the track (thesis section 2.3.2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModalSettings {
+    /// Every real mode below this frequency is kept [Hz].
+    pub f_max: f64,
+    /// Residual-flexibility (static) correction of the truncated basis.
+    pub static_correction: bool,
+}
+
+impl Default for ModalSettings {
+    fn default() -> Self {
+        ModalSettings { f_max: 1500.0, static_correction: true }
+    }
+}
+
 /// The analyses a case runs; `None` means not requested.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Analyses {
     pub track_stiffness: Option<StiffnessWindow>,
     pub receptance: Option<ReceptanceSettings>,
+    /// Real and complex modes (the `modes` table).
+    pub modes: bool,
 }

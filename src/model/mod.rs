@@ -13,5 +13,6 @@ pub use track2d::Track2d;
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct CaseConfig {
     pub track: Track2d,
+    pub modes: analyses::ModalSettings,
     pub analyses: Analyses,
 }

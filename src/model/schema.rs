@@ -3,7 +3,7 @@
 //! reader checks against it, and grids vary any entry by its path.
 
 use super::CaseConfig;
-use super::analyses::{Excitation, ReceptanceSettings, StiffnessWindow};
+use super::analyses::{Excitation, ReceptanceMethod, ReceptanceSettings, StiffnessWindow};
 use super::track2d::{FoundationFormulation, VariationKind, Zone};
 use super::units::Dimension;
 
@@ -155,6 +155,32 @@ fn receptance(c: &mut CaseConfig) -> &mut ReceptanceSettings {
 
 /// Every parameter. Paths under `analyses.` belong to an analysis; setting one requests it.
 pub static PARAMS: &[ParamDef] = &[
+    ParamDef {
+        path: "modes.f_max",
+        kind: pos(Dimension::FREQUENCY),
+        doc: "every real mode below this frequency is kept in the modal basis",
+        get: |c| Value::Real(c.modes.f_max),
+        set: |c, v| c.modes.f_max = real(v),
+    },
+    ParamDef {
+        path: "modes.static_correction",
+        kind: Kind::Choice(&["on", "off"]),
+        doc: "residual-flexibility correction of the truncated modal basis",
+        get: |c| Value::Text(if c.modes.static_correction { "on" } else { "off" }.into()),
+        set: |c, v| c.modes.static_correction = text(v) == "on",
+    },
+    ParamDef {
+        path: "analyses.receptance.method",
+        kind: Kind::Choice(&["direct", "modal"]),
+        doc: "direct solution per frequency, or superposition of the complex modes",
+        get: |c| {
+            let m = c.analyses.receptance.clone().unwrap_or_default().method;
+            Value::Text(if m == ReceptanceMethod::Modal { "modal" } else { "direct" }.into())
+        },
+        set: |c, v| {
+            receptance(c).method = if text(v) == "modal" { ReceptanceMethod::Modal } else { ReceptanceMethod::Direct }
+        },
+    },
     ParamDef {
         path: "rail.bending_stiffness",
         kind: pos(Dimension::BENDING_STIFFNESS),
@@ -409,13 +435,14 @@ pub fn find(path: &str) -> Option<&'static ParamDef> {
 }
 
 /// The analysis names that may appear under `analyses:`.
-pub const ANALYSES: &[&str] = &["track_stiffness", "receptance"];
+pub const ANALYSES: &[&str] = &["track_stiffness", "receptance", "modes"];
 
 /// Requests analysis `name` with its default settings.
 pub fn enable_analysis(c: &mut CaseConfig, name: &str) {
     match name {
         "track_stiffness" => drop(stiffness_window(c)),
         "receptance" => drop(receptance(c)),
+        "modes" => c.analyses.modes = true,
         _ => {}
     }
 }

@@ -3,6 +3,9 @@
 pub mod banded;
 pub mod eigen;
 pub mod harmonic;
+pub mod lanczos;
+pub mod ldlt;
+pub mod modal;
 pub mod statics;
 
 /// Runs faer's kernels on the calling thread: parallelism comes from running cases and

@@ -31,6 +31,7 @@ pub fn canonical(config: &CaseConfig) -> String {
     let mut s = format!("engine={}\n", crate::ENGINE_VERSION);
     s += &format!("analyses.track_stiffness={}\n", config.analyses.track_stiffness.is_some());
     s += &format!("analyses.receptance={}\n", config.analyses.receptance.is_some());
+    s += &format!("analyses.modes={}\n", config.analyses.modes);
     for def in schema::PARAMS {
         let v = (def.get)(config);
         let text = match &v {

@@ -23,7 +23,7 @@ fn mesh_convergence_8_to_16_elements_per_bay() {
         t.mesh.elements_per_bay = n;
         let m = TrackModel2d::new(&t).unwrap();
         let s = track_stiffness(&m, &StiffnessWindow::default()).unwrap().summary();
-        let r = receptance::summarize(&receptance::receptance(&m, &low_band()).unwrap());
+        let r = receptance::summarize(&receptance::receptance(&m, &low_band(), None).unwrap());
         (s, r)
     };
     let (s8, r8) = run(8);
@@ -79,7 +79,7 @@ fn receptance_reciprocity_rail_slab() {
 fn zero_hz_receptance_equals_static_compliance() {
     let m = TrackModel2d::new(&Track2d::default()).unwrap();
     let settings = ReceptanceSettings { f_max: 10.0, f_step: 10.0, ..Default::default() };
-    let curves = receptance::receptance(&m, &settings).unwrap();
+    let curves = receptance::receptance(&m, &settings, None).unwrap();
     let s = track_stiffness(&m, &StiffnessWindow { first_seat: 61, last_seat: 62 }).unwrap();
     for (exc, k) in [(Excitation::Seat, s.stiffness[0]), (Excitation::Midspan, s.stiffness[s.stiffness.len() / 2])] {
         let c = curves.iter().find(|c| c.excitation == exc && c.response == Response::RailDirect).unwrap();
@@ -96,7 +96,7 @@ fn zero_hz_receptance_equals_static_compliance() {
 fn default_track_resonances() {
     let case = default_case();
     let m = TrackModel2d::new(&case.track).unwrap();
-    let curves = receptance::receptance(&m, case.analyses.receptance.as_ref().unwrap()).unwrap();
+    let curves = receptance::receptance(&m, case.analyses.receptance.as_ref().unwrap(), None).unwrap();
     let s = receptance::summarize(&curves);
     let (p1, p2) = (s.peaks[0].unwrap(), s.peaks[1].unwrap());
     assert!(p1.frequency > 30.0 && p1.frequency < p2.frequency && p2.frequency < 400.0, "{p1:?} {p2:?}");

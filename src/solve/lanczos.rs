@@ -1,0 +1,457 @@
+//! Every eigenpair of K phi = lambda M phi with lambda below a bound, for sparse symmetric K
+//! and M (M positive definite), by shift-invert Lanczos with full reorthogonalization in the
+//! M inner product (Ericsson & Ruhe, Math. Comp. 35 (1980) 1251) and spectrum slicing
+//! (Grimes, Lewis & Simon, SIAM J. Matrix Anal. Appl. 15 (1994) 228).
+//!
+//! The interval [0, lambda_max) is cut into slices of at most `slice_size` eigenvalues by
+//! bisection with Sturm counts: by Sylvester's law the number of negative pivots of
+//! LDLᵀ(K - s M) is the number of eigenvalues below s. In each slice, Lanczos runs on
+//! (K - sigma M)⁻¹ M from a shift inside it until exactly as many Ritz values as the counts
+//! say have converged there, so no mode below lambda_max can be missed. Every returned pair
+//! is then checked: ||K phi - lambda M phi|| / ||K phi|| and |Phiᵀ M Phi - I|.
+
+use super::ldlt::{Ldlt, LdltSymbolic};
+use crate::error::{Error, Result};
+use faer::sparse::{SparseColMat, SparseColMatRef};
+use faer::{Mat, Side};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+#[derive(Debug, Clone, Copy)]
+pub struct EigenOptions {
+    /// Largest number of eigenvalues per slice.
+    pub slice_size: usize,
+    /// Bound on ||K phi - lambda M phi|| / ||K phi||.
+    pub residual_tol: f64,
+    /// Bound on max |Phiᵀ M Phi - I|.
+    pub orthogonality_tol: f64,
+}
+
+impl Default for EigenOptions {
+    fn default() -> Self {
+        EigenOptions { slice_size: 30, residual_tol: 1e-8, orthogonality_tol: 1e-10 }
+    }
+}
+
+/// Eigenvalues ascending, M-orthonormal eigenvectors (columns), and what it cost.
+#[derive(Debug, Clone)]
+pub struct Modes {
+    pub values: Vec<f64>,
+    pub vectors: Mat<f64>,
+    pub factorizations: usize,
+    pub lanczos_steps: usize,
+    pub slices: usize,
+    pub max_residual: f64,
+    pub max_orthogonality_error: f64,
+}
+
+/// y = A x for a CSC matrix holding both triangles.
+fn matvec(a: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
+    y.fill(0.0);
+    for (j, &xj) in x.iter().enumerate() {
+        if xj != 0.0 {
+            for (i, &v) in a.row_idx_of_col(j).zip(a.val_of_col(j)) {
+                y[i] += v * xj;
+            }
+        }
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+struct Pencil<'a> {
+    k: &'a SparseColMat<usize, f64>,
+    m: &'a SparseColMat<usize, f64>,
+    symbolic: LdltSymbolic,
+    factorizations: std::cell::Cell<usize>,
+}
+
+impl<'a> Pencil<'a> {
+    fn shifted(&self, sigma: f64) -> Result<Ldlt<'_>> {
+        let (k, m) = (self.k.val(), self.m.val());
+        let values: Vec<f64> = k.iter().zip(m).map(|(k, m)| k - sigma * m).collect();
+        self.factorizations.set(self.factorizations.get() + 1);
+        self.symbolic.factor(SparseColMatRef::new(self.k.symbolic(), &values))
+    }
+
+    /// y = (K - sigma M) x
+    fn shifted_matvec(&self, sigma: f64, x: &[f64], y: &mut [f64]) {
+        y.fill(0.0);
+        let (k, m) = (self.k.as_ref(), self.m.as_ref());
+        for (j, &xj) in x.iter().enumerate() {
+            if xj != 0.0 {
+                for ((i, &kv), &mv) in k.row_idx_of_col(j).zip(k.val_of_col(j)).zip(m.val_of_col(j)) {
+                    y[i] += (kv - sigma * mv) * xj;
+                }
+            }
+        }
+    }
+
+    /// Number of eigenvalues below `s` (nudging `s` off an eigenvalue if it hits one).
+    fn count(&self, s: f64) -> Result<(f64, usize)> {
+        let mut s = s;
+        for _ in 0..8 {
+            match self.shifted(s) {
+                Ok(f) => return Ok((s, f.negative)),
+                Err(Error::ZeroPivot { .. }) => s *= 1.0 + 1e-9,
+                Err(e) => return Err(e),
+            }
+        }
+        Err(Error::Eigen(format!("every shift near {s} hits an eigenvalue")))
+    }
+}
+
+/// All eigenpairs with lambda < lambda_max.
+pub fn modes_below(
+    k: &SparseColMat<usize, f64>,
+    m: &SparseColMat<usize, f64>,
+    lambda_max: f64,
+    opts: &EigenOptions,
+) -> Result<Modes> {
+    if k.symbolic().row_idx() != m.symbolic().row_idx() || k.symbolic().col_ptr() != m.symbolic().col_ptr() {
+        return Err(Error::Eigen("K and M must share one sparsity pattern".into()));
+    }
+    let pencil = Pencil { k, m, symbolic: LdltSymbolic::new(k.as_ref())?, factorizations: std::cell::Cell::new(0) };
+    let (lo, below_lo) = pencil.count(-1e-9 * lambda_max.abs().max(1.0))?;
+    if below_lo != 0 {
+        return Err(Error::Eigen(format!("{below_lo} negative eigenvalue(s): K is not positive semi-definite")));
+    }
+    let (hi, total) = pencil.count(lambda_max)?;
+    // Slices by bisection (in omega) until each holds at most slice_size eigenvalues.
+    let mut pending = vec![(lo, 0usize, hi, total)];
+    let mut slices = Vec::new();
+    while let Some((a, ca, b, cb)) = pending.pop() {
+        if cb - ca <= opts.slice_size || b - a < 1e-12 * b.abs() {
+            if cb > ca {
+                slices.push((a, ca, b, cb));
+            }
+            continue;
+        }
+        let mid = (0.5 * (a.max(0.0).sqrt() + b.sqrt())).powi(2);
+        let (mid, cm) = pencil.count(mid)?;
+        pending.push((mid, cm, b, cb));
+        pending.push((a, ca, mid, cm));
+    }
+    let n = k.nrows();
+    let mut pairs: Vec<(f64, Vec<f64>)> = Vec::with_capacity(total);
+    let mut steps = 0;
+    for (i, &(a, ca, b, cb)) in slices.iter().enumerate() {
+        let (found, s) = slice(&pencil, a, b, cb - ca, i as u64)?;
+        steps += s;
+        pairs.extend(found);
+    }
+    pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+    orthonormalize_clusters(m.as_ref(), &mut pairs);
+    let mut vectors = Mat::from_fn(n, pairs.len(), |i, j| pairs[j].1[i]);
+    // Rayleigh quotients xᵀ K x (xᵀ M x = 1): accurate to the square of the vector error,
+    // where sigma + 1/theta loses digits when the shift lies close to an eigenvalue.
+    let mut values: Vec<f64> = pairs
+        .iter()
+        .map(|(_, x)| {
+            let mut kx = vec![0.0; n];
+            matvec(k.as_ref(), x, &mut kx);
+            dot(x, &kx)
+        })
+        .collect();
+    resolve_clusters(k, m, &mut values, &mut vectors)?;
+    let (max_residual, max_orthogonality_error) = check(k, m, &values, &vectors);
+    if max_residual > opts.residual_tol || max_orthogonality_error > opts.orthogonality_tol {
+        return Err(Error::Eigen(format!(
+            "modes fail their checks: residual {max_residual:.1e} (limit {:.0e}), M-orthonormality {max_orthogonality_error:.1e} (limit {:.0e})",
+            opts.residual_tol, opts.orthogonality_tol
+        )));
+    }
+    Ok(Modes {
+        values,
+        vectors,
+        factorizations: pencil.factorizations.get(),
+        lanczos_steps: steps,
+        slices: slices.len(),
+        max_residual,
+        max_orthogonality_error,
+    })
+}
+
+/// K X and M X for the columns of X.
+fn apply_both(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, x: &Mat<f64>) -> (Mat<f64>, Mat<f64>) {
+    let n = x.nrows();
+    let (mut kx, mut mx) = (Mat::<f64>::zeros(n, x.ncols()), Mat::<f64>::zeros(n, x.ncols()));
+    let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
+    for j in 0..x.ncols() {
+        let col: Vec<f64> = (0..n).map(|i| x[(i, j)]).collect();
+        matvec(k.as_ref(), &col, &mut a);
+        matvec(m.as_ref(), &col, &mut b);
+        for i in 0..n {
+            kx[(i, j)] = a[i];
+            mx[(i, j)] = b[i];
+        }
+    }
+    (kx, mx)
+}
+
+/// Convergence of a Ritz value: |beta_m s_m| <= RITZ_TOL |theta|.
+const RITZ_TOL: f64 = 1e-11;
+
+/// Relative width of the eigenvalue window within which vectors are M-orthogonalized.
+const CLUSTER: f64 = 0.05;
+
+/// Modified Gram–Schmidt in the M inner product of each vector against the earlier ones whose
+/// eigenvalue lies within `CLUSTER` of its own. Loss of orthogonality between computed
+/// eigenvectors grows as residual / gap, so only near neighbours (clusters, and neighbours
+/// from adjacent slices) need it; mixing vectors of nearly equal eigenvalues keeps residuals.
+fn orthonormalize_clusters(m: SparseColMatRef<'_, usize, f64>, pairs: &mut [(f64, Vec<f64>)]) {
+    let n = pairs.first().map_or(0, |p| p.1.len());
+    let mut mx: Vec<Vec<f64>> = Vec::with_capacity(pairs.len());
+    let mut first = 0;
+    for i in 0..pairs.len() {
+        while pairs[first].0 < pairs[i].0 * (1.0 - CLUSTER) {
+            first += 1;
+        }
+        let (done, rest) = pairs.split_at_mut(i);
+        let x = &mut rest[0].1;
+        for _ in 0..2 {
+            for (j, (_, xj)) in done.iter().enumerate().skip(first) {
+                let c = dot(&mx[j], x);
+                x.iter_mut().zip(xj).for_each(|(a, b)| *a -= c * b);
+            }
+        }
+        let mut y = vec![0.0; n];
+        matvec(m, x, &mut y);
+        let norm = dot(x, &y).sqrt();
+        x.iter_mut().for_each(|a| *a /= norm);
+        y.iter_mut().for_each(|a| *a /= norm);
+        mx.push(y);
+    }
+}
+
+/// Eigenvalues closer than this (relative) form a cluster, whose Ritz vectors may be mixtures.
+const TIGHT: f64 = 1e-3;
+
+/// Rayleigh–Ritz inside each cluster of nearly equal eigenvalues: the small pencil
+/// (X_cᵀ K X_c, X_cᵀ M X_c) separates the eigenvectors that Lanczos returned mixed. The
+/// rotation stays in the cluster's span, so orthogonality to the other vectors is kept.
+fn resolve_clusters(
+    k: &SparseColMat<usize, f64>,
+    m: &SparseColMat<usize, f64>,
+    values: &mut [f64],
+    vectors: &mut Mat<f64>,
+) -> Result<()> {
+    let mut start = 0;
+    while start < values.len() {
+        let mut end = start + 1;
+        while end < values.len() && values[end] - values[end - 1] <= TIGHT * values[end] {
+            end += 1;
+        }
+        if end - start > 1 {
+            let x = vectors.subcols(start, end - start).to_owned();
+            let (kx, mx) = apply_both(k, m, &x);
+            let sym = |a: Mat<f64>| Mat::from_fn(a.nrows(), a.ncols(), |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
+            let (v, y) = super::eigen::dense_generalized(&sym(x.transpose() * &kx), &sym(x.transpose() * &mx))?;
+            let refined = &x * &y;
+            vectors.subcols_mut(start, end - start).copy_from(&refined);
+            values[start..end].copy_from_slice(&v);
+        }
+        start = end;
+    }
+    Ok(())
+}
+
+/// Largest relative residual and largest deviation of Phiᵀ M Phi from the identity.
+pub fn check(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, values: &[f64], phi: &Mat<f64>) -> (f64, f64) {
+    let (kphi, mphi) = apply_both(k, m, phi);
+    let mut residual: f64 = 0.0;
+    for j in 0..phi.ncols() {
+        let (mut r, mut norm) = (0.0, 0.0);
+        for i in 0..phi.nrows() {
+            r += (kphi[(i, j)] - values[j] * mphi[(i, j)]).powi(2);
+            norm += kphi[(i, j)].powi(2);
+        }
+        residual = residual.max((r / norm).sqrt());
+    }
+    let g = phi.transpose() * &mphi;
+    let mut orth: f64 = 0.0;
+    for i in 0..g.nrows() {
+        for j in 0..g.ncols() {
+            orth = orth.max((g[(i, j)] - if i == j { 1.0 } else { 0.0 }).abs());
+        }
+    }
+    (residual, orth)
+}
+
+/// Lanczos on (K - sigma M)⁻¹ M for the `want` eigenvalues in [a, b); returns them with
+/// their vectors and the number of Lanczos steps taken.
+fn slice(pencil: &Pencil, a: f64, b: f64, want: usize, seed: u64) -> Result<(Vec<(f64, Vec<f64>)>, usize)> {
+    let n = pencil.k.nrows();
+    let mut sigma = (0.5 * (a.max(0.0).sqrt() + b.sqrt())).powi(2);
+    let ldlt = loop {
+        match pencil.shifted(sigma) {
+            Ok(f) => break f,
+            Err(Error::ZeroPivot { .. }) => sigma *= 1.0 + 1e-7,
+            Err(e) => return Err(e),
+        }
+    };
+    let m = pencil.m.as_ref();
+    let max_steps = n.min(4 * want + 80);
+    let mut rng = ChaCha8Rng::seed_from_u64(0x5eed ^ seed);
+    let mut q: Vec<Vec<f64>> = Vec::with_capacity(max_steps + 1);
+    let mut mq: Vec<Vec<f64>> = Vec::with_capacity(max_steps + 1);
+    let (mut alpha, mut beta) = (Vec::new(), Vec::new());
+    let mut v: Vec<f64> = (0..n).map(|_| StandardNormal.sample(&mut rng)).collect();
+    let mut mv = vec![0.0; n];
+    let mut w = Mat::<f64>::zeros(n, 1);
+    let mut scratch = vec![0.0; n];
+    loop {
+        // Orthogonalize the new vector against the basis twice (full reorthogonalization).
+        for _ in 0..2 {
+            for (qj, mqj) in q.iter().zip(&mq) {
+                let c = dot(mqj, &v);
+                v.iter_mut().zip(qj).for_each(|(x, y)| *x -= c * y);
+            }
+        }
+        matvec(m, &v, &mut mv);
+        let norm = dot(&v, &mv).sqrt();
+        if !q.is_empty() {
+            beta.push(norm);
+        }
+        let steps = q.len();
+        let invariant = norm <= 1e-12 * alpha.iter().fold(1e-300_f64, |s: f64, x: &f64| s.max(x.abs()));
+        if steps >= want && (steps % 10 == 0 || invariant || steps == max_steps) {
+            let (found, converged) = ritz(&q, &v, &alpha, &beta, sigma, a, b, invariant);
+            if converged == want {
+                return Ok((found, steps));
+            }
+            if converged > want {
+                return Err(Error::Eigen(format!(
+                    "{converged} Ritz values in [{a:.4e}, {b:.4e}) but the Sturm count says {want}"
+                )));
+            }
+            if invariant || steps == max_steps {
+                return Err(Error::Eigen(format!(
+                    "shift-invert Lanczos found {converged} of {want} eigenvalues in [{a:.4e}, {b:.4e}) after {steps} steps"
+                )));
+            }
+        }
+        if invariant {
+            return Err(Error::Eigen("Lanczos broke down before the slice converged".into()));
+        }
+        v.iter_mut().for_each(|x| *x /= norm);
+        mv.iter_mut().for_each(|x| *x /= norm);
+        // w = (K - sigma M)⁻¹ M v
+        for i in 0..n {
+            w[(i, 0)] = mv[i];
+        }
+        ldlt.solve_in_place(w.as_mut());
+        let mut next: Vec<f64> = (0..n).map(|i| w[(i, 0)]).collect();
+        // One step of iterative refinement: LDLᵀ without pivoting of an indefinite matrix can
+        // lose digits, which the Ritz estimates would not show.
+        pencil.shifted_matvec(sigma, &next, &mut scratch);
+        for i in 0..n {
+            w[(i, 0)] = mv[i] - scratch[i];
+        }
+        ldlt.solve_in_place(w.as_mut());
+        next.iter_mut().enumerate().for_each(|(i, x)| *x += w[(i, 0)]);
+        let a_j = dot(&mv, &next);
+        alpha.push(a_j);
+        next.iter_mut().zip(&v).for_each(|(x, y)| *x -= a_j * y);
+        if let (Some(prev), Some(&b_j)) = (q.last(), beta.last()) {
+            next.iter_mut().zip(prev).for_each(|(x, y)| *x -= b_j * y);
+        }
+        q.push(std::mem::take(&mut v));
+        mq.push(mv.clone());
+        v = next;
+    }
+}
+
+/// Ritz pairs of the Lanczos tridiagonal in [a, b) whose residual bound |beta_m s_m| is
+/// below `RITZ_TOL` |theta|; also how many there are. Each vector is purified (Ericsson &
+/// Ruhe 1980): x + (beta_m s_m / theta) q_{m+1} = (K - sigma M)⁻¹ M x / theta, which removes
+/// the high-frequency error that K would amplify in the residual. `next` is beta_m q_{m+1}.
+#[allow(clippy::too_many_arguments)]
+fn ritz(
+    q: &[Vec<f64>],
+    next: &[f64],
+    alpha: &[f64],
+    beta: &[f64],
+    sigma: f64,
+    a: f64,
+    b: f64,
+    exact: bool,
+) -> (Vec<(f64, Vec<f64>)>, usize) {
+    let m = alpha.len();
+    let t = Mat::from_fn(m, m, |i, j| {
+        if i == j {
+            alpha[i]
+        } else if i == j + 1 || j == i + 1 {
+            beta[i.min(j)]
+        } else {
+            0.0
+        }
+    });
+    let Ok(evd) = t.self_adjoint_eigen(Side::Lower) else { return (Vec::new(), 0) };
+    let (s, u) = (evd.S(), evd.U());
+    let tail = if exact { 0.0 } else { beta.get(m - 1).copied().unwrap_or(0.0) };
+    let n = q[0].len();
+    let mut found = Vec::new();
+    for i in 0..m {
+        let theta = s[i];
+        if theta.abs() < 1e-300 {
+            continue;
+        }
+        let lambda = sigma + 1.0 / theta;
+        if !(lambda >= a && lambda < b) || (tail * u[(m - 1, i)]).abs() > RITZ_TOL * theta.abs() {
+            continue;
+        }
+        let mut x = vec![0.0; n];
+        for (j, qj) in q.iter().enumerate() {
+            let c = u[(j, i)];
+            x.iter_mut().zip(qj).for_each(|(xi, qi)| *xi += c * qi);
+        }
+        if !exact {
+            let c = u[(m - 1, i)] / theta;
+            x.iter_mut().zip(next).for_each(|(xi, qi)| *xi += c * qi);
+        }
+        found.push((lambda, x));
+    }
+    let count = found.len();
+    (found, count)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::sparse::Triplet;
+
+    /// Fixed–fixed spring chain with lumped masses: lambda_k = (2 k/m)(1 - cos(k pi/(n+1)))
+    /// (closed form). Every eigenvalue below the bound is found, in several slices.
+    #[test]
+    fn spring_chain_closed_form() {
+        let (n, stiff, mass) = (400, 3.0, 2.0);
+        let mut tk = Vec::new();
+        let mut tm = Vec::new();
+        for i in 0..n {
+            tk.push(Triplet::new(i, i, 2.0 * stiff));
+            tm.push(Triplet::new(i, i, mass));
+            if i + 1 < n {
+                tk.push(Triplet::new(i, i + 1, -stiff));
+                tk.push(Triplet::new(i + 1, i, -stiff));
+                tm.push(Triplet::new(i, i + 1, 0.0));
+                tm.push(Triplet::new(i + 1, i, 0.0));
+            }
+        }
+        let k = SparseColMat::try_new_from_triplets(n, n, &tk).unwrap();
+        let m = SparseColMat::try_new_from_triplets(n, n, &tm).unwrap();
+        let exact: Vec<f64> = (1..=n)
+            .map(|j| 2.0 * stiff / mass * (1.0 - (j as f64 * std::f64::consts::PI / (n + 1) as f64).cos()))
+            .collect();
+        let bound = 0.5 * (exact[119] + exact[120]);
+        let modes = modes_below(&k, &m, bound, &EigenOptions { slice_size: 30, ..Default::default() }).unwrap();
+        assert_eq!(modes.values.len(), 120);
+        assert!(modes.slices >= 4);
+        for (got, want) in modes.values.iter().zip(&exact) {
+            assert!((got - want).abs() < 1e-10 * want, "{got} vs {want}");
+        }
+    }
+}
