@@ -1,10 +1,13 @@
 //! Default 2D case (Table 3.1, 4 elements per bay): assembly, the static stiffness window of
-//! seats 55–67, and the 1501-frequency receptance sweep (two excitations), on one thread.
+//! seats 55–67, the 1501-frequency receptance sweep (two excitations), and the modal basis
+//! below 1500 Hz (real modes alone, and with the complex modes), on one thread.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use slabtrack::analysis::modal::modal_basis;
 use slabtrack::analysis::{TrackModel2d, receptance, stiffness};
-use slabtrack::model::analyses::{ReceptanceSettings, StiffnessWindow};
+use slabtrack::model::analyses::{ModalSettings, ReceptanceSettings, StiffnessWindow};
 use slabtrack::model::track2d::Track2d;
+use slabtrack::solve::lanczos::{self, EigenOptions};
 use std::hint::black_box;
 
 fn track2d(c: &mut Criterion) {
@@ -29,6 +32,14 @@ fn track2d(c: &mut Criterion) {
                 receptance::receptance(&m, &ReceptanceSettings::default(), None).unwrap()
             })
         })
+    });
+    g.bench_function("modes_below_1500hz", |b| {
+        let s = &model.system;
+        let lambda_max = (2.0 * std::f64::consts::PI * 1500.0f64).powi(2);
+        b.iter(|| lanczos::modes_below(&s.stiffness, &s.mass, lambda_max, &EigenOptions::default()).unwrap())
+    });
+    g.bench_function("modal_basis_1500hz_with_complex_modes", |b| {
+        b.iter(|| modal_basis(&model, &ModalSettings::default()).unwrap())
     });
     g.finish();
 }

@@ -334,3 +334,38 @@ fn odd_documents_never_panic() {
         assert!(msg.contains("error:") && !msg.contains("panicked"), "{doc:?}: {msg}");
     }
 }
+
+/// The modal analyses through the binary: `modes` writes the real and complex modes, the modal
+/// receptance agrees with the direct one at low frequency, and the summaries report the basis.
+#[test]
+fn modes_table_and_modal_receptance() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        dir.path(),
+        "modal.yaml",
+        concat!(
+            "study: modal\nbase: {geometry: {bays: 30}, modes: {f_max: 1500 Hz}}\nanalyses:\n  modes: {}\n",
+            "  receptance: {seat: 15, excitations: [seat], f_max: 200 Hz, f_step: 10 Hz}\n",
+            "grid:\n  analyses.receptance.method: [direct, modal]\n",
+        ),
+    );
+    let o = study(&["run", spec.to_str().unwrap(), "--out", "out"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let modes = read(&dir.path().join("out/modes.parquet"));
+    let cases = read(&dir.path().join("out/cases.parquet"));
+    let count = cases.column("modes_count").unwrap().i64().unwrap().get(0).unwrap() as usize;
+    assert!(count > 20, "{count} modes");
+    let kind = modes.column("kind").unwrap().str().unwrap();
+    let real = (0..modes.height()).filter(|&i| kind.get(i) == Some("real")).count();
+    assert_eq!(real, 2 * count, "two cases, each with its real modes");
+    let fmax = cases.column("modes_max_hz").unwrap().f64().unwrap().get(0).unwrap();
+    assert!(fmax < 1500.0 && fmax > 1000.0, "{fmax}");
+    let r = read(&dir.path().join("out/receptance.parquet"));
+    let abs = r.column("abs_m_per_n").unwrap().f64().unwrap();
+    let n = r.height() / 4;
+    for i in 0..n {
+        // rows: case 0 (direct) rail, slab; case 1 (modal) rail, slab
+        let (d, m) = (abs.get(i).unwrap(), abs.get(2 * n + i).unwrap());
+        assert!((d - m).abs() < 0.01 * d, "row {i}: direct {d} vs modal {m}");
+    }
+}

@@ -157,6 +157,13 @@ pub fn modes_below(
         })
         .collect();
     resolve_clusters(k, m, &mut values, &mut vectors)?;
+    if refine_inaccurate(&pencil, &mut values, &mut vectors, 0.1 * opts.residual_tol)? {
+        let mut refined: Vec<(f64, Vec<f64>)> =
+            values.iter().enumerate().map(|(j, &l)| (l, (0..n).map(|i| vectors[(i, j)]).collect())).collect();
+        orthonormalize_clusters(m.as_ref(), &mut refined);
+        vectors = Mat::from_fn(n, refined.len(), |i, j| refined[j].1[i]);
+        resolve_clusters(k, m, &mut values, &mut vectors)?;
+    }
     let (max_residual, max_orthogonality_error) = check(k, m, &values, &vectors);
     if max_residual > opts.residual_tol || max_orthogonality_error > opts.orthogonality_tol {
         return Err(Error::Eigen(format!(
@@ -225,6 +232,53 @@ fn orthonormalize_clusters(m: SparseColMatRef<'_, usize, f64>, pairs: &mut [(f64
         y.iter_mut().for_each(|a| *a /= norm);
         mx.push(y);
     }
+}
+
+/// Inverse iteration, shifted just off its own Rayleigh quotient, for every pair whose residual
+/// exceeds `tol` (Lanczos vectors of eigenvalues far from the slice's shift can carry a small
+/// error that the Ritz estimate does not show). Returns whether any pair was refined.
+fn refine_inaccurate(pencil: &Pencil, values: &mut [f64], vectors: &mut Mat<f64>, tol: f64) -> Result<bool> {
+    let n = vectors.nrows();
+    let (kx, mx) = apply_both(pencil.k, pencil.m, vectors);
+    let mut any = false;
+    for j in 0..values.len() {
+        let (mut r, mut norm) = (0.0, 0.0);
+        for i in 0..n {
+            r += (kx[(i, j)] - values[j] * mx[(i, j)]).powi(2);
+            norm += kx[(i, j)].powi(2);
+        }
+        if (r / norm).sqrt() <= tol {
+            continue;
+        }
+        any = true;
+        let mut shift = values[j] * (1.0 + 1e-9);
+        let ldlt = loop {
+            match pencil.shifted(shift) {
+                Ok(f) => break f,
+                Err(Error::ZeroPivot { .. }) => shift *= 1.0 + 1e-9,
+                Err(e) => return Err(e),
+            }
+        };
+        let mut x: Vec<f64> = (0..n).map(|i| vectors[(i, j)]).collect();
+        let (mut y, mut w) = (vec![0.0; n], Mat::<f64>::zeros(n, 1));
+        for _ in 0..2 {
+            matvec(pencil.m.as_ref(), &x, &mut y);
+            for i in 0..n {
+                w[(i, 0)] = y[i];
+            }
+            ldlt.solve_in_place(w.as_mut());
+            x = (0..n).map(|i| w[(i, 0)]).collect();
+            matvec(pencil.m.as_ref(), &x, &mut y);
+            let s = dot(&x, &y).sqrt();
+            x.iter_mut().for_each(|v| *v /= s);
+        }
+        matvec(pencil.k.as_ref(), &x, &mut y);
+        values[j] = dot(&x, &y);
+        for i in 0..n {
+            vectors[(i, j)] = x[i];
+        }
+    }
+    Ok(any)
 }
 
 /// Eigenvalues closer than this (relative) form a cluster, whose Ritz vectors may be mixtures.
