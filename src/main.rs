@@ -201,6 +201,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     report.failed.len(),
                     report.out_dir.display()
                 );
+                if report.modal_bases > 0 {
+                    println!(
+                        "{}: {} modal basis(es) computed, shared by the cases on the same track",
+                        plan.name, report.modal_bases
+                    );
+                }
             }
             if !report.failed.is_empty() {
                 eprintln!("{} case(s) failed:", report.failed.len());

@@ -81,6 +81,7 @@ type Shared = Arc<OnceLock<std::result::Result<Arc<ModalBasis>, String>>>;
 #[derive(Default)]
 pub struct ModalStore {
     entries: Mutex<HashMap<String, (Shared, usize)>>,
+    computed: std::sync::atomic::AtomicUsize,
 }
 
 /// The key of a case's modal basis, if it needs one.
@@ -97,7 +98,12 @@ impl ModalStore {
         for key in configs.into_iter().filter_map(modal_key) {
             entries.entry(key).or_insert_with(|| (Shared::default(), 0)).1 += 1;
         }
-        ModalStore { entries: Mutex::new(entries) }
+        ModalStore { entries: Mutex::new(entries), computed: Default::default() }
+    }
+
+    /// How many bases were computed so far.
+    pub fn computed(&self) -> usize {
+        self.computed.load(std::sync::atomic::Ordering::SeqCst)
     }
 
     fn get(&self, config: &CaseConfig, model: &TrackModel2d) -> Result<Arc<ModalBasis>> {
@@ -107,8 +113,12 @@ impl ModalStore {
             let entry = map.entry(key.clone()).or_insert_with(|| (Shared::default(), 1));
             entry.0.clone()
         };
-        let result =
-            shared.get_or_init(|| modal_basis(model, &config.modes).map(Arc::new).map_err(|e| e.to_string())).clone();
+        let result = shared
+            .get_or_init(|| {
+                self.computed.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                modal_basis(model, &config.modes).map(Arc::new).map_err(|e| e.to_string())
+            })
+            .clone();
         let mut map = self.entries.lock().expect("modal store lock");
         if let Some(entry) = map.get_mut(&key) {
             entry.1 = entry.1.saturating_sub(1);
@@ -168,4 +178,35 @@ pub fn run_case(config: &CaseConfig, store: &ModalStore) -> Result<CaseOutput> {
         out.tables.push(("receptance".into(), receptance_table(&curves)));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::analyses::ReceptanceSettings;
+
+    /// Cases that differ only outside the track (here the receptance seat) share one modal
+    /// basis; a case on another track gets its own; the entries are dropped when done.
+    #[test]
+    fn modal_basis_is_computed_once_per_track() {
+        let mut a = CaseConfig::default();
+        a.track.geometry.bays = 20;
+        a.analyses.receptance = Some(ReceptanceSettings {
+            seat: 5,
+            f_max: 50.0,
+            f_step: 25.0,
+            method: ReceptanceMethod::Modal,
+            ..Default::default()
+        });
+        let mut b = a.clone();
+        b.analyses.receptance.as_mut().unwrap().seat = 9;
+        let mut c = a.clone();
+        c.track.pads.stiffness *= 2.0;
+        let store = ModalStore::for_cases([&a, &b, &c]);
+        for config in [&a, &b, &c] {
+            run_case(config, &store).unwrap();
+        }
+        assert_eq!(store.computed(), 2);
+        assert!(store.entries.lock().unwrap().is_empty());
+    }
 }

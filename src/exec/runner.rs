@@ -66,6 +66,8 @@ pub struct CaseResult {
 pub struct StudyReport {
     pub ok: usize,
     pub cached: usize,
+    /// Modal bases computed (cases on the same track share one).
+    pub modal_bases: usize,
     /// (case index, case id, error)
     pub failed: Vec<(usize, String, String)>,
     pub out_dir: PathBuf,
@@ -134,7 +136,13 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
     write_tables(plan, &results, opts)?;
     let failed: Vec<_> =
         results.iter().filter_map(|r| r.outcome.as_ref().err().map(|e| (r.index, r.id.clone(), e.clone()))).collect();
-    Ok(StudyReport { ok: results.len() - failed.len(), cached, failed, out_dir: opts.out_dir.clone() })
+    Ok(StudyReport {
+        ok: results.len() - failed.len(),
+        cached,
+        modal_bases: store.computed(),
+        failed,
+        out_dir: opts.out_dir.clone(),
+    })
 }
 
 fn scalar(v: &Value) -> Scalar {

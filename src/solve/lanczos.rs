@@ -77,19 +77,6 @@ impl<'a> Pencil<'a> {
         self.symbolic.factor(SparseColMatRef::new(self.k.symbolic(), &values))
     }
 
-    /// y = (K - sigma M) x
-    fn shifted_matvec(&self, sigma: f64, x: &[f64], y: &mut [f64]) {
-        y.fill(0.0);
-        let (k, m) = (self.k.as_ref(), self.m.as_ref());
-        for (j, &xj) in x.iter().enumerate() {
-            if xj != 0.0 {
-                for ((i, &kv), &mv) in k.row_idx_of_col(j).zip(k.val_of_col(j)).zip(m.val_of_col(j)) {
-                    y[i] += (kv - sigma * mv) * xj;
-                }
-            }
-        }
-    }
-
     /// Number of eigenvalues below `s` (nudging `s` off an eigenvalue if it hits one).
     fn count(&self, s: f64) -> Result<(f64, usize)> {
         let mut s = s;
@@ -164,6 +151,7 @@ pub fn modes_below(
         vectors = Mat::from_fn(n, refined.len(), |i, j| refined[j].1[i]);
         resolve_clusters(k, m, &mut values, &mut vectors)?;
     }
+    lowdin(m, &mut vectors);
     let (max_residual, max_orthogonality_error) = check(k, m, &values, &vectors);
     if max_residual > opts.residual_tol || max_orthogonality_error > opts.orthogonality_tol {
         return Err(Error::Eigen(format!(
@@ -184,19 +172,7 @@ pub fn modes_below(
 
 /// K X and M X for the columns of X.
 fn apply_both(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, x: &Mat<f64>) -> (Mat<f64>, Mat<f64>) {
-    let n = x.nrows();
-    let (mut kx, mut mx) = (Mat::<f64>::zeros(n, x.ncols()), Mat::<f64>::zeros(n, x.ncols()));
-    let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
-    for j in 0..x.ncols() {
-        let col: Vec<f64> = (0..n).map(|i| x[(i, j)]).collect();
-        matvec(k.as_ref(), &col, &mut a);
-        matvec(m.as_ref(), &col, &mut b);
-        for i in 0..n {
-            kx[(i, j)] = a[i];
-            mx[(i, j)] = b[i];
-        }
-    }
-    (kx, mx)
+    (k * x, m * x)
 }
 
 /// Convergence of a Ritz value: |beta_m s_m| <= RITZ_TOL |theta|.
@@ -281,6 +257,25 @@ fn refine_inaccurate(pencil: &Pencil, values: &mut [f64], vectors: &mut Mat<f64>
     Ok(any)
 }
 
+/// Symmetric (Löwdin) M-orthonormalization to first order, Phi <- Phi (I - E/2) with
+/// E = Phiᵀ M Phi - I: the smallest change of every vector that removes the remaining
+/// non-orthogonality (of order 1e-10, so the neglected second-order term is below 1e-19).
+fn lowdin(m: &SparseColMat<usize, f64>, phi: &mut Mat<f64>) {
+    if phi.ncols() == 0 {
+        return;
+    }
+    let mut e = phi.transpose() * (m * &*phi);
+    for i in 0..e.nrows() {
+        e[(i, i)] -= 1.0;
+    }
+    let correction = &*phi * &e;
+    for j in 0..phi.ncols() {
+        for i in 0..phi.nrows() {
+            phi[(i, j)] -= 0.5 * correction[(i, j)];
+        }
+    }
+}
+
 /// Eigenvalues closer than this (relative) form a cluster, whose Ritz vectors may be mixtures.
 const TIGHT: f64 = 1e-3;
 
@@ -350,32 +345,44 @@ fn slice(pencil: &Pencil, a: f64, b: f64, want: usize, seed: u64) -> Result<(Vec
     let m = pencil.m.as_ref();
     let max_steps = n.min(4 * want + 80);
     let mut rng = ChaCha8Rng::seed_from_u64(0x5eed ^ seed);
-    let mut q: Vec<Vec<f64>> = Vec::with_capacity(max_steps + 1);
-    let mut mq: Vec<Vec<f64>> = Vec::with_capacity(max_steps + 1);
+    // Lanczos vectors and their M-images as columns, for classical Gram–Schmidt with the DGKS
+    // second pass when the first removed most of the vector (Daniel, Gragg, Kaufman & Stewart,
+    // Math. Comp. 30 (1976) 772), done with matrix–vector kernels.
+    let mut q = Mat::<f64>::zeros(n, max_steps);
+    let mut mq = Mat::<f64>::zeros(n, max_steps);
+    let mut len = 0;
     let (mut alpha, mut beta) = (Vec::new(), Vec::new());
-    let mut v: Vec<f64> = (0..n).map(|_| StandardNormal.sample(&mut rng)).collect();
+    let mut v = Mat::<f64>::from_fn(n, 1, |_, _| StandardNormal.sample(&mut rng));
     let mut mv = vec![0.0; n];
-    let mut w = Mat::<f64>::zeros(n, 1);
-    let mut scratch = vec![0.0; n];
     loop {
-        // Orthogonalize the new vector against the basis twice (full reorthogonalization).
+        let m_norm = |v: &Mat<f64>, mv: &mut Vec<f64>| {
+            let vs: Vec<f64> = (0..n).map(|i| v[(i, 0)]).collect();
+            matvec(m, &vs, mv);
+            (dot(&vs, mv).sqrt(), vs)
+        };
+        let (mut norm, mut vs) = m_norm(&v, &mut mv);
         for _ in 0..2 {
-            for (qj, mqj) in q.iter().zip(&mq) {
-                let c = dot(mqj, &v);
-                v.iter_mut().zip(qj).for_each(|(x, y)| *x -= c * y);
+            if len == 0 {
+                break;
+            }
+            let c = mq.subcols(0, len).transpose() * &v;
+            v -= q.subcols(0, len) * &c;
+            let before = norm;
+            (norm, vs) = m_norm(&v, &mut mv);
+            if norm > std::f64::consts::FRAC_1_SQRT_2 * before {
+                break;
             }
         }
-        matvec(m, &v, &mut mv);
-        let norm = dot(&v, &mv).sqrt();
-        if !q.is_empty() {
+        if len > 0 {
             beta.push(norm);
         }
-        let steps = q.len();
+        let steps = len;
         let invariant = norm <= 1e-12 * alpha.iter().fold(1e-300_f64, |s: f64, x: &f64| s.max(x.abs()));
         if steps >= want && (steps % 10 == 0 || invariant || steps == max_steps) {
-            let (found, converged) = ritz(&q, &v, &alpha, &beta, sigma, a, b, invariant);
+            let found = ritz(&alpha, &beta, sigma, a, b, invariant);
+            let converged = found.len();
             if converged == want {
-                return Ok((found, steps));
+                return Ok((purify(pencil, &ldlt, ritz_vectors(&q, len, found))?, steps));
             }
             if converged > want {
                 return Err(Error::Eigen(format!(
@@ -391,49 +398,55 @@ fn slice(pencil: &Pencil, a: f64, b: f64, want: usize, seed: u64) -> Result<(Vec
         if invariant {
             return Err(Error::Eigen("Lanczos broke down before the slice converged".into()));
         }
-        v.iter_mut().for_each(|x| *x /= norm);
-        mv.iter_mut().for_each(|x| *x /= norm);
-        // w = (K - sigma M)⁻¹ M v
         for i in 0..n {
-            w[(i, 0)] = mv[i];
+            q[(i, len)] = vs[i] / norm;
+            mq[(i, len)] = mv[i] / norm;
         }
+        // w = (K - sigma M)⁻¹ M q_j, then the three-term recurrence.
+        let mut w = mq.subcols(0, len + 1).col(len).to_owned().as_mat().to_owned();
         ldlt.solve_in_place(w.as_mut());
-        let mut next: Vec<f64> = (0..n).map(|i| w[(i, 0)]).collect();
-        // One step of iterative refinement: LDLᵀ without pivoting of an indefinite matrix can
-        // lose digits, which the Ritz estimates would not show.
-        pencil.shifted_matvec(sigma, &next, &mut scratch);
-        for i in 0..n {
-            w[(i, 0)] = mv[i] - scratch[i];
-        }
-        ldlt.solve_in_place(w.as_mut());
-        next.iter_mut().enumerate().for_each(|(i, x)| *x += w[(i, 0)]);
-        let a_j = dot(&mv, &next);
+        let a_j: f64 = (0..n).map(|i| mq[(i, len)] * w[(i, 0)]).sum();
         alpha.push(a_j);
-        next.iter_mut().zip(&v).for_each(|(x, y)| *x -= a_j * y);
-        if let (Some(prev), Some(&b_j)) = (q.last(), beta.last()) {
-            next.iter_mut().zip(prev).for_each(|(x, y)| *x -= b_j * y);
+        for i in 0..n {
+            w[(i, 0)] -= a_j * q[(i, len)];
+            if len > 0 {
+                w[(i, 0)] -= beta[len - 1] * q[(i, len - 1)];
+            }
         }
-        q.push(std::mem::take(&mut v));
-        mq.push(mv.clone());
-        v = next;
+        len += 1;
+        v = w;
     }
 }
 
-/// Ritz pairs of the Lanczos tridiagonal in [a, b) whose residual bound |beta_m s_m| is
-/// below `RITZ_TOL` |theta|; also how many there are. Each vector is purified (Ericsson &
-/// Ruhe 1980): x + (beta_m s_m / theta) q_{m+1} = (K - sigma M)⁻¹ M x / theta, which removes
-/// the high-frequency error that K would amplify in the residual. `next` is beta_m q_{m+1}.
-#[allow(clippy::too_many_arguments)]
-fn ritz(
-    q: &[Vec<f64>],
-    next: &[f64],
-    alpha: &[f64],
-    beta: &[f64],
-    sigma: f64,
-    a: f64,
-    b: f64,
-    exact: bool,
-) -> (Vec<(f64, Vec<f64>)>, usize) {
+/// Purifies the converged vectors of a slice: one application of (K - sigma M)⁻¹ M, which damps
+/// the rounding noise that every Lanczos vector carries in the high-frequency modes (and that
+/// K amplifies in the residual) by (lambda - sigma) / (lambda_high - sigma); then a
+/// Rayleigh–Ritz step on the slice's vectors, whose eigenvalues span a narrow range, removes
+/// what the purification mixed in from the slice's other modes.
+fn purify(pencil: &Pencil, ldlt: &Ldlt, found: Vec<(f64, Vec<f64>)>) -> Result<Vec<(f64, Vec<f64>)>> {
+    let n = pencil.k.nrows();
+    if found.is_empty() {
+        return Ok(found);
+    }
+    let mut x = Mat::<f64>::zeros(n, found.len());
+    let mut mx = vec![0.0; n];
+    for (j, (_, v)) in found.iter().enumerate() {
+        matvec(pencil.m.as_ref(), v, &mut mx);
+        for i in 0..n {
+            x[(i, j)] = mx[i];
+        }
+    }
+    ldlt.solve_in_place(x.as_mut());
+    let (kx, mxx) = apply_both(pencil.k, pencil.m, &x);
+    let sym = |a: Mat<f64>| Mat::from_fn(a.nrows(), a.ncols(), |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
+    let (values, y) = super::eigen::dense_generalized(&sym(x.transpose() * &kx), &sym(x.transpose() * &mxx))?;
+    let refined = &x * &y;
+    Ok(values.into_iter().enumerate().map(|(j, l)| (l, (0..n).map(|i| refined[(i, j)]).collect())).collect())
+}
+
+/// Converged Ritz values of the Lanczos tridiagonal in [a, b): those whose residual bound
+/// |beta_m s_m| is below `RITZ_TOL` |theta|, as (lambda, s), s the eigenvector of T.
+fn ritz(alpha: &[f64], beta: &[f64], sigma: f64, a: f64, b: f64, exact: bool) -> Vec<(f64, Vec<f64>)> {
     let m = alpha.len();
     let t = Mat::from_fn(m, m, |i, j| {
         if i == j {
@@ -444,33 +457,29 @@ fn ritz(
             0.0
         }
     });
-    let Ok(evd) = t.self_adjoint_eigen(Side::Lower) else { return (Vec::new(), 0) };
+    let Ok(evd) = t.self_adjoint_eigen(Side::Lower) else { return Vec::new() };
     let (s, u) = (evd.S(), evd.U());
     let tail = if exact { 0.0 } else { beta.get(m - 1).copied().unwrap_or(0.0) };
-    let n = q[0].len();
-    let mut found = Vec::new();
-    for i in 0..m {
-        let theta = s[i];
-        if theta.abs() < 1e-300 {
-            continue;
-        }
-        let lambda = sigma + 1.0 / theta;
-        if !(lambda >= a && lambda < b) || (tail * u[(m - 1, i)]).abs() > RITZ_TOL * theta.abs() {
-            continue;
-        }
-        let mut x = vec![0.0; n];
-        for (j, qj) in q.iter().enumerate() {
-            let c = u[(j, i)];
-            x.iter_mut().zip(qj).for_each(|(xi, qi)| *xi += c * qi);
-        }
-        if !exact {
-            let c = u[(m - 1, i)] / theta;
-            x.iter_mut().zip(next).for_each(|(xi, qi)| *xi += c * qi);
-        }
-        found.push((lambda, x));
-    }
-    let count = found.len();
-    (found, count)
+    (0..m)
+        .filter_map(|i| {
+            let theta = s[i];
+            let lambda = sigma + 1.0 / theta;
+            let converged = (tail * u[(m - 1, i)]).abs() <= RITZ_TOL * theta.abs();
+            (theta.abs() > 1e-300 && lambda >= a && lambda < b && converged)
+                .then(|| (lambda, (0..m).map(|j| u[(j, i)]).collect()))
+        })
+        .collect()
+}
+
+/// The Ritz vectors Q s of converged Ritz values (Q: the first `len` columns of `q`).
+fn ritz_vectors(q: &Mat<f64>, len: usize, found: Vec<(f64, Vec<f64>)>) -> Vec<(f64, Vec<f64>)> {
+    found
+        .into_iter()
+        .map(|(lambda, s)| {
+            let x = q.subcols(0, len) * Mat::from_fn(len, 1, |i, _| s[i]);
+            (lambda, (0..q.nrows()).map(|i| x[(i, 0)]).collect())
+        })
+        .collect()
 }
 
 #[cfg(test)]
