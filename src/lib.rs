@@ -12,6 +12,7 @@
 
 pub mod analysis;
 pub mod assembly;
+pub mod dynamics;
 pub mod error;
 pub mod exec;
 pub mod fem;

@@ -1,0 +1,154 @@
+//! Rail irregularities added to the wheel–rail contact (thesis eq. 2.28, sections 3.3.2, 4.1.3).
+
+use super::spectrum::third_octave_edges;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rustfft::FftPlanner;
+use rustfft::num_complex::Complex64;
+
+/// ISO 3095:2013 rail roughness limit: (nominal band centre wavelength [m], level [dB re 1 um],
+/// part of the standard). Transcribed in shared/reference/iso3095-rail-roughness-limit.csv;
+/// the rows at 50 cm and longer continue the 40–20 cm slope and are not in the standard.
+pub const ISO3095_LIMIT: &[(f64, f64, bool)] = &[
+    (1.00, 25.1, false),
+    (0.80, 23.1, false),
+    (0.63, 21.1, false),
+    (0.50, 19.1, false),
+    (0.40, 17.1, true),
+    (0.315, 15.0, true),
+    (0.25, 13.0, true),
+    (0.20, 11.0, true),
+    (0.16, 9.0, true),
+    (0.125, 7.0, true),
+    (0.10, 4.9, true),
+    (0.08, 2.9, true),
+    (0.063, 0.9, true),
+    (0.05, -1.1, true),
+    (0.04, -3.2, true),
+    (0.0315, -5.0, true),
+    (0.025, -5.6, true),
+    (0.02, -6.2, true),
+    (0.016, -6.8, true),
+    (0.0125, -7.4, true),
+    (0.01, -8.0, true),
+    (0.008, -8.6, true),
+    (0.0063, -9.2, true),
+    (0.005, -9.8, true),
+    (0.004, -10.4, true),
+    (0.00315, -11.0, true),
+];
+
+/// A profile z(x) [m] sampled at x = i dx from 0, periodic over its length.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile {
+    pub dx: f64,
+    pub z: Vec<f64>,
+}
+
+impl Profile {
+    pub fn length(&self) -> f64 {
+        self.dx * self.z.len() as f64
+    }
+
+    /// z(x) by linear interpolation, periodic.
+    pub fn at(&self, x: f64) -> f64 {
+        let s = (x / self.dx).rem_euclid(self.z.len() as f64);
+        let i = s.floor() as usize % self.z.len();
+        let t = s - s.floor();
+        self.z[i] * (1.0 - t) + self.z[(i + 1) % self.z.len()] * t
+    }
+}
+
+/// A broadband random roughness whose one-third-octave band levels equal the ISO 3095 limit
+/// for bands with centres in [lambda_min, lambda_max]: in each band, one sinusoid on every
+/// Fourier bin k / L of the record inside the band, of amplitude r_b sqrt(2 / N_b) (r_b the
+/// band RMS 1 um x 10^(L_b / 20), N_b the bins in the band) and a random phase from `seed`;
+/// synthesised by an inverse FFT, so the record is exactly periodic. `length / dx` samples.
+pub fn iso3095(length: f64, dx: f64, lambda_min: f64, lambda_max: f64, seed: u64) -> Profile {
+    let n = (length / dx).round() as usize;
+    let record = n as f64 * dx;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut spectrum = vec![Complex64::new(0.0, 0.0); n];
+    for &(centre, level, _) in ISO3095_LIMIT.iter().rev() {
+        if centre < lambda_min * (1.0 - 1e-9) || centre > lambda_max * (1.0 + 1e-9) {
+            continue;
+        }
+        let (short, long) = third_octave_edges(centre);
+        let bins: Vec<usize> = (1..n.div_ceil(2))
+            .filter(|&k| {
+                let f = k as f64 / record;
+                f > 1.0 / long && f <= 1.0 / short
+            })
+            .collect();
+        let rms = 1e-6 * 10f64.powf(level / 20.0);
+        let amplitude = rms * (2.0 / bins.len().max(1) as f64).sqrt();
+        for k in bins {
+            let phase = rng.random::<f64>() * std::f64::consts::TAU;
+            // z_j = Σ a cos(2 pi k j / n + phi) from the inverse DFT of (a/2) e^{i phi} at k, n - k.
+            let c = Complex64::from_polar(0.5 * amplitude, phase);
+            spectrum[k] = c;
+            spectrum[n - k] = c.conj();
+        }
+    }
+    FftPlanner::new().plan_fft_inverse(n).process(&mut spectrum);
+    Profile { dx, z: spectrum.iter().map(|c| c.re).collect() }
+}
+
+/// A harmonic irregularity z = A sin(2 pi (x - x0) / lambda) on [x0, x1], faded in and out over
+/// `ramp` metres with raised-cosine tapers.
+pub fn harmonic(x: f64, amplitude: f64, wavelength: f64, x0: f64, x1: f64, ramp: f64) -> f64 {
+    if x < x0 || x > x1 {
+        return 0.0;
+    }
+    let taper =
+        |d: f64| if ramp > 0.0 && d < ramp { 0.5 * (1.0 - (std::f64::consts::PI * d / ramp).cos()) } else { 1.0 };
+    amplitude * (std::f64::consts::TAU * (x - x0) / wavelength).sin() * taper(x - x0) * taper(x1 - x)
+}
+
+/// Wheel-flat depth profile, the standard rounded flat (Nielsen & Igeland 1995): the wheel
+/// centre drops by d/2 (1 - cos(2 pi s / l)) over the flat length l each revolution, s the
+/// rolled distance since the flat's start (modulo the circumference).
+pub fn wheel_flat(rolled: f64, circumference: f64, length: f64, depth: f64) -> f64 {
+    let s = rolled.rem_euclid(circumference);
+    if s < length { 0.5 * depth * (1.0 - (std::f64::consts::TAU * s / length).cos()) } else { 0.0 }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::spectrum::{one_sided_power, third_octave_level};
+
+    /// The generated roughness, re-analysed into one-third-octave bands by an FFT of the whole
+    /// record, meets the ISO 3095 limit within 1 dB in every band from 2 cm to 1 m, has no
+    /// energy outside that range, and is reproduced from its seed.
+    #[test]
+    fn iso3095_profile_reanalysed_in_third_octaves() {
+        let (length, dx) = (78.0, 0.002);
+        let p = iso3095(length, dx, 0.02, 1.0, 42);
+        for &(centre, level, _) in ISO3095_LIMIT.iter().filter(|r| r.0 >= 0.02 && r.0 <= 1.0) {
+            let measured = third_octave_level(&p.z, dx, centre);
+            assert!((measured - level).abs() < 1.0, "{} cm: {measured:.2} dB vs {level} dB", centre * 100.0);
+        }
+        let (short, _) = third_octave_edges(0.02);
+        let (_, long) = third_octave_edges(1.0);
+        let outside: f64 = one_sided_power(&p.z, dx)
+            .iter()
+            .filter(|(f, _)| *f <= 1.0 / long || *f > 1.0 / short)
+            .map(|(_, pw)| pw)
+            .sum();
+        let total: f64 = p.z.iter().map(|z| z * z).sum::<f64>() / p.z.len() as f64;
+        assert!(outside < 1e-12 * total, "{outside} of {total}");
+        assert_eq!(p, iso3095(length, dx, 0.02, 1.0, 42));
+        assert_ne!(p.z, iso3095(length, dx, 0.02, 1.0, 43).z);
+    }
+
+    #[test]
+    fn harmonic_and_wheel_flat_shapes() {
+        assert_eq!(harmonic(0.5, 1e-4, 1.0, 1.0, 5.0, 0.5), 0.0);
+        assert!((harmonic(3.25, 1e-4, 1.0, 1.0, 5.0, 0.5) - 1e-4).abs() < 1e-15);
+        assert!(harmonic(1.1, 1e-4, 1.0, 1.0, 5.0, 0.5).abs() < 1e-4 * (std::f64::consts::TAU * 0.1).sin());
+        assert!((wheel_flat(0.025, 2.88, 0.05, 1e-4) - 1e-4).abs() < 1e-15);
+        assert_eq!(wheel_flat(1.0, 2.88, 0.05, 1e-4), 0.0);
+        assert!((wheel_flat(2.88 + 0.025, 2.88, 0.05, 1e-4) - 1e-4).abs() < 1e-12);
+    }
+}

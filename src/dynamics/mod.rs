@@ -1,0 +1,8 @@
+//! Vehicle–track interaction (thesis sections 2.3, 3.3.2, Table 3.2): the bogie, the Hertz
+//! wheel–rail contact and the rail irregularities. (The coupled time integration of DIFF is
+//! not here yet.)
+
+pub mod contact;
+pub mod irregularity;
+pub mod spectrum;
+pub mod vehicle;
