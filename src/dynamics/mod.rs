@@ -3,6 +3,8 @@
 //! not here yet.)
 
 pub mod contact;
+pub mod fe_track;
+pub mod interaction;
 pub mod irregularity;
 pub mod spectrum;
 pub mod vehicle;

@@ -1,0 +1,293 @@
+//! Vertical vehicle–track interaction in the time domain by direct Newmark integration
+//! (average acceleration, gamma = 1/2, beta = 1/4) of the track and the bogie in physical
+//! coordinates, coupled through nonlinear Hertz contact (thesis sections 2.3, 3.3.2). This is
+//! the independent check for the modal (DIFF) integrator; it is exact in the linear parts and
+//! unconditionally stable, and the contact forces are solved at every step by Newton's method.
+//!
+//! Sign convention: vertical displacements and forces are positive downwards; the compression
+//! of contact i is delta_i = z_wi - w(x_i) + r(x_i), with w the rail deflection under the wheel
+//! (the beam element's own interpolation, thesis eq. 2.9) and r the rail irregularity (a bump
+//! is positive). The wheel loads F_i = C_H max(delta_i, 0)^1.5 push the rail down and the
+//! wheels up. The run starts from the static equilibrium of the bogie on the track.
+
+use super::contact;
+use super::vehicle::Bogie;
+use crate::error::{Error, Result};
+
+/// Newmark coefficients for a step dt (Bathe, Finite Element Procedures, 1996, table 9.3).
+#[derive(Debug, Clone, Copy)]
+pub struct Newmark {
+    pub a0: f64,
+    pub a1: f64,
+    pub a2: f64,
+    pub a3: f64,
+    pub a4: f64,
+    pub a5: f64,
+    pub a6: f64,
+    pub a7: f64,
+}
+
+impl Newmark {
+    pub fn average_acceleration(dt: f64) -> Self {
+        let (gamma, beta) = (0.5, 0.25);
+        Newmark {
+            a0: 1.0 / (beta * dt * dt),
+            a1: gamma / (beta * dt),
+            a2: 1.0 / (beta * dt),
+            a3: 1.0 / (2.0 * beta) - 1.0,
+            a4: gamma / beta - 1.0,
+            a5: dt / 2.0 * (gamma / beta - 2.0),
+            a6: dt * (1.0 - gamma),
+            a7: gamma * dt,
+        }
+    }
+
+    /// The effective load terms M (a0 u + a2 v + a3 a) and C (a1 u + a4 v + a5 a): the
+    /// vectors to multiply by M and C.
+    pub fn history(&self, u: &[f64], v: &[f64], a: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let m = (0..u.len()).map(|i| self.a0 * u[i] + self.a2 * v[i] + self.a3 * a[i]).collect();
+        let c = (0..u.len()).map(|i| self.a1 * u[i] + self.a4 * v[i] + self.a5 * a[i]).collect();
+        (m, c)
+    }
+
+    /// New acceleration and velocity from the new displacement.
+    pub fn update(&self, u_new: &[f64], u: &mut [f64], v: &mut [f64], a: &mut [f64]) {
+        for i in 0..u.len() {
+            let a_new = self.a0 * (u_new[i] - u[i]) - self.a2 * v[i] - self.a3 * a[i];
+            v[i] += self.a6 * a[i] + self.a7 * a_new;
+            a[i] = a_new;
+            u[i] = u_new[i];
+        }
+    }
+}
+
+/// What the coupled integrator needs from a track: at each step, the rail deflection under
+/// each wheel if no contact force acted (w0) and the flexibility G_ij = dw_i / dF_j of the
+/// effective (Newmark) system; then, once the forces are known, the state update.
+pub trait TrackStep {
+    /// Static rail deflection under the wheels for static wheel loads `loads` at `x`; sets the
+    /// track's initial state to that equilibrium.
+    fn equilibrium(&mut self, x: &[f64; 2], loads: &[f64; 2]) -> Result<[f64; 2]>;
+    /// Prepares the step to contact positions `x`: returns (w0, G).
+    fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])>;
+    /// Completes the step with contact forces `f`; returns the rail deflections under the wheels.
+    fn commit(&mut self, f: &[f64; 2]) -> [f64; 2];
+}
+
+/// A rigid rail: no deflection (for checking the vehicle and contact alone).
+pub struct RigidTrack;
+
+impl TrackStep for RigidTrack {
+    fn equilibrium(&mut self, _: &[f64; 2], _: &[f64; 2]) -> Result<[f64; 2]> {
+        Ok([0.0; 2])
+    }
+    fn predict(&mut self, _: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])> {
+        Ok(([0.0; 2], [[0.0; 2]; 2]))
+    }
+    fn commit(&mut self, _: &[f64; 2]) -> [f64; 2] {
+        [0.0; 2]
+    }
+}
+
+/// Settings of one run.
+#[derive(Debug, Clone)]
+pub struct RunSettings {
+    pub speed: f64,
+    /// x of the bogie centre at t = 0 [m]; wheelset 1 leads at + l_b / 2.
+    pub start: f64,
+    pub distance: f64,
+    pub dt: f64,
+    pub hertz_constant: f64,
+}
+
+/// Time histories, one sample per step (t = 0 first), per wheelset.
+#[derive(Debug, Clone, Default)]
+pub struct History {
+    pub t: Vec<f64>,
+    pub x: [Vec<f64>; 2],
+    pub force: [Vec<f64>; 2],
+    pub wheel: [Vec<f64>; 2],
+    pub rail: [Vec<f64>; 2],
+    pub irregularity: [Vec<f64>; 2],
+}
+
+/// 4x4 solve by Gaussian elimination with partial pivoting (the bogie's effective matrix).
+fn solve4(a: &[[f64; 4]; 4], b: &[f64; 4]) -> [f64; 4] {
+    let mut m = *a;
+    let mut x = *b;
+    for k in 0..4 {
+        let p = (k..4).max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs())).unwrap_or(k);
+        m.swap(k, p);
+        x.swap(k, p);
+        for i in k + 1..4 {
+            let f = m[i][k] / m[k][k];
+            for j in k..4 {
+                m[i][j] -= f * m[k][j];
+            }
+            x[i] -= f * x[k];
+        }
+    }
+    for k in (0..4).rev() {
+        x[k] = (x[k] - (k + 1..4).map(|j| m[k][j] * x[j]).sum::<f64>()) / m[k][k];
+    }
+    x
+}
+
+fn mul4(a: &[[f64; 4]; 4], x: &[f64]) -> [f64; 4] {
+    let mut y = [0.0; 4];
+    for i in 0..4 {
+        y[i] = (0..4).map(|j| a[i][j] * x[j]).sum();
+    }
+    y
+}
+
+/// Contact forces F solving F_i = C_H max(z0_i - Σ H_ij F_j - w0_i - Σ G_ij F_j + r_i, 0)^1.5
+/// by Newton's method from `guess` (the previous step's forces).
+fn contact_forces(
+    c_h: f64,
+    z0: [f64; 2],
+    h: [[f64; 2]; 2],
+    w0: [f64; 2],
+    g: [[f64; 2]; 2],
+    r: [f64; 2],
+    guess: [f64; 2],
+) -> Result<[f64; 2]> {
+    let mut f = guess;
+    for _ in 0..50 {
+        let delta: [f64; 2] =
+            std::array::from_fn(|i| z0[i] - w0[i] + r[i] - (0..2).map(|j| (h[i][j] + g[i][j]) * f[j]).sum::<f64>());
+        let res: [f64; 2] = std::array::from_fn(|i| f[i] - contact::force(c_h, delta[i]));
+        let scale = f[0].abs().max(f[1].abs()).max(1.0);
+        if res[0].abs().max(res[1].abs()) < 1e-10 * scale {
+            return Ok(f);
+        }
+        let slope: [f64; 2] = std::array::from_fn(|i| if delta[i] > 0.0 { 1.5 * c_h * delta[i].sqrt() } else { 0.0 });
+        let j: [[f64; 2]; 2] = std::array::from_fn(|i| {
+            std::array::from_fn(|k| f64::from(u8::from(i == k)) + slope[i] * (h[i][k] + g[i][k]))
+        });
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        let step = [(j[1][1] * res[0] - j[0][1] * res[1]) / det, (j[0][0] * res[1] - j[1][0] * res[0]) / det];
+        for i in 0..2 {
+            // A force cannot become tensile: a negative iterate means contact is lost.
+            f[i] = (f[i] - step[i]).max(0.0);
+        }
+    }
+    Err(Error::NonFinite { what: "contact force iteration did not converge".into() })
+}
+
+/// Runs the bogie over `track` with rail irregularity `r(x)`.
+pub fn run(
+    track: &mut dyn TrackStep,
+    bogie: &Bogie,
+    s: &RunSettings,
+    irregularity: &dyn Fn(f64) -> f64,
+) -> Result<History> {
+    let half = 0.5 * bogie.wheelset_spacing;
+    let xs = |t: f64| [s.start + half + s.speed * t, s.start - half + s.speed * t];
+    let q = bogie.static_wheel_load();
+    // Static equilibrium: each wheel carries Q (the bogie is statically determinate).
+    let x0 = xs(0.0);
+    let w = track.equilibrium(&x0, &[q, q])?;
+    let delta0 = contact::static_compression(s.hertz_constant, q);
+    let mut z = [0.0; 4];
+    for i in 0..2 {
+        z[i] = w[i] - irregularity(x0[i]) + delta0;
+    }
+    let (kv, cv, mv) = (bogie.stiffness(), bogie.damping(), bogie.mass());
+    let fext = bogie.external_forces();
+    // Frame: rows 2, 3 of K z = f_ext with the wheelsets at their static positions.
+    let (b2, b3) = (fext[2] - kv[2][0] * z[0] - kv[2][1] * z[1], fext[3] - kv[3][0] * z[0] - kv[3][1] * z[1]);
+    let det = kv[2][2] * kv[3][3] - kv[2][3] * kv[3][2];
+    z[2] = (kv[3][3] * b2 - kv[2][3] * b3) / det;
+    z[3] = (kv[2][2] * b3 - kv[3][2] * b2) / det;
+    let (mut zv, mut za) = ([0.0; 4], [0.0; 4]);
+    let nm = Newmark::average_acceleration(s.dt);
+    let keff: [[f64; 4]; 4] =
+        std::array::from_fn(|i| std::array::from_fn(|j| kv[i][j] + nm.a0 * mv[i][j] + nm.a1 * cv[i][j]));
+    // Wheel flexibility of the bogie's effective system: H_ij = (K_eff⁻¹)_ij for the wheel DOFs.
+    let h: [[f64; 2]; 2] = {
+        let c0 = solve4(&keff, &[1.0, 0.0, 0.0, 0.0]);
+        let c1 = solve4(&keff, &[0.0, 1.0, 0.0, 0.0]);
+        [[c0[0], c1[0]], [c0[1], c1[1]]]
+    };
+    let steps = (s.distance / (s.speed * s.dt)).round() as usize;
+    let mut out = History::default();
+    let mut f = [q, q];
+    let record = |out: &mut History, t: f64, x: [f64; 2], f: [f64; 2], z: &[f64; 4], w: [f64; 2]| {
+        out.t.push(t);
+        for i in 0..2 {
+            out.x[i].push(x[i]);
+            out.force[i].push(f[i]);
+            out.wheel[i].push(z[i]);
+            out.rail[i].push(w[i]);
+            out.irregularity[i].push(irregularity(x[i]));
+        }
+    };
+    record(&mut out, 0.0, x0, f, &z, w);
+    for n in 1..=steps {
+        let t = n as f64 * s.dt;
+        let x = xs(t);
+        let (hm, hc) = nm.history(&z, &zv, &za);
+        let (mh, ch) = (mul4(&mv, &hm), mul4(&cv, &hc));
+        let rhs: [f64; 4] = std::array::from_fn(|i| fext[i] + mh[i] + ch[i]);
+        let z0 = solve4(&keff, &rhs);
+        let (w0, g) = track.predict(&x)?;
+        let r = [irregularity(x[0]), irregularity(x[1])];
+        f = contact_forces(s.hertz_constant, [z0[0], z0[1]], h, w0, g, r, f)?;
+        let corr0 = solve4(&keff, &[f[0], f[1], 0.0, 0.0]);
+        let z_new: [f64; 4] = std::array::from_fn(|i| z0[i] - corr0[i]);
+        nm.update(&z_new, &mut z, &mut zv, &mut za);
+        let w = track.commit(&f);
+        record(&mut out, t, x, f, &z, w);
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A wheel (mass m on the linearised Hertz spring k_H, held by a soft damped suspension to a
+    /// very heavy frame) on a rigid rail with a small harmonic irregularity r = R sin(2 pi x / L):
+    /// steady state of m z'' + c z' + (k_H + k_s) z = k_H r gives the contact-force amplitude
+    /// |k_H (R - Z)| with Z = k_H R / (k_H + k_s - m w^2 + i c w) (closed form); the nonlinear
+    /// integration agrees within 1 % once the start-up has decayed.
+    #[test]
+    fn single_wheel_on_rigid_rail_harmonic_irregularity() {
+        let mut b = Bogie::default();
+        b.frame_mass = 1e12;
+        b.frame_pitch_inertia = 1e12;
+        b.suspension_stiffness = 1e5;
+        b.wheelset_spacing = 100.0;
+        let c_h = 93e9;
+        let k_h = contact::linear_stiffness(c_h, b.static_wheel_load());
+        let zeta = 0.2;
+        b.suspension_damping = 2.0 * zeta * (k_h * b.wheelset_mass).sqrt();
+        let (speed, wavelength, amp) = (30.0, 0.3, 1e-6);
+        let s = RunSettings { speed, start: 0.0, distance: 6.0, dt: 1e-5, hertz_constant: c_h };
+        let r = |x: f64| amp * (std::f64::consts::TAU * x / wavelength).sin();
+        let h = run(&mut RigidTrack, &b, &s, &r).unwrap();
+        let w = std::f64::consts::TAU * speed / wavelength;
+        let k = k_h + b.suspension_stiffness;
+        let denom = faer::c64::new(k - b.wheelset_mass * w * w, b.suspension_damping * w);
+        let z = faer::c64::new(k_h * amp, 0.0) / denom;
+        let expected = (faer::c64::new(amp, 0.0) - z).norm() * k_h;
+        let q = b.static_wheel_load();
+        let late: Vec<f64> = h.force[0].iter().skip(h.t.len() / 2).map(|f| f - q).collect();
+        let measured =
+            0.5 * (late.iter().cloned().fold(f64::MIN, f64::max) - late.iter().cloned().fold(f64::MAX, f64::min));
+        assert!((measured - expected).abs() < 0.01 * expected, "{measured} N vs {expected} N");
+    }
+
+    /// On a rigid smooth rail the bogie stays in its static equilibrium: F = Q exactly.
+    #[test]
+    fn smooth_rigid_rail_keeps_static_load() {
+        let b = Bogie::default();
+        let s = RunSettings { speed: 70.0, start: 0.0, distance: 5.0, dt: 5e-5, hertz_constant: 93e9 };
+        let h = run(&mut RigidTrack, &b, &s, &|_| 0.0).unwrap();
+        let q = b.static_wheel_load();
+        for i in 0..2 {
+            assert!(h.force[i].iter().all(|f| (f - q).abs() < 1e-6 * q));
+        }
+    }
+}
