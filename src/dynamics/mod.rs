@@ -6,5 +6,6 @@ pub mod contact;
 pub mod fe_track;
 pub mod interaction;
 pub mod irregularity;
+pub mod modal_track;
 pub mod spectrum;
 pub mod vehicle;

@@ -1,0 +1,212 @@
+//! The track as a truncated complex modal model (DIFF's method, thesis section 2.3.2) for the
+//! coupled integrator: each complex modal coordinate obeys q_n' = lambda_n q_n + Σ_i b_n(x_i) F_i
+//! (eq. 2.23 with b_n = p_nᵀ Phiᵀ N(x)ᵀ / a_n) and is advanced exactly over a step for a force
+//! varying linearly in time (exponential integration: q(t+h) = e^{lambda h} q(t) + b (phi_0 F(t)
+//! + phi_1 F(t+h))); the rail deflection under wheel i is w_i = Re Σ_n c_n(x_i) q_n plus the
+//! residual flexibility of the discarded modes R_ij(x) F_j, R = N K⁻¹ Nᵀ - Σ_k phi_k phi_kᵀ / omega_k^2
+//! (quasi-static, exact for the static load). The contact point moves within a step; the force
+//! terms use the operators at the start and end of the step. The run starts in the static state
+//! q_n = -b_n Q / lambda_n, so there is no start-up transient.
+
+use super::interaction::TrackStep;
+use crate::analysis::TrackModel2d;
+use crate::analysis::model2d::{Line, PointOperator, apply};
+use crate::error::Result;
+use crate::solve::modal::ModalBasis;
+use crate::solve::statics::StaticSolver;
+use faer::{Mat, c64};
+
+pub struct ModalTrack<'a> {
+    model: &'a TrackModel2d,
+    basis: &'a ModalBasis,
+    static_solver: StaticSolver,
+    /// Physical complex mode shapes Phi p_n (n x 2m).
+    shapes: Mat<c64>,
+    /// e^{lambda h}, phi_0, phi_1 per mode.
+    propagator: Vec<(c64, c64, c64)>,
+    q: Vec<c64>,
+    /// Force terms of the previous step end: b_n(x_i(t)) and F_i(t).
+    b_prev: [Vec<c64>; 2],
+    f_prev: [f64; 2],
+    /// Of the current step.
+    q_free: Vec<c64>,
+    b_new: [Vec<c64>; 2],
+    ops: [PointOperator; 2],
+    c_new: [Vec<c64>; 2],
+    residual: [[f64; 2]; 2],
+    static_correction: bool,
+}
+
+impl<'a> ModalTrack<'a> {
+    pub fn new(model: &'a TrackModel2d, basis: &'a ModalBasis, dt: f64, static_correction: bool) -> Result<Self> {
+        let phi = &basis.real.vectors;
+        let cm = &basis.complex;
+        let (n, m, nm) = (phi.nrows(), phi.ncols(), cm.lambda.len());
+        let mut shapes = Mat::<c64>::zeros(n, nm);
+        for k in 0..nm {
+            for j in 0..m {
+                let p = cm.p[(j, k)];
+                for i in 0..n {
+                    shapes[(i, k)] += p * phi[(i, j)];
+                }
+            }
+        }
+        let propagator = cm
+            .lambda
+            .iter()
+            .map(|&l| {
+                let e = (l * dt).exp();
+                // phi_0 = ∫ e^{l(h-s)} (1 - s/h) ds, phi_1 = ∫ e^{l(h-s)} s/h ds over [0, h].
+                let lh = l * dt;
+                let phi1 = (e - c64::new(1.0, 0.0) - lh) / (l * lh);
+                let phi0 = (e - c64::new(1.0, 0.0)) / l - phi1;
+                (e, phi0, phi1)
+            })
+            .collect();
+        Ok(ModalTrack {
+            model,
+            basis,
+            static_solver: StaticSolver::new(&model.system.stiffness)?,
+            shapes,
+            propagator,
+            q: vec![c64::new(0.0, 0.0); nm],
+            b_prev: [Vec::new(), Vec::new()],
+            f_prev: [0.0; 2],
+            q_free: Vec::new(),
+            b_new: [Vec::new(), Vec::new()],
+            ops: [Vec::new(), Vec::new()],
+            c_new: [Vec::new(), Vec::new()],
+            residual: [[0.0; 2]; 2],
+            static_correction,
+        })
+    }
+
+    /// c_n(x) = N(x) Phi p_n, the rail deflection per unit q_n; b_n = c_n / a_n.
+    fn point(&self, op: &PointOperator) -> (Vec<c64>, Vec<c64>) {
+        let cm = &self.basis.complex;
+        let c: Vec<c64> =
+            (0..cm.lambda.len()).map(|k| op.iter().map(|&(eq, w)| self.shapes[(eq, k)] * w).sum()).collect();
+        let b = c.iter().zip(&cm.a).map(|(c, a)| *c / *a).collect();
+        (c, b)
+    }
+
+    /// Residual flexibility between the two contact points.
+    fn residual(&self, ops: &[PointOperator; 2]) -> [[f64; 2]; 2] {
+        if !self.static_correction {
+            return [[0.0; 2]; 2];
+        }
+        let n = self.model.system.n();
+        let mut rhs = Mat::<f64>::zeros(n, 2);
+        for (j, op) in ops.iter().enumerate() {
+            for &(eq, c) in op {
+                rhs[(eq, j)] += c;
+            }
+        }
+        let u = self.static_solver.solve(&rhs);
+        let reduced = [self.basis.reduce(&ops[0]), self.basis.reduce(&ops[1])];
+        std::array::from_fn(|i| {
+            std::array::from_fn(|j| apply(&ops[i], |eq| u[(eq, j)]) - self.basis.expansion(&reduced[j], &reduced[i])[0])
+        })
+    }
+
+    fn deflection(c: &[c64], q: &[c64]) -> f64 {
+        c.iter().zip(q).map(|(c, q)| (c * q).re).sum()
+    }
+}
+
+impl TrackStep for ModalTrack<'_> {
+    fn equilibrium(&mut self, x: &[f64; 2], loads: &[f64; 2]) -> Result<[f64; 2]> {
+        let ops = [self.model.point(Line::Rail, x[0])?, self.model.point(Line::Rail, x[1])?];
+        let (c0, b0) = self.point(&ops[0]);
+        let (c1, b1) = self.point(&ops[1]);
+        let lambda = &self.basis.complex.lambda;
+        self.q = (0..lambda.len()).map(|k| -(b0[k] * loads[0] + b1[k] * loads[1]) / lambda[k]).collect();
+        let r = self.residual(&ops);
+        let w = [
+            Self::deflection(&c0, &self.q) + r[0][0] * loads[0] + r[0][1] * loads[1],
+            Self::deflection(&c1, &self.q) + r[1][0] * loads[0] + r[1][1] * loads[1],
+        ];
+        self.b_prev = [b0, b1];
+        self.f_prev = *loads;
+        Ok(w)
+    }
+
+    fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])> {
+        self.ops = [self.model.point(Line::Rail, x[0])?, self.model.point(Line::Rail, x[1])?];
+        let (c0, b0) = self.point(&self.ops[0]);
+        let (c1, b1) = self.point(&self.ops[1]);
+        self.q_free = (0..self.q.len())
+            .map(|k| {
+                let (e, p0, _) = self.propagator[k];
+                e * self.q[k] + p0 * (self.b_prev[0][k] * self.f_prev[0] + self.b_prev[1][k] * self.f_prev[1])
+            })
+            .collect();
+        self.residual = self.residual(&self.ops);
+        let c = [c0, c1];
+        let b = [b0, b1];
+        let w0 = [Self::deflection(&c[0], &self.q_free), Self::deflection(&c[1], &self.q_free)];
+        let g = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                let modal: f64 = (0..self.q.len()).map(|k| (c[i][k] * self.propagator[k].2 * b[j][k]).re).sum();
+                modal + self.residual[i][j]
+            })
+        });
+        self.c_new = c;
+        self.b_new = b;
+        Ok((w0, g))
+    }
+
+    fn commit(&mut self, f: &[f64; 2]) -> [f64; 2] {
+        for k in 0..self.q.len() {
+            let p1 = self.propagator[k].2;
+            self.q[k] = self.q_free[k] + p1 * (self.b_new[0][k] * f[0] + self.b_new[1][k] * f[1]);
+        }
+        self.b_prev = std::mem::take(&mut self.b_new);
+        self.f_prev = *f;
+        let r = self.residual;
+        std::array::from_fn(|i| Self::deflection(&self.c_new[i], &self.q) + r[i][0] * f[0] + r[i][1] * f[1])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::modal::modal_basis;
+    use crate::dynamics::fe_track::FeTrack;
+    use crate::dynamics::interaction::{RunSettings, run};
+    use crate::dynamics::vehicle::Bogie;
+    use crate::model::analyses::ModalSettings;
+    use crate::model::track2d::Track2d;
+
+    /// Modal integration (1500 Hz basis, static correction) against direct Newmark on the full
+    /// FE model, default track, smooth rail, 250 km/h over 8 m: the RMS of the force
+    /// difference below 1 % of the static wheel load, and max and min within 2 %.
+    #[test]
+    fn modal_against_newmark_smooth_rail() {
+        let model = TrackModel2d::new(&Track2d::default()).unwrap();
+        let basis = modal_basis(&model, &ModalSettings::default()).unwrap();
+        let bogie = Bogie::default();
+        let dt = 2e-5;
+        let s = RunSettings { speed: 250.0 / 3.6, start: 30.0, distance: 8.0, dt, hertz_constant: 93e9 };
+        let direct = run(&mut FeTrack::new(&model, dt).unwrap(), &bogie, &s, &|_| 0.0).unwrap();
+        let modal = run(&mut ModalTrack::new(&model, &basis, dt, true).unwrap(), &bogie, &s, &|_| 0.0).unwrap();
+        let q = bogie.static_wheel_load();
+        for i in 0..2 {
+            let (a, b) = (&direct.force[i], &modal.force[i]);
+            let rms = (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / a.len() as f64).sqrt();
+            let max = |v: &[f64]| v.iter().cloned().fold(f64::MIN, f64::max);
+            let min = |v: &[f64]| v.iter().cloned().fold(f64::MAX, f64::min);
+            println!(
+                "wheel {i}: RMS difference {:.3} % of Q, max {:.1}/{:.1} kN, min {:.1}/{:.1} kN",
+                100.0 * rms / q,
+                max(a) / 1e3,
+                max(b) / 1e3,
+                min(a) / 1e3,
+                min(b) / 1e3
+            );
+            assert!(rms < 0.01 * q, "wheel {i}: RMS difference {rms} N");
+            assert!((max(a) - max(b)).abs() < 0.02 * max(a), "wheel {i}: max {} vs {}", max(a), max(b));
+            assert!((min(a) - min(b)).abs() < 0.02 * min(a), "wheel {i}: min {} vs {}", min(a), min(b));
+        }
+    }
+}
