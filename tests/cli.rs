@@ -369,3 +369,56 @@ fn modes_table_and_modal_receptance() {
         assert!((d - m).abs() < 0.01 * d, "row {i}: direct {d} vs modal {m}");
     }
 }
+
+/// The bogie's run through the binary: contact-force histories and spectra are written, the
+/// mean force over the window is the static wheel load, the rail-seat and element-passing lines
+/// of a smooth rail appear (v / 0.65 m and v / l_e, thesis section 4.1.3), and the modal and
+/// direct integrators agree.
+#[test]
+fn contact_force_tables_and_summaries() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        dir.path(),
+        "contact.yaml",
+        concat!(
+            "study: contact\nbase: {vehicle: {speed: 200 km/h}}\n",
+            "analyses:\n  contact: {distance: 6 m, dt: 4e-5, output_rate: 5000 Hz, margin: 1 m}\n",
+            "grid:\n  analyses.contact.method: [modal, direct]\n",
+        ),
+    );
+    let o = study(&["run", spec.to_str().unwrap(), "--out", "out"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let cases = read(&dir.path().join("out/cases.parquet"));
+    let q = cases.column("contact_static_load_n").unwrap().f64().unwrap().get(0).unwrap();
+    assert!((q - 83_385.0).abs() < 1.0);
+    for col in ["contact_force_mean_n_w1", "contact_force_mean_n_w2"] {
+        let m = cases.column(col).unwrap().f64().unwrap();
+        for i in 0..2 {
+            assert!((m.get(i).unwrap() - q).abs() < 0.01 * q, "{col} case {i}");
+        }
+    }
+    let max = cases.column("contact_force_max_n_w1").unwrap().f64().unwrap();
+    assert!((max.get(0).unwrap() - max.get(1).unwrap()).abs() < 0.02 * q, "modal vs direct maximum");
+    let f = read(&dir.path().join("out/contact_force.parquet"));
+    // 6 m at 55.6 m/s = 0.108 s at 5 kHz: 541 samples per wheelset and case.
+    assert_eq!(f.height(), 2 * 2 * 541);
+    let s = read(&dir.path().join("out/contact_spectrum.parquet"));
+    let (freq, amp) = (s.column("freq_hz").unwrap().f64().unwrap(), s.column("amplitude_n").unwrap().f64().unwrap());
+    let v = 200.0 / 3.6;
+    let near = |target: f64| {
+        (0..s.height())
+            .filter(|&i| (freq.get(i).unwrap() - target).abs() < 15.0)
+            .map(|i| amp.get(i).unwrap())
+            .fold(0.0, f64::max)
+    };
+    let floor = (0..s.height())
+        .filter(|&i| (freq.get(i).unwrap() - 600.0).abs() < 40.0)
+        .map(|i| amp.get(i).unwrap())
+        .fold(0.0, f64::max);
+    assert!(
+        near(v / 0.65) > 3.0 * floor && near(v / 0.1625) > 3.0 * floor,
+        "lines {} {} over {floor}",
+        near(v / 0.65),
+        near(v / 0.1625)
+    );
+}

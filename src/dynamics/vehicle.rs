@@ -3,33 +3,7 @@
 //! (spring k and dashpot c per wheelset) at x = ±l_b/2 from the frame centre; the car body's
 //! share of the load is a constant force on the frame. x is along the track, wheelset 1 leads.
 
-/// Vehicle parameters (SI), defaults from Table 3.2 and the 17 t axle load.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Bogie {
-    pub wheelset_mass: f64,
-    pub frame_mass: f64,
-    pub frame_pitch_inertia: f64,
-    pub wheelset_spacing: f64,
-    pub suspension_stiffness: f64,
-    pub suspension_damping: f64,
-    pub axle_load: f64,
-    pub gravity: f64,
-}
-
-impl Default for Bogie {
-    fn default() -> Self {
-        Bogie {
-            wheelset_mass: 1800.0,
-            frame_mass: 2600.0,
-            frame_pitch_inertia: 1476.0,
-            wheelset_spacing: 2.6,
-            suspension_stiffness: 1.2e6,
-            suspension_damping: 4e3,
-            axle_load: 17_000.0,
-            gravity: 9.81,
-        }
-    }
-}
+pub use crate::model::vehicle::Bogie;
 
 pub type Mat4 = [[f64; 4]; 4];
 

@@ -5,9 +5,15 @@ use crate::analysis::modal::modal_basis;
 use crate::analysis::receptance::{self, ReceptanceCurve};
 use crate::analysis::stiffness::{self, TrackStiffness};
 use crate::assembly::track2d::bed_modulus_at_nodes;
+use crate::dynamics::fe_track::FeTrack;
+use crate::dynamics::interaction::{History, RunSettings, run};
+use crate::dynamics::irregularity::{harmonic, iso3095};
+use crate::dynamics::modal_track::ModalTrack;
+use crate::dynamics::spectrum::dft;
 use crate::error::{Error, Result};
 use crate::model::CaseConfig;
-use crate::model::analyses::ReceptanceMethod;
+use crate::model::analyses::{ContactMethod, ContactSettings, ReceptanceMethod};
+use crate::model::vehicle::IrregularityKind;
 pub use crate::output::CaseOutput;
 use crate::output::{Scalar, Table};
 use crate::solve::modal::ModalBasis;
@@ -87,7 +93,8 @@ pub struct ModalStore {
 /// The key of a case's modal basis, if it needs one.
 pub fn modal_key(config: &CaseConfig) -> Option<String> {
     let modal = config.analyses.modes
-        || config.analyses.receptance.as_ref().is_some_and(|r| r.method == ReceptanceMethod::Modal);
+        || config.analyses.receptance.as_ref().is_some_and(|r| r.method == ReceptanceMethod::Modal)
+        || config.analyses.contact.as_ref().is_some_and(|c| c.method == ContactMethod::Modal);
     modal.then(|| format!("{:?}|{:?}", config.track, config.modes))
 }
 
@@ -128,6 +135,94 @@ impl ModalStore {
         }
         result.map_err(Error::Eigen)
     }
+}
+
+/// The bogie's run (thesis section 3.3.2): contact-force histories (decimated to the output
+/// rate), their spectra over the evaluation window, and the summaries of each wheelset.
+fn contact_analysis(
+    config: &CaseConfig,
+    model: &TrackModel2d,
+    basis: Option<&ModalBasis>,
+    c: &ContactSettings,
+    out: &mut CaseOutput,
+) -> Result<()> {
+    let bogie = &config.vehicle;
+    let length = config.track.length();
+    let settings = RunSettings {
+        speed: bogie.speed,
+        start: 0.5 * (length - c.distance),
+        distance: c.distance,
+        dt: c.dt,
+        hertz_constant: bogie.hertz_constant,
+    };
+    let ir = &config.irregularity;
+    let profile = (ir.kind == IrregularityKind::Iso3095)
+        .then(|| iso3095(length, ir.lambda_min / 10.0, ir.lambda_min, ir.lambda_max, ir.seed));
+    let irregularity = |x: f64| match ir.kind {
+        IrregularityKind::None => 0.0,
+        IrregularityKind::Harmonic => harmonic(x, ir.amplitude, ir.wavelength, 0.0, length, 1.0),
+        IrregularityKind::Iso3095 => profile.as_ref().map_or(0.0, |p| p.at(x)),
+    };
+    let h: History = match (c.method, basis) {
+        (ContactMethod::Modal, Some(b)) => {
+            run(&mut ModalTrack::new(model, b, c.dt, config.modes.static_correction)?, bogie, &settings, &irregularity)?
+        }
+        _ => run(&mut FeTrack::new(model, c.dt)?, bogie, &settings, &irregularity)?,
+    };
+    let q = bogie.static_wheel_load();
+    put(out, "contact_static_load_n", Some(q));
+    let stride = ((1.0 / (c.dt * c.output_rate)).round() as usize).max(1);
+    let (t0, t1) = (c.margin / bogie.speed, (c.distance - c.margin) / bogie.speed);
+    let mut table = Table::default();
+    let mut spectrum = Table::default();
+    for w in 0..2 {
+        let rows: Vec<usize> = (0..h.t.len()).step_by(stride).collect();
+        let pick = |v: &Vec<f64>| rows.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+        table.append(
+            Table::default()
+                .i64("wheelset", vec![w as i64 + 1; rows.len()])
+                .f64("t_s", pick(&h.t))
+                .f64("x_m", pick(&h.x[w]))
+                .f64("force_n", pick(&h.force[w]))
+                .f64("wheel_disp_m", pick(&h.wheel[w]))
+                .f64("rail_disp_m", pick(&h.rail[w]))
+                .f64("irregularity_m", pick(&h.irregularity[w])),
+        );
+        let window: Vec<usize> = rows.iter().copied().filter(|&i| h.t[i] >= t0 && h.t[i] <= t1).collect();
+        let f: Vec<f64> = window.iter().map(|&i| h.force[w][i]).collect();
+        let n = f.len().max(1) as f64;
+        let mean = f.iter().sum::<f64>() / n;
+        let std = (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt();
+        let max = f.iter().cloned().fold(f64::MIN, f64::max);
+        let min = f.iter().cloned().fold(f64::MAX, f64::min);
+        let step = stride as f64 * c.dt;
+        let lost: Vec<bool> = f.iter().map(|&x| x <= 0.0).collect();
+        let events = lost.windows(2).filter(|p| !p[0] && p[1]).count() + usize::from(lost.first() == Some(&true));
+        let sfx = format!("w{}", w + 1);
+        put(out, &format!("contact_force_max_n_{sfx}"), Some(max));
+        put(out, &format!("contact_force_min_n_{sfx}"), Some(min));
+        put(out, &format!("contact_force_mean_n_{sfx}"), Some(mean));
+        put(out, &format!("contact_force_std_n_{sfx}"), Some(std));
+        put(out, &format!("dynamic_amplification_{sfx}"), Some(max / q));
+        put(out, &format!("contact_loss_s_{sfx}"), Some(lost.iter().filter(|&&l| l).count() as f64 * step));
+        out.summaries.push((format!("contact_loss_events_{sfx}"), Scalar::I64(events as i64)));
+        // Amplitude of the line at the rail-seat passing frequency v / spacing (DFT at that frequency).
+        let omega = std::f64::consts::TAU * bogie.speed / config.track.geometry.seat_spacing;
+        let line: faer::c64 =
+            f.iter().enumerate().map(|(k, x)| faer::c64::from_polar(x - mean, -omega * k as f64 * step)).sum();
+        put(out, &format!("seat_passing_amplitude_n_{sfx}"), Some(2.0 * line.norm() / n));
+        let z = dft(&f.iter().map(|x| x - mean).collect::<Vec<f64>>());
+        let bins = f.len() / 2;
+        spectrum.append(
+            Table::default()
+                .i64("wheelset", vec![w as i64 + 1; bins])
+                .f64("freq_hz", (0..bins).map(|k| k as f64 / (n * step)).collect())
+                .f64("amplitude_n", (0..bins).map(|k| if k == 0 { 0.0 } else { 2.0 * z[k].norm() / n }).collect()),
+        );
+    }
+    out.tables.push(("contact_force".into(), table));
+    out.tables.push(("contact_spectrum".into(), spectrum));
+    Ok(())
 }
 
 /// Runs one case. Pure: the same configuration gives the same output (the store only shares
@@ -176,6 +271,9 @@ pub fn run_case(config: &CaseConfig, store: &ModalStore) -> Result<CaseOutput> {
         put(&mut out, "pinned_pinned_m_per_n", s.pinned_pinned_peak.map(|p| p.magnitude));
         put(&mut out, "pinned_pinned_dip_hz", s.pinned_pinned_dip.map(|p| p.frequency));
         out.tables.push(("receptance".into(), receptance_table(&curves)));
+    }
+    if let Some(c) = &config.analyses.contact {
+        contact_analysis(config, &model, basis.as_deref(), c, &mut out)?;
     }
     Ok(out)
 }

@@ -101,4 +101,35 @@ pub struct Analyses {
     pub receptance: Option<ReceptanceSettings>,
     /// Real and complex modes (the `modes` table).
     pub modes: bool,
+    /// Vehicle–track interaction in the time domain.
+    pub contact: Option<ContactSettings>,
+}
+
+/// Which integrator runs the vehicle–track interaction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContactMethod {
+    /// Complex modal superposition of the track (DIFF), basis below `modes.f_max`.
+    Modal,
+    /// Newmark on the full FE model in physical coordinates.
+    Direct,
+}
+
+/// The bogie's run over the track (thesis sections 3.3.2, 4.1.3).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactSettings {
+    /// Distance run by the bogie [m], centred on the track.
+    pub distance: f64,
+    /// Time step [s].
+    pub dt: f64,
+    pub method: ContactMethod,
+    /// Samples per second written to `contact_force` [Hz].
+    pub output_rate: f64,
+    /// Metres left out of the evaluation window at each end of the run.
+    pub margin: f64,
+}
+
+impl Default for ContactSettings {
+    fn default() -> Self {
+        ContactSettings { distance: 40.0, dt: 2e-5, method: ContactMethod::Modal, output_rate: 10_000.0, margin: 1.0 }
+    }
 }

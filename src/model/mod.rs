@@ -5,6 +5,7 @@ pub mod foundation;
 pub mod schema;
 pub mod track2d;
 pub mod units;
+pub mod vehicle;
 
 pub use analyses::Analyses;
 pub use track2d::Track2d;
@@ -14,5 +15,7 @@ pub use track2d::Track2d;
 pub struct CaseConfig {
     pub track: Track2d,
     pub modes: analyses::ModalSettings,
+    pub vehicle: vehicle::Bogie,
+    pub irregularity: vehicle::Irregularity,
     pub analyses: Analyses,
 }

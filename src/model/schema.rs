@@ -3,9 +3,12 @@
 //! reader checks against it, and grids vary any entry by its path.
 
 use super::CaseConfig;
-use super::analyses::{Excitation, ReceptanceMethod, ReceptanceSettings, StiffnessWindow};
+use super::analyses::{
+    ContactMethod, ContactSettings, Excitation, ReceptanceMethod, ReceptanceSettings, StiffnessWindow,
+};
 use super::track2d::{FoundationFormulation, VariationKind, Zone};
 use super::units::Dimension;
+use super::vehicle::IrregularityKind;
 
 /// A parameter value after unit conversion (SI).
 #[derive(Debug, Clone, PartialEq)]
@@ -152,9 +155,165 @@ fn stiffness_window(c: &mut CaseConfig) -> &mut StiffnessWindow {
 fn receptance(c: &mut CaseConfig) -> &mut ReceptanceSettings {
     c.analyses.receptance.get_or_insert_with(Default::default)
 }
+fn contact(c: &mut CaseConfig) -> &mut ContactSettings {
+    c.analyses.contact.get_or_insert_with(Default::default)
+}
+fn contact_or_default(c: &CaseConfig) -> ContactSettings {
+    c.analyses.contact.clone().unwrap_or_default()
+}
+
+/// A positive real parameter of the vehicle.
+macro_rules! vehicle_param {
+    ($path:literal, $field:ident, $dim:expr, $doc:literal) => {
+        ParamDef {
+            path: $path,
+            kind: pos($dim),
+            doc: $doc,
+            get: |c| Value::Real(c.vehicle.$field),
+            set: |c, v| c.vehicle.$field = real(v),
+        }
+    };
+}
 
 /// Every parameter. Paths under `analyses.` belong to an analysis; setting one requests it.
 pub static PARAMS: &[ParamDef] = &[
+    vehicle_param!("vehicle.speed", speed, Dimension::SPEED, "running speed of the bogie"),
+    vehicle_param!(
+        "vehicle.axle_load",
+        axle_load,
+        Dimension::MASS,
+        "axle load; the static wheel load is axle load x g / 2"
+    ),
+    vehicle_param!("vehicle.wheelset_mass", wheelset_mass, Dimension::MASS, "mass of each wheelset (Table 3.2)"),
+    vehicle_param!("vehicle.frame_mass", frame_mass, Dimension::MASS, "bogie frame mass"),
+    vehicle_param!(
+        "vehicle.frame_pitch_inertia",
+        frame_pitch_inertia,
+        Dimension::MOMENT_OF_INERTIA,
+        "bogie frame pitch inertia"
+    ),
+    vehicle_param!("vehicle.wheelset_spacing", wheelset_spacing, Dimension::LENGTH, "distance between the wheelsets"),
+    vehicle_param!(
+        "vehicle.suspension_stiffness",
+        suspension_stiffness,
+        Dimension::STIFFNESS,
+        "primary suspension stiffness per wheelset"
+    ),
+    vehicle_param!(
+        "vehicle.suspension_damping",
+        suspension_damping,
+        Dimension::DAMPING,
+        "primary suspension damping per wheelset"
+    ),
+    vehicle_param!(
+        "contact.hertz_constant",
+        hertz_constant,
+        Dimension::HERTZ_CONSTANT,
+        "Hertz constant C_H in F = C_H delta^1.5"
+    ),
+    ParamDef {
+        path: "irregularity.kind",
+        kind: Kind::Choice(&["none", "harmonic", "iso3095"]),
+        doc: "rail irregularity: none, harmonic, or ISO 3095 limit broadband roughness",
+        get: |c| {
+            Value::Text(
+                match c.irregularity.kind {
+                    IrregularityKind::None => "none",
+                    IrregularityKind::Harmonic => "harmonic",
+                    IrregularityKind::Iso3095 => "iso3095",
+                }
+                .into(),
+            )
+        },
+        set: |c, v| {
+            c.irregularity.kind = match text(v).as_str() {
+                "harmonic" => IrregularityKind::Harmonic,
+                "iso3095" => IrregularityKind::Iso3095,
+                _ => IrregularityKind::None,
+            }
+        },
+    },
+    ParamDef {
+        path: "irregularity.amplitude",
+        kind: nonneg(Dimension::LENGTH),
+        doc: "harmonic: amplitude",
+        get: |c| Value::Real(c.irregularity.amplitude),
+        set: |c, v| c.irregularity.amplitude = real(v),
+    },
+    ParamDef {
+        path: "irregularity.wavelength",
+        kind: pos(Dimension::LENGTH),
+        doc: "harmonic: wavelength",
+        get: |c| Value::Real(c.irregularity.wavelength),
+        set: |c, v| c.irregularity.wavelength = real(v),
+    },
+    ParamDef {
+        path: "irregularity.lambda_min",
+        kind: Kind::Real {
+            dim: Dimension::LENGTH,
+            range: Range { min: Bound::Inclusive(0.003), max: Bound::Inclusive(1.0) },
+        },
+        doc: "iso3095: shortest band centre wavelength",
+        get: |c| Value::Real(c.irregularity.lambda_min),
+        set: |c, v| c.irregularity.lambda_min = real(v),
+    },
+    ParamDef {
+        path: "irregularity.lambda_max",
+        kind: Kind::Real {
+            dim: Dimension::LENGTH,
+            range: Range { min: Bound::Inclusive(0.003), max: Bound::Inclusive(1.0) },
+        },
+        doc: "iso3095: longest band centre wavelength (bands over 40 cm extrapolate the standard)",
+        get: |c| Value::Real(c.irregularity.lambda_max),
+        set: |c, v| c.irregularity.lambda_max = real(v),
+    },
+    ParamDef {
+        path: "irregularity.seed",
+        kind: Kind::Int { range: Range::NON_NEGATIVE },
+        doc: "iso3095: seed of the random phases",
+        get: |c| Value::Int(c.irregularity.seed as i64),
+        set: |c, v| c.irregularity.seed = int(v) as u64,
+    },
+    ParamDef {
+        path: "analyses.contact.distance",
+        kind: pos(Dimension::LENGTH),
+        doc: "distance run by the bogie, centred on the track",
+        get: |c| Value::Real(contact_or_default(c).distance),
+        set: |c, v| contact(c).distance = real(v),
+    },
+    ParamDef {
+        path: "analyses.contact.dt",
+        kind: Kind::Real {
+            dim: Dimension::TIME,
+            range: Range { min: Bound::Exclusive(0.0), max: Bound::Inclusive(1e-3) },
+        },
+        doc: "time step",
+        get: |c| Value::Real(contact_or_default(c).dt),
+        set: |c, v| contact(c).dt = real(v),
+    },
+    ParamDef {
+        path: "analyses.contact.method",
+        kind: Kind::Choice(&["modal", "direct"]),
+        doc: "modal: complex modes of the track (DIFF); direct: Newmark on the full FE model",
+        get: |c| {
+            Value::Text(if contact_or_default(c).method == ContactMethod::Direct { "direct" } else { "modal" }.into())
+        },
+        set: |c, v| contact(c).method = if text(v) == "direct" { ContactMethod::Direct } else { ContactMethod::Modal },
+    },
+    ParamDef {
+        path: "analyses.contact.output_rate",
+        kind: pos(Dimension::FREQUENCY),
+        doc: "samples per second written to contact_force",
+        get: |c| Value::Real(contact_or_default(c).output_rate),
+        set: |c, v| contact(c).output_rate = real(v),
+    },
+    ParamDef {
+        path: "analyses.contact.margin",
+        kind: nonneg(Dimension::LENGTH),
+        doc: "metres left out of the evaluation window at each end of the run",
+        get: |c| Value::Real(contact_or_default(c).margin),
+        set: |c, v| contact(c).margin = real(v),
+    },
     ParamDef {
         path: "modes.f_max",
         kind: pos(Dimension::FREQUENCY),
@@ -435,7 +594,7 @@ pub fn find(path: &str) -> Option<&'static ParamDef> {
 }
 
 /// The analysis names that may appear under `analyses:`.
-pub const ANALYSES: &[&str] = &["track_stiffness", "receptance", "modes"];
+pub const ANALYSES: &[&str] = &["track_stiffness", "receptance", "modes", "contact"];
 
 /// Requests analysis `name` with its default settings.
 pub fn enable_analysis(c: &mut CaseConfig, name: &str) {
@@ -443,6 +602,7 @@ pub fn enable_analysis(c: &mut CaseConfig, name: &str) {
         "track_stiffness" => drop(stiffness_window(c)),
         "receptance" => drop(receptance(c)),
         "modes" => c.analyses.modes = true,
+        "contact" => drop(contact(c)),
         _ => {}
     }
 }
@@ -525,6 +685,31 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
         if r.f_step > 0.0 && (r.f_max - r.f_min) / r.f_step > 1.0e6 {
             out.push(("analyses.receptance.f_step", "more than 10^6 frequencies requested".to_string()));
         }
+    }
+    if let Some(run) = &c.analyses.contact {
+        let room = c.track.length() - c.vehicle.wheelset_spacing - 1.0;
+        if run.distance > room {
+            out.push(("analyses.contact.distance", format!("{} m does not fit: the bogie needs distance + wheelset spacing + 1 m <= track length, so at most {room} m", run.distance)));
+        }
+        if 2.0 * run.margin >= run.distance {
+            out.push((
+                "analyses.contact.margin",
+                format!("margins of 2 x {} m leave no evaluation window in a run of {} m", run.margin, run.distance),
+            ));
+        }
+        if run.output_rate > 1.0 / run.dt {
+            out.push((
+                "analyses.contact.output_rate",
+                format!("{} Hz exceeds the time-step rate {} Hz", run.output_rate, 1.0 / run.dt),
+            ));
+        }
+        if run.distance / (c.vehicle.speed * run.dt) > 5e6 {
+            out.push(("analyses.contact.dt", "more than 5 million time steps".to_string()));
+        }
+    }
+    let ir = &c.irregularity;
+    if ir.lambda_min > ir.lambda_max {
+        out.push(("irregularity.lambda_min", format!("{} m exceeds lambda_max {} m", ir.lambda_min, ir.lambda_max)));
     }
     let f = &c.track.foundation;
     if f.variation == VariationKind::Zones && f.zones.is_empty() {

@@ -32,6 +32,7 @@ pub fn canonical(config: &CaseConfig) -> String {
     s += &format!("analyses.track_stiffness={}\n", config.analyses.track_stiffness.is_some());
     s += &format!("analyses.receptance={}\n", config.analyses.receptance.is_some());
     s += &format!("analyses.modes={}\n", config.analyses.modes);
+    s += &format!("analyses.contact={}\n", config.analyses.contact.is_some());
     for def in schema::PARAMS {
         let v = (def.get)(config);
         let text = match &v {

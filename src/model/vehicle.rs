@@ -1,0 +1,68 @@
+//! Vehicle, contact and irregularity parameters (thesis Table 3.2, sections 2.3.1, 4.1.3).
+
+/// The bogie of Table 3.2 and the wheel–rail contact constant, SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bogie {
+    pub wheelset_mass: f64,
+    pub frame_mass: f64,
+    pub frame_pitch_inertia: f64,
+    pub wheelset_spacing: f64,
+    pub suspension_stiffness: f64,
+    pub suspension_damping: f64,
+    /// [kg]
+    pub axle_load: f64,
+    pub gravity: f64,
+    /// [m/s]
+    pub speed: f64,
+    /// C_H [N/m^1.5]
+    pub hertz_constant: f64,
+}
+
+impl Default for Bogie {
+    fn default() -> Self {
+        Bogie {
+            wheelset_mass: 1800.0,
+            frame_mass: 2600.0,
+            frame_pitch_inertia: 1476.0,
+            wheelset_spacing: 2.6,
+            suspension_stiffness: 1.2e6,
+            suspension_damping: 4e3,
+            axle_load: 17_000.0,
+            gravity: 9.81,
+            speed: 250.0 / 3.6,
+            hertz_constant: 93e9,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum IrregularityKind {
+    None,
+    /// amplitude A, wavelength L over the whole run (with 1 m ramps)
+    Harmonic,
+    /// ISO 3095 limit spectrum over [lambda_min, lambda_max], seeded
+    Iso3095,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Irregularity {
+    pub kind: IrregularityKind,
+    pub amplitude: f64,
+    pub wavelength: f64,
+    pub lambda_min: f64,
+    pub lambda_max: f64,
+    pub seed: u64,
+}
+
+impl Default for Irregularity {
+    fn default() -> Self {
+        Irregularity {
+            kind: IrregularityKind::None,
+            amplitude: 1e-4,
+            wavelength: 1.0,
+            lambda_min: 0.02,
+            lambda_max: 1.0,
+            seed: 1,
+        }
+    }
+}
