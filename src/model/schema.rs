@@ -162,54 +162,59 @@ fn contact_or_default(c: &CaseConfig) -> ContactSettings {
     c.analyses.contact.clone().unwrap_or_default()
 }
 
-/// A positive real parameter of the vehicle.
-macro_rules! vehicle_param {
-    ($path:literal, $field:ident, $dim:expr, $doc:literal) => {
+/// A real parameter stored in the field `c.<field path>` of the case.
+macro_rules! real {
+    ($path:literal, $kind:expr, $doc:literal, $($field:ident).+) => {
         ParamDef {
             path: $path,
-            kind: pos($dim),
+            kind: $kind,
             doc: $doc,
-            get: |c| Value::Real(c.vehicle.$field),
-            set: |c, v| c.vehicle.$field = real(v),
+            get: |c| Value::Real(c.$($field).+),
+            set: |c, v| c.$($field).+ = real(v),
         }
     };
 }
 
 /// Every parameter. Paths under `analyses.` belong to an analysis; setting one requests it.
 pub static PARAMS: &[ParamDef] = &[
-    vehicle_param!("vehicle.speed", speed, Dimension::SPEED, "running speed of the bogie"),
-    vehicle_param!(
+    real!("vehicle.speed", pos(Dimension::SPEED), "running speed of the bogie", vehicle.speed),
+    real!(
         "vehicle.axle_load",
-        axle_load,
-        Dimension::MASS,
-        "axle load; the static wheel load is axle load x g / 2"
+        pos(Dimension::MASS),
+        "axle load; the static wheel load is axle load x g / 2",
+        vehicle.axle_load
     ),
-    vehicle_param!("vehicle.wheelset_mass", wheelset_mass, Dimension::MASS, "mass of each wheelset (Table 3.2)"),
-    vehicle_param!("vehicle.frame_mass", frame_mass, Dimension::MASS, "bogie frame mass"),
-    vehicle_param!(
+    real!("vehicle.wheelset_mass", pos(Dimension::MASS), "mass of each wheelset (Table 3.2)", vehicle.wheelset_mass),
+    real!("vehicle.frame_mass", pos(Dimension::MASS), "bogie frame mass", vehicle.frame_mass),
+    real!(
         "vehicle.frame_pitch_inertia",
-        frame_pitch_inertia,
-        Dimension::MOMENT_OF_INERTIA,
-        "bogie frame pitch inertia"
+        pos(Dimension::MOMENT_OF_INERTIA),
+        "bogie frame pitch inertia",
+        vehicle.frame_pitch_inertia
     ),
-    vehicle_param!("vehicle.wheelset_spacing", wheelset_spacing, Dimension::LENGTH, "distance between the wheelsets"),
-    vehicle_param!(
+    real!(
+        "vehicle.wheelset_spacing",
+        pos(Dimension::LENGTH),
+        "distance between the wheelsets",
+        vehicle.wheelset_spacing
+    ),
+    real!(
         "vehicle.suspension_stiffness",
-        suspension_stiffness,
-        Dimension::STIFFNESS,
-        "primary suspension stiffness per wheelset"
+        pos(Dimension::STIFFNESS),
+        "primary suspension stiffness per wheelset",
+        vehicle.suspension_stiffness
     ),
-    vehicle_param!(
+    real!(
         "vehicle.suspension_damping",
-        suspension_damping,
-        Dimension::DAMPING,
-        "primary suspension damping per wheelset"
+        pos(Dimension::DAMPING),
+        "primary suspension damping per wheelset",
+        vehicle.suspension_damping
     ),
-    vehicle_param!(
+    real!(
         "contact.hertz_constant",
-        hertz_constant,
-        Dimension::HERTZ_CONSTANT,
-        "Hertz constant C_H in F = C_H delta^1.5"
+        pos(Dimension::HERTZ_CONSTANT),
+        "Hertz constant C_H in F = C_H delta^1.5",
+        vehicle.hertz_constant
     ),
     ParamDef {
         path: "irregularity.kind",
@@ -233,40 +238,26 @@ pub static PARAMS: &[ParamDef] = &[
             }
         },
     },
-    ParamDef {
-        path: "irregularity.amplitude",
-        kind: nonneg(Dimension::LENGTH),
-        doc: "harmonic: amplitude",
-        get: |c| Value::Real(c.irregularity.amplitude),
-        set: |c, v| c.irregularity.amplitude = real(v),
-    },
-    ParamDef {
-        path: "irregularity.wavelength",
-        kind: pos(Dimension::LENGTH),
-        doc: "harmonic: wavelength",
-        get: |c| Value::Real(c.irregularity.wavelength),
-        set: |c, v| c.irregularity.wavelength = real(v),
-    },
-    ParamDef {
-        path: "irregularity.lambda_min",
-        kind: Kind::Real {
+    real!("irregularity.amplitude", nonneg(Dimension::LENGTH), "harmonic: amplitude", irregularity.amplitude),
+    real!("irregularity.wavelength", pos(Dimension::LENGTH), "harmonic: wavelength", irregularity.wavelength),
+    real!(
+        "irregularity.lambda_min",
+        Kind::Real {
             dim: Dimension::LENGTH,
             range: Range { min: Bound::Inclusive(0.003), max: Bound::Inclusive(1.0) },
         },
-        doc: "iso3095: shortest band centre wavelength",
-        get: |c| Value::Real(c.irregularity.lambda_min),
-        set: |c, v| c.irregularity.lambda_min = real(v),
-    },
-    ParamDef {
-        path: "irregularity.lambda_max",
-        kind: Kind::Real {
+        "iso3095: shortest band centre wavelength",
+        irregularity.lambda_min
+    ),
+    real!(
+        "irregularity.lambda_max",
+        Kind::Real {
             dim: Dimension::LENGTH,
             range: Range { min: Bound::Inclusive(0.003), max: Bound::Inclusive(1.0) },
         },
-        doc: "iso3095: longest band centre wavelength (bands over 40 cm extrapolate the standard)",
-        get: |c| Value::Real(c.irregularity.lambda_max),
-        set: |c, v| c.irregularity.lambda_max = real(v),
-    },
+        "iso3095: longest band centre wavelength (bands over 40 cm extrapolate the standard)",
+        irregularity.lambda_max
+    ),
     ParamDef {
         path: "irregularity.seed",
         kind: Kind::Int { range: Range::NON_NEGATIVE },
@@ -314,13 +305,12 @@ pub static PARAMS: &[ParamDef] = &[
         get: |c| Value::Real(contact_or_default(c).margin),
         set: |c, v| contact(c).margin = real(v),
     },
-    ParamDef {
-        path: "modes.f_max",
-        kind: pos(Dimension::FREQUENCY),
-        doc: "every real mode below this frequency is kept in the modal basis",
-        get: |c| Value::Real(c.modes.f_max),
-        set: |c, v| c.modes.f_max = real(v),
-    },
+    real!(
+        "modes.f_max",
+        pos(Dimension::FREQUENCY),
+        "every real mode below this frequency is kept in the modal basis",
+        modes.f_max
+    ),
     ParamDef {
         path: "modes.static_correction",
         kind: Kind::Choice(&["on", "off"]),
@@ -340,97 +330,34 @@ pub static PARAMS: &[ParamDef] = &[
             receptance(c).method = if text(v) == "modal" { ReceptanceMethod::Modal } else { ReceptanceMethod::Direct }
         },
     },
-    ParamDef {
-        path: "rail.bending_stiffness",
-        kind: pos(Dimension::BENDING_STIFFNESS),
-        doc: "EI of the rail",
-        get: |c| Value::Real(c.track.rail.bending_stiffness),
-        set: |c, v| c.track.rail.bending_stiffness = real(v),
-    },
-    ParamDef {
-        path: "rail.shear_stiffness",
-        kind: pos(Dimension::FORCE),
-        doc: "k'GA of the rail",
-        get: |c| Value::Real(c.track.rail.shear_stiffness),
-        set: |c, v| c.track.rail.shear_stiffness = real(v),
-    },
-    ParamDef {
-        path: "rail.mass_per_length",
-        kind: pos(Dimension::MASS_PER_LENGTH),
-        doc: "rail mass per metre",
-        get: |c| Value::Real(c.track.rail.mass_per_length),
-        set: |c, v| c.track.rail.mass_per_length = real(v),
-    },
-    ParamDef {
-        path: "rail.rotary_inertia",
-        kind: nonneg(Dimension::ROTARY_INERTIA_PER_LENGTH),
-        doc: "rotary inertia per metre rho I (default 60 kg/m x I/A of a 60E1 rail)",
-        get: |c| Value::Real(c.track.rail.rotary_inertia),
-        set: |c, v| c.track.rail.rotary_inertia = real(v),
-    },
-    ParamDef {
-        path: "slab.bending_stiffness",
-        kind: pos(Dimension::BENDING_STIFFNESS),
-        doc: "EI of the slab",
-        get: |c| Value::Real(c.track.slab.bending_stiffness),
-        set: |c, v| c.track.slab.bending_stiffness = real(v),
-    },
-    ParamDef {
-        path: "slab.shear_stiffness",
-        kind: pos(Dimension::FORCE),
-        doc: "k'GA of the slab",
-        get: |c| Value::Real(c.track.slab.shear_stiffness),
-        set: |c, v| c.track.slab.shear_stiffness = real(v),
-    },
-    ParamDef {
-        path: "slab.mass_per_length",
-        kind: pos(Dimension::MASS_PER_LENGTH),
-        doc: "slab mass per metre",
-        get: |c| Value::Real(c.track.slab.mass_per_length),
-        set: |c, v| c.track.slab.mass_per_length = real(v),
-    },
-    ParamDef {
-        path: "slab.width",
-        kind: pos(Dimension::LENGTH),
-        doc: "slab width b_s; multiplies the bed modulus",
-        get: |c| Value::Real(c.track.slab.width),
-        set: |c, v| c.track.slab.width = real(v),
-    },
-    ParamDef {
-        path: "slab.height",
-        kind: pos(Dimension::LENGTH),
-        doc: "slab height h_s; rotary inertia is m h^2/12",
-        get: |c| Value::Real(c.track.slab.height),
-        set: |c, v| c.track.slab.height = real(v),
-    },
-    ParamDef {
-        path: "pads.stiffness",
-        kind: pos(Dimension::STIFFNESS),
-        doc: "rail pad stiffness per rail seat",
-        get: |c| Value::Real(c.track.pads.stiffness),
-        set: |c, v| c.track.pads.stiffness = real(v),
-    },
-    ParamDef {
-        path: "pads.damping",
-        kind: nonneg(Dimension::DAMPING),
-        doc: "rail pad viscous damping per rail seat",
-        get: |c| Value::Real(c.track.pads.damping),
-        set: |c, v| c.track.pads.damping = real(v),
-    },
-    ParamDef {
-        path: "foundation.stiffness",
-        kind: pos(Dimension::BED_MODULUS),
-        doc: "Winkler bed modulus k_w (per unit area)",
-        get: |c| Value::Real(c.track.foundation.stiffness),
-        set: |c, v| c.track.foundation.stiffness = real(v),
-    },
-    ParamDef {
-        path: "foundation.damping",
-        kind: nonneg(Dimension::BED_DAMPING),
-        doc: "Winkler bed damping c_w (per unit area)",
-        get: |c| Value::Real(c.track.foundation.damping),
-        set: |c, v| c.track.foundation.damping = real(v),
-    },
+    real!("rail.bending_stiffness", pos(Dimension::BENDING_STIFFNESS), "EI of the rail", track.rail.bending_stiffness),
+    real!("rail.shear_stiffness", pos(Dimension::FORCE), "k'GA of the rail", track.rail.shear_stiffness),
+    real!("rail.mass_per_length", pos(Dimension::MASS_PER_LENGTH), "rail mass per metre", track.rail.mass_per_length),
+    real!(
+        "rail.rotary_inertia",
+        nonneg(Dimension::ROTARY_INERTIA_PER_LENGTH),
+        "rotary inertia per metre rho I (default 60 kg/m x I/A of a 60E1 rail)",
+        track.rail.rotary_inertia
+    ),
+    real!("slab.bending_stiffness", pos(Dimension::BENDING_STIFFNESS), "EI of the slab", track.slab.bending_stiffness),
+    real!("slab.shear_stiffness", pos(Dimension::FORCE), "k'GA of the slab", track.slab.shear_stiffness),
+    real!("slab.mass_per_length", pos(Dimension::MASS_PER_LENGTH), "slab mass per metre", track.slab.mass_per_length),
+    real!("slab.width", pos(Dimension::LENGTH), "slab width b_s; multiplies the bed modulus", track.slab.width),
+    real!("slab.height", pos(Dimension::LENGTH), "slab height h_s; rotary inertia is m h^2/12", track.slab.height),
+    real!("pads.stiffness", pos(Dimension::STIFFNESS), "rail pad stiffness per rail seat", track.pads.stiffness),
+    real!("pads.damping", nonneg(Dimension::DAMPING), "rail pad viscous damping per rail seat", track.pads.damping),
+    real!(
+        "foundation.stiffness",
+        pos(Dimension::BED_MODULUS),
+        "Winkler bed modulus k_w (per unit area)",
+        track.foundation.stiffness
+    ),
+    real!(
+        "foundation.damping",
+        nonneg(Dimension::BED_DAMPING),
+        "Winkler bed damping c_w (per unit area)",
+        track.foundation.damping
+    ),
     ParamDef {
         path: "foundation.formulation",
         kind: Kind::Choice(&["consistent", "lumped"]),
@@ -478,23 +405,18 @@ pub static PARAMS: &[ParamDef] = &[
             }
         },
     },
-    ParamDef {
-        path: "foundation.random.cov",
-        kind: Kind::Real {
-            dim: Dimension::NONE,
-            range: Range { min: Bound::Inclusive(0.0), max: Bound::Inclusive(2.0) },
-        },
-        doc: "with variation: random, coefficient of variation of the lognormal factor",
-        get: |c| Value::Real(c.track.foundation.random.cov),
-        set: |c, v| c.track.foundation.random.cov = real(v),
-    },
-    ParamDef {
-        path: "foundation.random.correlation_length",
-        kind: pos(Dimension::LENGTH),
-        doc: "with variation: random, correlation length of exp(-|dx|/L)",
-        get: |c| Value::Real(c.track.foundation.random.correlation_length),
-        set: |c, v| c.track.foundation.random.correlation_length = real(v),
-    },
+    real!(
+        "foundation.random.cov",
+        Kind::Real { dim: Dimension::NONE, range: Range { min: Bound::Inclusive(0.0), max: Bound::Inclusive(2.0) } },
+        "with variation: random, coefficient of variation of the lognormal factor",
+        track.foundation.random.cov
+    ),
+    real!(
+        "foundation.random.correlation_length",
+        pos(Dimension::LENGTH),
+        "with variation: random, correlation length of exp(-|dx|/L)",
+        track.foundation.random.correlation_length
+    ),
     ParamDef {
         path: "foundation.random.seed",
         kind: Kind::Int { range: Range::NON_NEGATIVE },
@@ -509,13 +431,7 @@ pub static PARAMS: &[ParamDef] = &[
         get: |c| Value::Int(c.track.geometry.bays as i64),
         set: |c, v| c.track.geometry.bays = int(v),
     },
-    ParamDef {
-        path: "geometry.seat_spacing",
-        kind: pos(Dimension::LENGTH),
-        doc: "rail-seat spacing",
-        get: |c| Value::Real(c.track.geometry.seat_spacing),
-        set: |c, v| c.track.geometry.seat_spacing = real(v),
-    },
+    real!("geometry.seat_spacing", pos(Dimension::LENGTH), "rail-seat spacing", track.geometry.seat_spacing),
     ParamDef {
         path: "mesh.elements_per_bay",
         kind: Kind::Int { range: Range { min: Bound::Inclusive(1.0), max: Bound::Inclusive(256.0) } },
