@@ -3,6 +3,8 @@
 
 #[path = "verification/common.rs"]
 mod common;
+#[path = "verification/contact_track2d.rs"]
+mod contact_track2d;
 #[path = "verification/hetenyi_beam_on_winkler.rs"]
 mod hetenyi_beam_on_winkler;
 #[path = "verification/modal_track2d.rs"]

@@ -73,6 +73,16 @@ impl TrackModel2d {
     }
 }
 
+impl TrackModel2d {
+    /// Local compliance of the rail element under a load at x (the deflection the nodal
+    /// interpolation misses, [`timoshenko2d::local_compliance`]).
+    pub fn rail_local_compliance(&self, x: f64) -> f64 {
+        let p = self.mesh.locate(x);
+        let r = &self.track.rail;
+        timoshenko2d::local_compliance(r.bending_stiffness, r.shear_stiffness, self.mesh.element_length, p.local_x)
+    }
+}
+
 /// Σ c_i u_i for a real or complex solution column.
 pub fn apply<T>(op: &PointOperator, u: impl Fn(usize) -> T) -> T
 where

@@ -74,6 +74,54 @@ pub trait TrackStep {
     fn commit(&mut self, f: &[f64; 2]) -> [f64; 2];
 }
 
+/// Adds the exact local deflection of the loaded rail element to another track model: the
+/// element's local compliance f(x) under each wheel ([`crate::fem::timoshenko2d::local_compliance`])
+/// enters the contact flexibility G_ii and the rail deflection w_i = ... + f(x_i) F_i. Without
+/// it the shape-function interpolation underestimates the deflection between nodes and
+/// excites the element-passing frequency v / l_e (thesis section 4.1.3).
+pub struct LocalDeflection<'a, T> {
+    pub inner: T,
+    pub compliance: Box<dyn Fn(f64) -> f64 + 'a>,
+    current: [f64; 2],
+}
+
+impl<'a, T> LocalDeflection<'a, T> {
+    pub fn new(inner: T, compliance: Box<dyn Fn(f64) -> f64 + 'a>) -> Self {
+        LocalDeflection { inner, compliance, current: [0.0; 2] }
+    }
+}
+
+impl<T: TrackStep + ?Sized> TrackStep for Box<T> {
+    fn equilibrium(&mut self, x: &[f64; 2], loads: &[f64; 2]) -> Result<[f64; 2]> {
+        (**self).equilibrium(x, loads)
+    }
+    fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])> {
+        (**self).predict(x)
+    }
+    fn commit(&mut self, f: &[f64; 2]) -> [f64; 2] {
+        (**self).commit(f)
+    }
+}
+
+impl<T: TrackStep> TrackStep for LocalDeflection<'_, T> {
+    fn equilibrium(&mut self, x: &[f64; 2], loads: &[f64; 2]) -> Result<[f64; 2]> {
+        let w = self.inner.equilibrium(x, loads)?;
+        Ok(std::array::from_fn(|i| w[i] + (self.compliance)(x[i]) * loads[i]))
+    }
+    fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])> {
+        let (w0, mut g) = self.inner.predict(x)?;
+        self.current = [(self.compliance)(x[0]), (self.compliance)(x[1])];
+        for i in 0..2 {
+            g[i][i] += self.current[i];
+        }
+        Ok((w0, g))
+    }
+    fn commit(&mut self, f: &[f64; 2]) -> [f64; 2] {
+        let w = self.inner.commit(f);
+        std::array::from_fn(|i| w[i] + self.current[i] * f[i])
+    }
+}
+
 /// A rigid rail: no deflection (for checking the vehicle and contact alone).
 pub struct RigidTrack;
 

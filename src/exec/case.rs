@@ -6,7 +6,7 @@ use crate::analysis::receptance::{self, ReceptanceCurve};
 use crate::analysis::stiffness::{self, TrackStiffness};
 use crate::assembly::track2d::bed_modulus_at_nodes;
 use crate::dynamics::fe_track::FeTrack;
-use crate::dynamics::interaction::{History, RunSettings, run};
+use crate::dynamics::interaction::{History, LocalDeflection, RunSettings, TrackStep, run};
 use crate::dynamics::irregularity::{harmonic, iso3095};
 use crate::dynamics::modal_track::ModalTrack;
 use crate::dynamics::spectrum::dft;
@@ -163,12 +163,16 @@ fn contact_analysis(
         IrregularityKind::Harmonic => harmonic(x, ir.amplitude, ir.wavelength, 0.0, length, 1.0),
         IrregularityKind::Iso3095 => profile.as_ref().map_or(0.0, |p| p.at(x)),
     };
-    let h: History = match (c.method, basis) {
-        (ContactMethod::Modal, Some(b)) => {
-            run(&mut ModalTrack::new(model, b, c.dt, config.modes.static_correction)?, bogie, &settings, &irregularity)?
-        }
-        _ => run(&mut FeTrack::new(model, c.dt)?, bogie, &settings, &irregularity)?,
+    let inner: Box<dyn TrackStep + '_> = match (c.method, basis) {
+        (ContactMethod::Modal, Some(b)) => Box::new(ModalTrack::new(model, b, c.dt, config.modes.static_correction)?),
+        _ => Box::new(FeTrack::new(model, c.dt)?),
     };
+    let mut track: Box<dyn TrackStep + '_> = if c.local_deflection {
+        Box::new(LocalDeflection::new(inner, Box::new(|x: f64| model.rail_local_compliance(x))))
+    } else {
+        inner
+    };
+    let h: History = run(track.as_mut(), bogie, &settings, &irregularity)?;
     let q = bogie.static_wheel_load();
     put(out, "contact_static_load_n", Some(q));
     let stride = ((1.0 / (c.dt * c.output_rate)).round() as usize).max(1);

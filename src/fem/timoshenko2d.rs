@@ -111,6 +111,24 @@ pub fn mass(
     weighted_nn(beta, length, [mass_per_length; 4], rotary_inertia)
 }
 
+/// Deflection at distance `a` from the left end of a clamped–clamped Timoshenko element of
+/// length `l` under a unit load there: the part of the deflection under a load inside an
+/// element that the nodal interpolation leaves out. Computed exactly by splitting the element
+/// at the load into two exact Timoshenko elements and condensing the internal node (w, psi).
+/// Euler–Bernoulli limit: a^3 b^3 / (3 EI l^3), b = l - a.
+pub fn local_compliance(bending_stiffness: f64, shear_stiffness: f64, length: f64, a: f64) -> f64 {
+    let b = length - a;
+    if a <= 1e-12 * length || b <= 1e-12 * length {
+        return 0.0;
+    }
+    let (ka, kb) = (stiffness(bending_stiffness, shear_stiffness, a), stiffness(bending_stiffness, shear_stiffness, b));
+    // Internal node: end 2 of element a, end 1 of element b.
+    let k11 = ka[2][2] + kb[0][0];
+    let k12 = ka[2][3] + kb[0][1];
+    let k22 = ka[3][3] + kb[1][1];
+    k22 / (k11 * k22 - k12 * k12)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -190,6 +208,18 @@ mod tests {
                 assert!((q[i][j] - k[i][j]).abs() < 1e-6 * k[0][0] * l * l, "({i},{j}) {} vs {}", q[i][j], k[i][j]);
             }
         }
+    }
+
+    /// The local compliance reaches the Euler–Bernoulli closed form a^3 b^3 / (3 EI l^3) when
+    /// shear is stiff, vanishes at the nodes, and shear adds to it.
+    #[test]
+    fn local_compliance_of_clamped_element() {
+        let (l, a): (f64, f64) = (0.65, 0.2);
+        let eb = a.powi(3) * (l - a).powi(3) / (3.0 * EI * l.powi(3));
+        assert!((local_compliance(EI, 1e16, l, a) - eb).abs() < 1e-9 * eb);
+        assert!(local_compliance(EI, KGA, l, a) > eb);
+        assert_eq!(local_compliance(EI, KGA, l, 0.0), 0.0);
+        assert_eq!(local_compliance(EI, KGA, l, l), 0.0);
     }
 
     /// Shape functions interpolate nodal values: N(0) = e1, N(l) = e3, psi likewise.

@@ -126,10 +126,19 @@ pub struct ContactSettings {
     pub output_rate: f64,
     /// Metres left out of the evaluation window at each end of the run.
     pub margin: f64,
+    /// Add the exact local deflection of the loaded rail element (mesh-independent force).
+    pub local_deflection: bool,
 }
 
 impl Default for ContactSettings {
     fn default() -> Self {
-        ContactSettings { distance: 40.0, dt: 2e-5, method: ContactMethod::Modal, output_rate: 10_000.0, margin: 1.0 }
+        ContactSettings {
+            distance: 40.0,
+            dt: 2e-5,
+            method: ContactMethod::Modal,
+            output_rate: 10_000.0,
+            margin: 1.0,
+            local_deflection: false,
+        }
     }
 }

@@ -283,6 +283,13 @@ pub static PARAMS: &[ParamDef] = &[
         set: |c, v| contact(c).dt = real(v),
     },
     ParamDef {
+        path: "analyses.contact.local_deflection",
+        kind: Kind::Choice(&["off", "on"]),
+        doc: "add the exact local deflection of the loaded rail element (off: shape functions only, as DIFF)",
+        get: |c| Value::Text(if contact_or_default(c).local_deflection { "on" } else { "off" }.into()),
+        set: |c, v| contact(c).local_deflection = text(v) == "on",
+    },
+    ParamDef {
         path: "analyses.contact.method",
         kind: Kind::Choice(&["modal", "direct"]),
         doc: "modal: complex modes of the track (DIFF); direct: Newmark on the full FE model",

@@ -157,3 +157,32 @@ fn banded_and_sparse_lu_agree_on_the_track() {
         assert!(diff < 1e-10 * scale, "{f} Hz: max difference {diff:e} of {scale:e}");
     }
 }
+
+/// The static rail deflection under a load inside an element, from the shape-function
+/// interpolation plus the element's local compliance, equals the deflection at a node placed
+/// at the load (mesh of 5 elements per bay with the load at a node vs 4 elements per bay with
+/// it inside an element): the local term makes the point response mesh independent, up to
+/// the slab's own discretisation (its bed-supported deflection is not a cubic), about 1e-5.
+#[test]
+fn local_compliance_restores_the_deflection_under_the_load() {
+    use slabtrack::analysis::model2d::apply;
+    use slabtrack::solve::statics::StaticSolver;
+    let deflection = |elements_per_bay: usize, x: f64, local: bool| {
+        let mut t = Track2d::default();
+        t.mesh.elements_per_bay = elements_per_bay;
+        let m = TrackModel2d::new(&t).unwrap();
+        let op = m.point(Line::Rail, x).unwrap();
+        let mut f = faer::Mat::<f64>::zeros(m.system.n(), 1);
+        for &(eq, c) in &op {
+            f[(eq, 0)] += c;
+        }
+        let u = StaticSolver::new(&m.system.stiffness).unwrap().solve(&f);
+        apply(&op, |eq| u[(eq, 0)]) + if local { m.rail_local_compliance(x) } else { 0.0 }
+    };
+    let x = 39.0 + 0.13; // a node of the 5-per-bay mesh, inside an element of the 4-per-bay mesh
+    let at_node = deflection(5, x, false);
+    let interpolated = deflection(4, x, false);
+    let corrected = deflection(4, x, true);
+    assert!(rel(corrected, at_node) < 5e-5, "{corrected} vs {at_node}");
+    assert!(rel(interpolated, at_node) > 1e-3, "the interpolation alone misses {}", rel(interpolated, at_node));
+}

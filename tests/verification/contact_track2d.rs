@@ -1,0 +1,76 @@
+//! Vehicle–track interaction on the default track (thesis sections 3.3.2, 4.1.3): with the
+//! exact local deflection of the loaded rail element the contact force no longer depends on the
+//! mesh (4 vs 8 elements per bay: RMS difference 0.26 kN, 0.3 % of the wheel load, against
+//! 1.9 kN without it) and its largest spectral line is the rail-seat passing frequency
+//! v / 0.65 m; with the
+//! shape-function interpolation alone (DIFF's) the element-passing line v / l_e is present.
+
+use slabtrack::analysis::TrackModel2d;
+use slabtrack::dynamics::fe_track::FeTrack;
+use slabtrack::dynamics::interaction::{History, LocalDeflection, RunSettings, TrackStep, run};
+use slabtrack::dynamics::spectrum::dft;
+use slabtrack::dynamics::vehicle::Bogie;
+use slabtrack::model::track2d::Track2d;
+
+const SPEED: f64 = 250.0 / 3.6;
+
+fn smooth_run(elements_per_bay: usize, local: bool) -> History {
+    let mut t = Track2d::default();
+    t.mesh.elements_per_bay = elements_per_bay;
+    let model = TrackModel2d::new(&t).unwrap();
+    let dt = 4e-5;
+    let s = RunSettings { speed: SPEED, start: 34.0, distance: 10.0, dt, hertz_constant: 93e9 };
+    let fe = FeTrack::new(&model, dt).unwrap();
+    let mut track: Box<dyn TrackStep + '_> = if local {
+        Box::new(LocalDeflection::new(fe, Box::new(|x| model.rail_local_compliance(x))))
+    } else {
+        Box::new(fe)
+    };
+    run(track.as_mut(), &Bogie::default(), &s, &|_| 0.0).unwrap()
+}
+
+/// Force of the leading wheel after the first metre, its mean removed.
+fn window(h: &History) -> Vec<f64> {
+    let f: Vec<f64> = h.force[0].iter().zip(&h.t).filter(|(_, t)| **t * SPEED > 1.0).map(|(f, _)| *f).collect();
+    let mean = f.iter().sum::<f64>() / f.len() as f64;
+    f.iter().map(|x| x - mean).collect()
+}
+
+/// Amplitude spectrum (frequency, amplitude) of a window sampled every dt.
+fn spectrum(f: &[f64], dt: f64) -> Vec<(f64, f64)> {
+    let z = dft(f);
+    let n = f.len() as f64;
+    (1..f.len() / 2).map(|k| (k as f64 / (n * dt), 2.0 * z[k].norm() / n)).collect()
+}
+
+fn amplitude_near(s: &[(f64, f64)], f: f64) -> f64 {
+    s.iter().filter(|(x, _)| (x - f).abs() < 15.0).map(|(_, a)| *a).fold(0.0, f64::max)
+}
+
+#[test]
+fn local_deflection_makes_the_force_mesh_independent() {
+    let q = Bogie::default().static_wheel_load();
+    let rms =
+        |a: &[f64], b: &[f64]| (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / a.len() as f64).sqrt();
+    let (on4, on8) = (window(&smooth_run(4, true)), window(&smooth_run(8, true)));
+    let (off4, off8) = (window(&smooth_run(4, false)), window(&smooth_run(8, false)));
+    let (d_on, d_off) = (rms(&on4, &on8), rms(&off4, &off8));
+    println!("RMS 4 vs 8 el/bay: with local deflection {d_on:.1} N, without {d_off:.1} N");
+    assert!(d_on < 0.005 * q, "with local deflection, 4 vs 8 elements per bay: RMS {d_on} N");
+    assert!(d_off > 5.0 * d_on, "without it the mesh matters: RMS {d_off} N vs {d_on} N");
+
+    let dt = 4e-5;
+    let s_on = spectrum(&on8, dt);
+    let (f_peak, _) = s_on.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+    let seat = SPEED / 0.65;
+    assert!((f_peak - seat).abs() < 15.0, "largest line at {f_peak} Hz, seat passing {seat} Hz");
+    let element = SPEED / 0.1625;
+    let s_off = spectrum(&off4, dt);
+    let s_on4 = spectrum(&on4, dt);
+    assert!(
+        amplitude_near(&s_off, element) > 3.0 * amplitude_near(&s_on4, element),
+        "element passing {element} Hz: {} N without, {} N with the local deflection",
+        amplitude_near(&s_off, element),
+        amplitude_near(&s_on4, element)
+    );
+}
