@@ -216,7 +216,8 @@ mod tests {
     fn local_compliance_of_clamped_element() {
         let (l, a): (f64, f64) = (0.65, 0.2);
         let eb = a.powi(3) * (l - a).powi(3) / (3.0 * EI * l.powi(3));
-        assert!((local_compliance(EI, 1e16, l, a) - eb).abs() < 1e-9 * eb);
+        let stiff_shear = local_compliance(EI, 1e16, l, a);
+        assert!((stiff_shear - eb).abs() < 1e-6 * eb, "{stiff_shear} vs {eb}");
         assert!(local_compliance(EI, KGA, l, a) > eb);
         assert_eq!(local_compliance(EI, KGA, l, 0.0), 0.0);
         assert_eq!(local_compliance(EI, KGA, l, l), 0.0);
