@@ -178,18 +178,38 @@ mod tests {
     use crate::model::analyses::ModalSettings;
     use crate::model::track2d::Track2d;
 
-    /// Modal integration (1500 Hz basis, static correction) against direct Newmark on the full
-    /// FE model, default track, smooth rail, 250 km/h over 8 m: the RMS of the force
-    /// difference below 1 % of the static wheel load, and max and min within 2 %.
+    /// Modal integration (static correction) against direct Newmark on the full FE model,
+    /// default track, 250 km/h over 8 m: the RMS of the force difference below 1 % of the static
+    /// wheel load, and max and min within 2 %. Smooth rail with the 1500 Hz basis: 0.9 %. ISO 3095
+    /// roughness (2 cm to 1 m) excites up to v / 2 cm = 3.5 kHz: with the 1500 Hz basis the RMS
+    /// difference is 2.2 %, with a 3500 Hz basis 0.3 % (the cut-off convergence).
     #[test]
-    fn modal_against_newmark_smooth_rail() {
+    fn modal_against_newmark_smooth_rail_and_iso3095() {
         let model = TrackModel2d::new(&Track2d::default()).unwrap();
         let basis = modal_basis(&model, &ModalSettings::default()).unwrap();
         let bogie = Bogie::default();
         let dt = 2e-5;
         let s = RunSettings { speed: 250.0 / 3.6, start: 30.0, distance: 8.0, dt, hertz_constant: 93e9 };
-        let direct = run(&mut FeTrack::new(&model, dt).unwrap(), &bogie, &s, &|_| 0.0).unwrap();
-        let modal = run(&mut ModalTrack::new(&model, &basis, dt, true).unwrap(), &bogie, &s, &|_| 0.0).unwrap();
+        let rough = crate::dynamics::irregularity::iso3095(78.0, 0.002, 0.02, 1.0, 3);
+        let smooth = |_: f64| 0.0;
+        let iso = |x: f64| rough.at(x);
+        compare(&model, &basis, &bogie, &s, &smooth, "smooth, 1500 Hz basis");
+        // Roughness down to 2 cm excites up to v / 0.02 m = 3.5 kHz: the basis must reach higher.
+        let wide = modal_basis(&model, &ModalSettings { f_max: 3500.0, static_correction: true }).unwrap();
+        compare(&model, &wide, &bogie, &s, &iso, "iso3095, 3500 Hz basis");
+    }
+
+    fn compare(
+        model: &TrackModel2d,
+        basis: &crate::solve::modal::ModalBasis,
+        bogie: &Bogie,
+        s: &RunSettings,
+        r: &dyn Fn(f64) -> f64,
+        name: &str,
+    ) {
+        let dt = s.dt;
+        let direct = run(&mut FeTrack::new(model, dt).unwrap(), bogie, s, r).unwrap();
+        let modal = run(&mut ModalTrack::new(model, basis, dt, true).unwrap(), bogie, s, r).unwrap();
         let q = bogie.static_wheel_load();
         for i in 0..2 {
             let (a, b) = (&direct.force[i], &modal.force[i]);
@@ -197,7 +217,7 @@ mod tests {
             let max = |v: &[f64]| v.iter().cloned().fold(f64::MIN, f64::max);
             let min = |v: &[f64]| v.iter().cloned().fold(f64::MAX, f64::min);
             println!(
-                "wheel {i}: RMS difference {:.3} % of Q, max {:.1}/{:.1} kN, min {:.1}/{:.1} kN",
+                "{name}: wheel {i}: RMS difference {:.3} % of Q, max {:.1}/{:.1} kN, min {:.1}/{:.1} kN",
                 100.0 * rms / q,
                 max(a) / 1e3,
                 max(b) / 1e3,
