@@ -1,9 +1,15 @@
 //! Default 2D case (Table 3.1, 4 elements per bay): assembly, the static stiffness window of
 //! seats 55–67, the 1501-frequency receptance sweep (two excitations), and the modal basis
-//! below 1500 Hz (real modes alone, and with the complex modes), on one thread.
+//! below 1500 Hz (real modes alone, and with the complex modes), and the bogie running 40 m at
+//! 250 km/h (0.58 s simulated, time step 20 us) by the modal and the direct integrator, on one
+//! thread.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use slabtrack::analysis::modal::modal_basis;
+use slabtrack::dynamics::fe_track::FeTrack;
+use slabtrack::dynamics::interaction::{RunSettings, run};
+use slabtrack::dynamics::modal_track::ModalTrack;
+use slabtrack::dynamics::vehicle::Bogie;
 use slabtrack::analysis::{TrackModel2d, receptance, stiffness};
 use slabtrack::model::analyses::{ModalSettings, ReceptanceSettings, StiffnessWindow};
 use slabtrack::model::track2d::Track2d;
@@ -40,6 +46,16 @@ fn track2d(c: &mut Criterion) {
     });
     g.bench_function("modal_basis_1500hz_with_complex_modes", |b| {
         b.iter(|| modal_basis(&model, &ModalSettings::default()).unwrap())
+    });
+    let basis = modal_basis(&model, &ModalSettings::default()).unwrap();
+    let bogie = Bogie::default();
+    let dt = 2e-5;
+    let run40 = RunSettings { speed: 250.0 / 3.6, start: 19.0, distance: 40.0, dt, hertz_constant: 93e9 };
+    g.bench_function("contact_40m_250kmh_modal", |b| {
+        b.iter(|| run(&mut ModalTrack::new(&model, &basis, dt, true).unwrap(), &bogie, &run40, &|_| 0.0).unwrap())
+    });
+    g.bench_function("contact_40m_250kmh_direct_newmark", |b| {
+        b.iter(|| run(&mut FeTrack::new(&model, dt).unwrap(), &bogie, &run40, &|_| 0.0).unwrap())
     });
     g.finish();
 }

@@ -10,16 +10,46 @@
 
 use super::interaction::TrackStep;
 use crate::analysis::TrackModel2d;
-use crate::analysis::model2d::{Line, PointOperator, apply};
+use crate::analysis::model2d::{Line, PointOperator};
+use crate::mesh::Dof;
 use crate::error::Result;
 use crate::solve::modal::ModalBasis;
 use crate::solve::statics::StaticSolver;
 use faer::{Mat, c64};
 
+/// R = K⁻¹ - Phi Omega^-2 Phiᵀ between every pair of rail equations, from one factorization
+/// and one solve per rail equation.
+fn rail_residual(model: &TrackModel2d, basis: &ModalBasis) -> Result<(Mat<f64>, std::collections::HashMap<usize, usize>)> {
+    let mesh = &model.mesh;
+    let mut eqs: Vec<usize> = Vec::new();
+    for &node in &mesh.rail_nodes {
+        for dof in [Dof::Uz, Dof::Ry] {
+            eqs.extend(mesh.dofs.terms(node, dof).iter().map(|&(eq, _)| eq));
+        }
+    }
+    eqs.sort_unstable();
+    eqs.dedup();
+    let n = model.system.n();
+    let mut e = Mat::<f64>::zeros(n, eqs.len());
+    for (j, &eq) in eqs.iter().enumerate() {
+        e[(eq, j)] = 1.0;
+    }
+    let u = StaticSolver::new(&model.system.stiffness)?.solve(&e);
+    let phi = &basis.real.vectors;
+    let scaled = Mat::<f64>::from_fn(eqs.len(), phi.ncols(), |i, k| phi[(eqs[i], k)] / basis.real.values[k]);
+    let rail_phi = Mat::<f64>::from_fn(eqs.len(), phi.ncols(), |i, k| phi[(eqs[i], k)]);
+    let modal = &scaled * rail_phi.transpose();
+    let r = Mat::from_fn(eqs.len(), eqs.len(), |i, j| u[(eqs[i], j)] - modal[(i, j)]);
+    Ok((r, eqs.iter().enumerate().map(|(i, &eq)| (eq, i)).collect()))
+}
+
 pub struct ModalTrack<'a> {
     model: &'a TrackModel2d,
     basis: &'a ModalBasis,
-    static_solver: StaticSolver,
+    /// Residual flexibility between the rail equations, R = K⁻¹ - Phi Omega^-2 Phiᵀ restricted to
+    /// them (computed once: every contact operator lives on the rail), and their positions in it.
+    rail_residual: Mat<f64>,
+    rail_index: std::collections::HashMap<usize, usize>,
     /// Physical complex mode shapes Phi p_n (n x 2m).
     shapes: Mat<c64>,
     /// e^{lambda h}, phi_0, phi_1 per mode.
@@ -63,10 +93,13 @@ impl<'a> ModalTrack<'a> {
                 (e, phi0, phi1)
             })
             .collect();
+        let (rail_residual, rail_index) =
+            if static_correction { rail_residual(model, basis)? } else { (Mat::zeros(0, 0), Default::default()) };
         Ok(ModalTrack {
             model,
             basis,
-            static_solver: StaticSolver::new(&model.system.stiffness)?,
+            rail_residual,
+            rail_index,
             shapes,
             propagator,
             q: vec![c64::new(0.0, 0.0); nm],
@@ -95,17 +128,16 @@ impl<'a> ModalTrack<'a> {
         if !self.static_correction {
             return [[0.0; 2]; 2];
         }
-        let n = self.model.system.n();
-        let mut rhs = Mat::<f64>::zeros(n, 2);
-        for (j, op) in ops.iter().enumerate() {
-            for &(eq, c) in op {
-                rhs[(eq, j)] += c;
-            }
-        }
-        let u = self.static_solver.solve(&rhs);
-        let reduced = [self.basis.reduce(&ops[0]), self.basis.reduce(&ops[1])];
         std::array::from_fn(|i| {
-            std::array::from_fn(|j| apply(&ops[i], |eq| u[(eq, j)]) - self.basis.expansion(&reduced[j], &reduced[i])[0])
+            std::array::from_fn(|j| {
+                let mut r = 0.0;
+                for &(a, ca) in &ops[i] {
+                    for &(b, cb) in &ops[j] {
+                        r += ca * cb * self.rail_residual[(self.rail_index[&a], self.rail_index[&b])];
+                    }
+                }
+                r
+            })
         })
     }
 
