@@ -6,11 +6,11 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use slabtrack::analysis::modal::modal_basis;
+use slabtrack::analysis::{TrackModel2d, receptance, stiffness};
 use slabtrack::dynamics::fe_track::FeTrack;
 use slabtrack::dynamics::interaction::{RunSettings, run};
 use slabtrack::dynamics::modal_track::ModalTrack;
 use slabtrack::dynamics::vehicle::Bogie;
-use slabtrack::analysis::{TrackModel2d, receptance, stiffness};
 use slabtrack::model::analyses::{ModalSettings, ReceptanceSettings, StiffnessWindow};
 use slabtrack::model::track2d::Track2d;
 use slabtrack::solve::lanczos::{self, EigenOptions};

@@ -422,3 +422,28 @@ fn contact_force_tables_and_summaries() {
         near(v / 0.1625)
     );
 }
+
+/// The low-pass filter of the output force: the cut-off is recorded, the filtered force is a
+/// column beside the raw one, and its spectrum has nothing above the cut-off.
+#[test]
+fn contact_force_lowpass_filter() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        dir.path(),
+        "lp.yaml",
+        "study: lp\nanalyses:\n  contact: {distance: 4 m, dt: 4e-5, output_rate: 5000 Hz, margin: 0.5 m, lowpass: 300 Hz}\n",
+    );
+    let o = study(&["run", spec.to_str().unwrap(), "--out", "out"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let cases = read(&dir.path().join("out/cases.parquet"));
+    assert_eq!(cases.column("contact_lowpass_hz").unwrap().f64().unwrap().get(0), Some(300.0));
+    let f = read(&dir.path().join("out/contact_force.parquet"));
+    assert!(f.column("force_filtered_n").is_ok() && f.column("force_n").is_ok());
+    let s = read(&dir.path().join("out/contact_spectrum.parquet"));
+    let (freq, amp) = (s.column("freq_hz").unwrap().f64().unwrap(), s.column("amplitude_n").unwrap().f64().unwrap());
+    let above =
+        (0..s.height()).filter(|&i| freq.get(i).unwrap() > 400.0).map(|i| amp.get(i).unwrap()).fold(0.0, f64::max);
+    let below =
+        (0..s.height()).filter(|&i| freq.get(i).unwrap() < 250.0).map(|i| amp.get(i).unwrap()).fold(0.0, f64::max);
+    assert!(above < 0.05 * below, "{above} above the cut-off vs {below} below");
+}

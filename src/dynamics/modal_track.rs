@@ -11,15 +11,18 @@
 use super::interaction::TrackStep;
 use crate::analysis::TrackModel2d;
 use crate::analysis::model2d::{Line, PointOperator};
-use crate::mesh::Dof;
 use crate::error::Result;
+use crate::mesh::Dof;
 use crate::solve::modal::ModalBasis;
 use crate::solve::statics::StaticSolver;
 use faer::{Mat, c64};
 
 /// R = K⁻¹ - Phi Omega^-2 Phiᵀ between every pair of rail equations, from one factorization
 /// and one solve per rail equation.
-fn rail_residual(model: &TrackModel2d, basis: &ModalBasis) -> Result<(Mat<f64>, std::collections::HashMap<usize, usize>)> {
+fn rail_residual(
+    model: &TrackModel2d,
+    basis: &ModalBasis,
+) -> Result<(Mat<f64>, std::collections::HashMap<usize, usize>)> {
     let mesh = &model.mesh;
     let mut eqs: Vec<usize> = Vec::new();
     for &node in &mesh.rail_nodes {
@@ -260,5 +263,38 @@ mod tests {
             assert!((max(a) - max(b)).abs() < 0.02 * max(a), "wheel {i}: max {} vs {}", max(a), max(b));
             assert!((min(a) - min(b)).abs() < 0.02 * min(a), "wheel {i}: min {} vs {}", min(a), min(b));
         }
+    }
+}
+
+#[cfg(test)]
+mod convergence {
+    use super::*;
+    use crate::analysis::modal::modal_basis;
+    use crate::dynamics::interaction::{RunSettings, run};
+    use crate::dynamics::vehicle::Bogie;
+    use crate::model::analyses::ModalSettings;
+    use crate::model::track2d::Track2d;
+
+    /// Time-step convergence of the modal integrator (smooth rail, 250 km/h, 4 m): halving the
+    /// step from 40 to 20 to 10 us changes the force less each time, and the last change is
+    /// below 0.2 % of the wheel load (RMS over the run, compared at common instants).
+    #[test]
+    fn modal_time_step_convergence() {
+        let model = TrackModel2d::new(&Track2d::default()).unwrap();
+        let basis = modal_basis(&model, &ModalSettings::default()).unwrap();
+        let bogie = Bogie::default();
+        let force = |dt: f64| {
+            let s = RunSettings { speed: 250.0 / 3.6, start: 37.0, distance: 4.0, dt, hertz_constant: 93e9 };
+            run(&mut ModalTrack::new(&model, &basis, dt, true).unwrap(), &bogie, &s, &|_| 0.0).unwrap().force[0].clone()
+        };
+        let (f40, f20, f10) = (force(4e-5), force(2e-5), force(1e-5));
+        let rms = |coarse: &[f64], fine: &[f64], ratio: usize| {
+            let d: Vec<f64> = coarse.iter().enumerate().map(|(i, c)| c - fine[i * ratio]).collect();
+            (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt()
+        };
+        let (d1, d2) = (rms(&f40, &f20, 2), rms(&f20, &f10, 2));
+        let q = bogie.static_wheel_load();
+        assert!(d2 < d1, "{d1} -> {d2}");
+        assert!(d2 < 0.002 * q, "{d2} N");
     }
 }

@@ -9,7 +9,7 @@ use crate::dynamics::fe_track::FeTrack;
 use crate::dynamics::interaction::{History, LocalDeflection, RunSettings, TrackStep, run};
 use crate::dynamics::irregularity::{harmonic, iso3095};
 use crate::dynamics::modal_track::ModalTrack;
-use crate::dynamics::spectrum::dft;
+use crate::dynamics::spectrum::{dft, lowpass};
 use crate::error::{Error, Result};
 use crate::model::CaseConfig;
 use crate::model::analyses::{ContactMethod, ContactSettings, ReceptanceMethod};
@@ -175,6 +175,7 @@ fn contact_analysis(
     let h: History = run(track.as_mut(), bogie, &settings, &irregularity)?;
     let q = bogie.static_wheel_load();
     put(out, "contact_static_load_n", Some(q));
+    put(out, "contact_lowpass_hz", (c.lowpass > 0.0).then_some(c.lowpass));
     let stride = ((1.0 / (c.dt * c.output_rate)).round() as usize).max(1);
     let (t0, t1) = (c.margin / bogie.speed, (c.distance - c.margin) / bogie.speed);
     let mut table = Table::default();
@@ -182,25 +183,32 @@ fn contact_analysis(
     for w in 0..2 {
         let rows: Vec<usize> = (0..h.t.len()).step_by(stride).collect();
         let pick = |v: &Vec<f64>| rows.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+        let step = stride as f64 * c.dt;
+        let raw = pick(&h.force[w]);
+        let force = if c.lowpass > 0.0 { lowpass(&raw, step, c.lowpass) } else { raw.clone() };
+        let in_window = |i: usize| h.t[rows[i]] >= t0 && h.t[rows[i]] <= t1;
+        // Loss of contact from the unfiltered force.
+        let lost: Vec<bool> = (0..rows.len()).filter(|&i| in_window(i)).map(|i| raw[i] <= 0.0).collect();
+        let mut part = Table::default()
+            .i64("wheelset", vec![w as i64 + 1; rows.len()])
+            .f64("t_s", pick(&h.t))
+            .f64("x_m", pick(&h.x[w]))
+            .f64("force_n", raw.clone());
+        if c.lowpass > 0.0 {
+            part = part.f64("force_filtered_n", force.clone());
+        }
         table.append(
-            Table::default()
-                .i64("wheelset", vec![w as i64 + 1; rows.len()])
-                .f64("t_s", pick(&h.t))
-                .f64("x_m", pick(&h.x[w]))
-                .f64("force_n", pick(&h.force[w]))
-                .f64("wheel_disp_m", pick(&h.wheel[w]))
+            part.f64("wheel_disp_m", pick(&h.wheel[w]))
                 .f64("rail_disp_m", pick(&h.rail[w]))
                 .f64("irregularity_m", pick(&h.irregularity[w])),
         );
-        let window: Vec<usize> = rows.iter().copied().filter(|&i| h.t[i] >= t0 && h.t[i] <= t1).collect();
-        let f: Vec<f64> = window.iter().map(|&i| h.force[w][i]).collect();
+        // Summaries and spectrum over the evaluation window (of the filtered force if filtered).
+        let f: Vec<f64> = (0..rows.len()).filter(|&i| in_window(i)).map(|i| force[i]).collect();
         let n = f.len().max(1) as f64;
         let mean = f.iter().sum::<f64>() / n;
         let std = (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt();
         let max = f.iter().cloned().fold(f64::MIN, f64::max);
         let min = f.iter().cloned().fold(f64::MAX, f64::min);
-        let step = stride as f64 * c.dt;
-        let lost: Vec<bool> = f.iter().map(|&x| x <= 0.0).collect();
         let events = lost.windows(2).filter(|p| !p[0] && p[1]).count() + usize::from(lost.first() == Some(&true));
         let sfx = format!("w{}", w + 1);
         put(out, &format!("contact_force_max_n_{sfx}"), Some(max));

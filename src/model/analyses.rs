@@ -128,6 +128,8 @@ pub struct ContactSettings {
     pub margin: f64,
     /// Add the exact local deflection of the loaded rail element (mesh-independent force).
     pub local_deflection: bool,
+    /// Cut-off of the zero-phase low-pass filter of the output force [Hz]; 0: no filter.
+    pub lowpass: f64,
 }
 
 impl Default for ContactSettings {
@@ -139,6 +141,7 @@ impl Default for ContactSettings {
             output_rate: 10_000.0,
             margin: 1.0,
             local_deflection: false,
+            lowpass: 0.0,
         }
     }
 }

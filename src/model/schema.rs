@@ -283,6 +283,13 @@ pub static PARAMS: &[ParamDef] = &[
         set: |c, v| contact(c).dt = real(v),
     },
     ParamDef {
+        path: "analyses.contact.lowpass",
+        kind: nonneg(Dimension::FREQUENCY),
+        doc: "cut-off of the zero-phase low-pass filter of the output force (0: none); adds force_filtered_n",
+        get: |c| Value::Real(contact_or_default(c).lowpass),
+        set: |c, v| contact(c).lowpass = real(v),
+    },
+    ParamDef {
         path: "analyses.contact.local_deflection",
         kind: Kind::Choice(&["off", "on"]),
         doc: "add the exact local deflection of the loaded rail element (off: shape functions only, as DIFF)",
