@@ -4,8 +4,10 @@
 //!
 //! 1. [`model`]: parameters, defaults, units, validation; [`error`].
 //! 2. [`mesh`] (geometry, DOF map) and [`fem`] (element matrices).
-//! 3. [`assembly`] (sparse K, C, M on one pattern) and [`solve`] (static, harmonic).
-//! 4. [`analysis`] (track analyses), [`study`] (study files, planner), [`output`] (files).
+//! 3. [`assembly`] (sparse K, C, M on one pattern) and [`solve`] (static, harmonic, LDLᵀ with
+//!    inertia, Lanczos, complex modes; no railway notions).
+//! 4. [`analysis`] (track analyses), [`dynamics`] (vehicle–track interaction, which uses the
+//!    track model of `analysis`), [`study`] (study files, planner), [`output`] (files).
 //! 5. [`exec`] (one case as a function, the parallel runner).
 //!
 //! Units are SI everywhere inside; the study reader converts values with units.

@@ -1,6 +1,7 @@
 //! Vehicle–track interaction (thesis sections 2.3, 3.3.2, Table 3.2): the bogie, the Hertz
-//! wheel–rail contact and the rail irregularities. (The coupled time integration of DIFF is
-//! not here yet.)
+//! wheel–rail contact, the rail irregularities and spectra, and the coupled time integration
+//! ([`interaction`]) with two track models behind one trait: direct Newmark on the FE model
+//! ([`fe_track`]) and complex modal superposition as in DIFF ([`modal_track`]).
 
 pub mod contact;
 pub mod fe_track;
