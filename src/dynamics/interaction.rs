@@ -230,6 +230,20 @@ pub fn run(
     s: &RunSettings,
     irregularity: &dyn Fn(f64) -> f64,
 ) -> Result<History> {
+    run_with_wheels(track, bogie, s, irregularity, &|_, _| 0.0)
+}
+
+/// As [`run`], with wheel irregularities too: `wheel(i, rolled)` is the depth [m] of the tread
+/// of wheelset i below its nominal radius after rolling `rolled` metres (a wheel flat), which
+/// reduces the compression. The irregularity recorded is r(x) - wheel(i, rolled).
+pub fn run_with_wheels(
+    track: &mut dyn TrackStep,
+    bogie: &Bogie,
+    s: &RunSettings,
+    rail: &dyn Fn(f64) -> f64,
+    wheel: &dyn Fn(usize, f64) -> f64,
+) -> Result<History> {
+    let irregularity = |i: usize, x: f64, t: f64| rail(x) - wheel(i, s.speed * t);
     let half = 0.5 * bogie.wheelset_spacing;
     let xs = |t: f64| [s.start + half + s.speed * t, s.start - half + s.speed * t];
     let q = bogie.static_wheel_load();
@@ -239,7 +253,7 @@ pub fn run(
     let delta0 = contact::static_compression(s.hertz_constant, q);
     let mut z = [0.0; 4];
     for i in 0..2 {
-        z[i] = w[i] - irregularity(x0[i]) + delta0;
+        z[i] = w[i] - irregularity(i, x0[i], 0.0) + delta0;
     }
     let (kv, cv, mv) = (bogie.stiffness(), bogie.damping(), bogie.mass());
     let fext = bogie.external_forces();
@@ -268,7 +282,7 @@ pub fn run(
             out.force[i].push(f[i]);
             out.wheel[i].push(z[i]);
             out.rail[i].push(w[i]);
-            out.irregularity[i].push(irregularity(x[i]));
+            out.irregularity[i].push(irregularity(i, x[i], t));
         }
     };
     record(&mut out, 0.0, x0, f, &z, w);
@@ -280,7 +294,7 @@ pub fn run(
         let rhs: [f64; 4] = std::array::from_fn(|i| fext[i] + mh[i] + ch[i]);
         let z0 = solve4(&keff, &rhs);
         let (w0, g) = track.predict(&x)?;
-        let r = [irregularity(x[0]), irregularity(x[1])];
+        let r = [irregularity(0, x[0], t), irregularity(1, x[1], t)];
         f = contact_forces(s.hertz_constant, [z0[0], z0[1]], h, w0, g, r, f)?;
         let corr0 = solve4(&keff, &[f[0], f[1], 0.0, 0.0]);
         let z_new: [f64; 4] = std::array::from_fn(|i| z0[i] - corr0[i]);

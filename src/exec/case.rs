@@ -6,8 +6,8 @@ use crate::analysis::receptance::{self, ReceptanceCurve};
 use crate::analysis::stiffness::{self, TrackStiffness};
 use crate::assembly::track2d::bed_modulus_at_nodes;
 use crate::dynamics::fe_track::FeTrack;
-use crate::dynamics::interaction::{History, LocalDeflection, RunSettings, TrackStep, run};
-use crate::dynamics::irregularity::{harmonic, iso3095};
+use crate::dynamics::interaction::{History, LocalDeflection, RunSettings, TrackStep, run_with_wheels};
+use crate::dynamics::irregularity::{harmonic, iso3095, wheel_flat};
 use crate::dynamics::modal_track::ModalTrack;
 use crate::dynamics::spectrum::{dft, lowpass};
 use crate::error::{Error, Result};
@@ -162,6 +162,16 @@ fn contact_analysis(
         IrregularityKind::None => 0.0,
         IrregularityKind::Harmonic => harmonic(x, ir.amplitude, ir.wavelength, 0.0, length, 1.0),
         IrregularityKind::Iso3095 => profile.as_ref().map_or(0.0, |p| p.at(x)),
+        IrregularityKind::WheelFlat => 0.0,
+    };
+    // The flat meets the rail first after half a revolution.
+    let circumference = std::f64::consts::TAU * bogie.wheel_radius;
+    let wheel = |i: usize, rolled: f64| {
+        if ir.kind == IrregularityKind::WheelFlat && i == 0 {
+            wheel_flat(rolled + 0.5 * circumference, circumference, ir.flat_length, ir.flat_depth)
+        } else {
+            0.0
+        }
     };
     let inner: Box<dyn TrackStep + '_> = match (c.method, basis) {
         (ContactMethod::Modal, Some(b)) => Box::new(ModalTrack::new(model, b, c.dt, config.modes.static_correction)?),
@@ -172,7 +182,7 @@ fn contact_analysis(
     } else {
         inner
     };
-    let h: History = run(track.as_mut(), bogie, &settings, &irregularity)?;
+    let h: History = run_with_wheels(track.as_mut(), bogie, &settings, &irregularity, &wheel)?;
     let q = bogie.static_wheel_load();
     put(out, "contact_static_load_n", Some(q));
     put(out, "contact_lowpass_hz", (c.lowpass > 0.0).then_some(c.lowpass));

@@ -218,14 +218,15 @@ pub static PARAMS: &[ParamDef] = &[
     ),
     ParamDef {
         path: "irregularity.kind",
-        kind: Kind::Choice(&["none", "harmonic", "iso3095"]),
-        doc: "rail irregularity: none, harmonic, or ISO 3095 limit broadband roughness",
+        kind: Kind::Choice(&["none", "harmonic", "iso3095", "wheel_flat"]),
+        doc: "irregularity: none, harmonic, ISO 3095 limit broadband roughness, or a flat on the leading wheel",
         get: |c| {
             Value::Text(
                 match c.irregularity.kind {
                     IrregularityKind::None => "none",
                     IrregularityKind::Harmonic => "harmonic",
                     IrregularityKind::Iso3095 => "iso3095",
+                    IrregularityKind::WheelFlat => "wheel_flat",
                 }
                 .into(),
             )
@@ -234,12 +235,26 @@ pub static PARAMS: &[ParamDef] = &[
             c.irregularity.kind = match text(v).as_str() {
                 "harmonic" => IrregularityKind::Harmonic,
                 "iso3095" => IrregularityKind::Iso3095,
+                "wheel_flat" => IrregularityKind::WheelFlat,
                 _ => IrregularityKind::None,
             }
         },
     },
     real!("irregularity.amplitude", nonneg(Dimension::LENGTH), "harmonic: amplitude", irregularity.amplitude),
     real!("irregularity.wavelength", pos(Dimension::LENGTH), "harmonic: wavelength", irregularity.wavelength),
+    real!(
+        "irregularity.flat_length",
+        pos(Dimension::LENGTH),
+        "wheel_flat: length of the flat",
+        irregularity.flat_length
+    ),
+    real!("irregularity.flat_depth", pos(Dimension::LENGTH), "wheel_flat: depth of the flat", irregularity.flat_depth),
+    real!(
+        "vehicle.wheel_radius",
+        pos(Dimension::LENGTH),
+        "nominal wheel radius (a flat repeats every 2 pi R)",
+        vehicle.wheel_radius
+    ),
     real!(
         "irregularity.lambda_min",
         Kind::Real {
@@ -638,6 +653,13 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
         }
     }
     let ir = &c.irregularity;
+    let circumference = std::f64::consts::TAU * c.vehicle.wheel_radius;
+    if ir.kind == super::vehicle::IrregularityKind::WheelFlat && ir.flat_length >= circumference {
+        out.push((
+            "irregularity.flat_length",
+            format!("{} m is not shorter than the wheel circumference {circumference:.3} m", ir.flat_length),
+        ));
+    }
     if ir.lambda_min > ir.lambda_max {
         out.push(("irregularity.lambda_min", format!("{} m exceeds lambda_max {} m", ir.lambda_min, ir.lambda_max)));
     }

@@ -16,6 +16,8 @@ pub struct Bogie {
     pub speed: f64,
     /// C_H [N/m^1.5]
     pub hertz_constant: f64,
+    /// Nominal wheel radius [m] (wheel flats repeat every 2 pi R).
+    pub wheel_radius: f64,
 }
 
 impl Default for Bogie {
@@ -31,6 +33,7 @@ impl Default for Bogie {
             gravity: 9.81,
             speed: 250.0 / 3.6,
             hertz_constant: 93e9,
+            wheel_radius: 0.46,
         }
     }
 }
@@ -42,6 +45,8 @@ pub enum IrregularityKind {
     Harmonic,
     /// ISO 3095 limit spectrum over [lambda_min, lambda_max], seeded
     Iso3095,
+    /// a rounded flat of `flat_length` and `flat_depth` on the leading wheelset
+    WheelFlat,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -52,9 +57,12 @@ pub struct Irregularity {
     pub lambda_min: f64,
     pub lambda_max: f64,
     pub seed: u64,
+    pub flat_length: f64,
+    pub flat_depth: f64,
 }
 
 impl Default for Irregularity {
+    /// The default flat, 50 mm long, has the depth l^2 / (16 R) = 0.34 mm of a fresh flat.
     fn default() -> Self {
         Irregularity {
             kind: IrregularityKind::None,
@@ -63,6 +71,8 @@ impl Default for Irregularity {
             lambda_min: 0.02,
             lambda_max: 1.0,
             seed: 1,
+            flat_length: 0.05,
+            flat_depth: 0.34e-3,
         }
     }
 }

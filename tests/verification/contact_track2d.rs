@@ -74,3 +74,50 @@ fn local_deflection_makes_the_force_mesh_independent() {
         amplitude_near(&s_on4, element)
     );
 }
+
+/// A rounded wheel flat (50 mm, 0.34 mm = l^2 / 16R) on the leading wheel at 100 km/h, modal
+/// track (1500 Hz): an impact once per wheel revolution (peaks 2 pi R apart in x) with a peak
+/// force well above the static load. (The trailing wheel is not asserted: the impact sends
+/// waves along the rail that reach it 2.6 m away within about 2 ms; on the full FE model with
+/// undamped Newmark these are stronger still, since its high-frequency mesh modes are excited.)
+#[test]
+fn wheel_flat_impacts_once_per_revolution() {
+    use slabtrack::analysis::modal::modal_basis;
+    use slabtrack::dynamics::interaction::run_with_wheels;
+    use slabtrack::dynamics::irregularity::wheel_flat;
+    use slabtrack::dynamics::modal_track::ModalTrack;
+    use slabtrack::model::analyses::ModalSettings;
+    let model = TrackModel2d::new(&Track2d::default()).unwrap();
+    let basis = modal_basis(&model, &ModalSettings::default()).unwrap();
+    let bogie = Bogie::default();
+    let dt = 2e-5;
+    let s = RunSettings { speed: 100.0 / 3.6, start: 33.0, distance: 12.0, dt, hertz_constant: 93e9 };
+    let circumference = std::f64::consts::TAU * bogie.wheel_radius;
+    let flat = |i: usize, rolled: f64| {
+        if i == 0 { wheel_flat(rolled + 0.5 * circumference, circumference, 0.05, 0.34e-3) } else { 0.0 }
+    };
+    let h =
+        run_with_wheels(&mut ModalTrack::new(&model, &basis, dt, true).unwrap(), &bogie, &s, &|_| 0.0, &flat).unwrap();
+    let q = bogie.static_wheel_load();
+    let max = |v: &[f64]| v.iter().cloned().fold(f64::MIN, f64::max);
+    assert!(max(&h.force[0]) > 1.5 * q, "impact peak {} kN", max(&h.force[0]) / 1e3);
+    // Peaks: local maxima above 1.5 Q, at most one per half revolution.
+    let f = &h.force[0];
+    let mut peaks: Vec<f64> = Vec::new();
+    for i in 1..f.len() - 1 {
+        if f[i] > 1.5 * q
+            && f[i] >= f[i - 1]
+            && f[i] >= f[i + 1]
+            && peaks.last().is_none_or(|&x| h.x[0][i] - x > 0.5 * circumference)
+        {
+            peaks.push(h.x[0][i]);
+        }
+    }
+    assert!(peaks.len() >= 3, "{peaks:?}");
+    for w in peaks.windows(2) {
+        assert!(
+            (w[1] - w[0] - circumference).abs() < 0.05 * circumference,
+            "peaks {peaks:?}, circumference {circumference}"
+        );
+    }
+}
