@@ -264,16 +264,6 @@ mod tests {
             assert!((min(a) - min(b)).abs() < 0.02 * min(a), "wheel {i}: min {} vs {}", min(a), min(b));
         }
     }
-}
-
-#[cfg(test)]
-mod convergence {
-    use super::*;
-    use crate::analysis::modal::modal_basis;
-    use crate::dynamics::interaction::{RunSettings, run};
-    use crate::dynamics::vehicle::Bogie;
-    use crate::model::analyses::ModalSettings;
-    use crate::model::track2d::Track2d;
 
     /// Time-step convergence of the modal integrator (smooth rail, 250 km/h, 4 m): halving the
     /// step from 40 to 20 to 10 us changes the force less each time, and the last change is
