@@ -8,7 +8,6 @@ use crate::error::Result;
 use crate::model::analyses::{Excitation, ReceptanceMethod, ReceptanceSettings};
 use crate::solve::harmonic::HarmonicSolver;
 use crate::solve::modal::ModalBasis;
-use crate::solve::statics::StaticSolver;
 use faer::{Mat, c64};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -64,58 +63,39 @@ pub fn transfer(
     })
 }
 
-/// The same transfer functions by complex modal superposition (module [`crate::solve::modal`]),
-/// plus, with `static_correction`, the contribution of the discarded modes to the first two
-/// terms of the low-frequency expansion (two static solves per input, one factorization).
+/// The same transfer functions by complex modal superposition (module [`crate::solve::modal`])
+/// on `basis`, which [`augmented_basis`] extends for these points.
 pub fn transfer_modal(
-    model: &TrackModel2d,
     basis: &ModalBasis,
     inputs: &[PointOperator],
     outputs: &[PointOperator],
     frequencies: &[f64],
-    static_correction: bool,
-) -> Result<Vec<Vec<Vec<c64>>>> {
-    let reduce = |ops: &[PointOperator]| -> Vec<Vec<f64>> { ops.iter().map(|op| basis.reduce(op)).collect() };
-    let (f_r, o_r) = (reduce(inputs), reduce(outputs));
-    // Residual flexibility T0 and inertia T2 of the discarded modes (ModalBasis::expansion).
-    let mut residual = vec![vec![[0.0; 2]; outputs.len()]; inputs.len()];
-    if static_correction {
-        let mut rhs = Mat::<f64>::zeros(model.system.n(), inputs.len());
-        for (j, op) in inputs.iter().enumerate() {
-            for &(eq, c) in op {
-                rhs[(eq, j)] += c;
-            }
-        }
-        let s = &model.system;
-        let solver = StaticSolver::new(&s.stiffness)?;
-        let u0 = solver.solve(&rhs);
-        let u2 = solver.solve(&(&s.mass * &u0));
-        for j in 0..inputs.len() {
-            for o in 0..outputs.len() {
-                let reduced = basis.expansion(&f_r[j], &o_r[o]);
-                let full = [&u0, &u2].map(|u| apply(&outputs[o], |eq| u[(eq, j)]));
-                residual[j][o] = [full[0] - reduced[0], full[1] - reduced[1]];
-            }
-        }
-    }
-    let pin: Vec<Vec<c64>> = f_r.iter().map(|r| basis.participation(r)).collect();
-    let pout: Vec<Vec<c64>> = o_r.iter().map(|r| basis.participation(r)).collect();
-    Ok(frequencies
+) -> Vec<Vec<Vec<c64>>> {
+    let participations = |ops: &[PointOperator]| -> Vec<Vec<c64>> {
+        ops.iter().map(|op| basis.participation(&basis.reduce(op))).collect()
+    };
+    let (pin, pout) = (participations(inputs), participations(outputs));
+    frequencies
         .iter()
         .map(|&f| {
             let omega = 2.0 * std::f64::consts::PI * f;
-            (0..inputs.len())
-                .map(|j| {
-                    (0..outputs.len())
-                        .map(|o| {
-                            let [t0, t2] = residual[j][o];
-                            basis.receptance(&pin[j], &pout[o], omega) + t0 + omega * omega * t2
-                        })
-                        .collect()
-                })
-                .collect()
+            pin.iter().map(|i| pout.iter().map(|o| basis.receptance(i, o, omega)).collect()).collect()
         })
-        .collect())
+        .collect()
+}
+
+/// The static correction of the modal receptance: `basis` extended by the static responses to
+/// unit forces at every input and output point ([`ModalBasis::augmented`]; by reciprocity the
+/// output points matter as much as the inputs).
+pub fn augmented_basis(model: &TrackModel2d, basis: &ModalBasis, points: &[&PointOperator]) -> Result<ModalBasis> {
+    let s = &model.system;
+    let mut loads = Mat::<f64>::zeros(s.n(), points.len());
+    for (j, op) in points.iter().enumerate() {
+        for &(eq, c) in op.iter() {
+            loads[(eq, j)] += c;
+        }
+    }
+    basis.augmented(&s.stiffness, &s.mass, &s.damping, &loads)
 }
 
 /// Receptance curves; `basis` (and `static_correction`) are used with the modal method.
@@ -130,8 +110,10 @@ pub fn receptance(
     let slab = xs.iter().map(|&x| model.point(Line::Slab, x)).collect::<Result<Vec<_>>>()?;
     let outputs: Vec<PointOperator> = rail.iter().chain(slab.iter()).cloned().collect();
     let h = match (settings.method, basis) {
-        (ReceptanceMethod::Modal, Some((b, correction))) => {
-            transfer_modal(model, b, &rail, &outputs, &frequencies, correction)?
+        (ReceptanceMethod::Modal, Some((b, false))) => transfer_modal(b, &rail, &outputs, &frequencies),
+        (ReceptanceMethod::Modal, Some((b, true))) => {
+            let augmented = augmented_basis(model, b, &outputs.iter().collect::<Vec<_>>())?;
+            transfer_modal(&augmented, &rail, &outputs, &frequencies)
         }
         _ => transfer(model, &rail, &outputs, &frequencies)?,
     };

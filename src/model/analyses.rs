@@ -84,7 +84,8 @@ pub enum ReceptanceMethod {
 pub struct ModalSettings {
     /// Every real mode below this frequency is kept [Hz].
     pub f_max: f64,
-    /// Residual-flexibility (static) correction of the truncated basis.
+    /// Static correction of the truncated basis (augmentation for receptance, residual
+    /// flexibility for the contact integrator).
     pub static_correction: bool,
 }
 

@@ -343,7 +343,7 @@ pub static PARAMS: &[ParamDef] = &[
     ParamDef {
         path: "modes.static_correction",
         kind: Kind::Choice(&["on", "off"]),
-        doc: "residual-flexibility correction of the truncated modal basis",
+        doc: "static correction of the truncated modal basis: augmentation vectors (receptance), residual flexibility (contact)",
         get: |c| Value::Text(if c.modes.static_correction { "on" } else { "off" }.into()),
         set: |c, v| c.modes.static_correction = text(v) == "on",
     },

@@ -12,14 +12,16 @@
 //!
 //! The 2m reduced modes converge to the lowest complex modes of the full system as the real
 //! basis grows (tested). A truncated basis misses the static flexibility of the discarded
-//! modes; the residual correction adds what the discarded modes contribute to the first three
-//! undamped terms of the low-frequency expansion (K - omega^2 M)⁻¹ = K⁻¹ + omega^2 K⁻¹ M K⁻¹ + ...
-//! (residual flexibility and residual inertia): exact at 0 Hz.
+//! modes; for known load points, [`ModalBasis::augmented`] adds the static responses to them as
+//! Ritz vectors (modal truncation augmentation), so that the first two terms of the expansion
+//! (K - omega^2 M)⁻¹ = K⁻¹ + omega^2 K⁻¹ M K⁻¹ + ... are exact and damping couples them to the
+//! modes.
 
 use super::lanczos::Modes;
+use super::statics::StaticSolver;
 use crate::error::{Error, Result};
 use faer::sparse::SparseColMat;
-use faer::{Mat, c64};
+use faer::{Mat, Side, c64};
 
 #[derive(Debug, Clone)]
 pub struct ComplexModes {
@@ -59,9 +61,28 @@ pub fn project(c: &SparseColMat<usize, f64>, phi: &Mat<f64>) -> Mat<f64> {
 /// Complex modes of the reduced system with real eigenvalues `omega2` and damping `c_r`.
 pub fn complex_modes(omega2: &[f64], c_r: &Mat<f64>) -> Result<ComplexModes> {
     let m = omega2.len();
+    if let Some(bad) = omega2.iter().find(|&&l| !(l > 0.0)) {
+        return Err(Error::Eigen(format!("complex modes need positive eigenvalues, got {bad:e}")));
+    }
+    // Balanced first-order form in y = [Omega p; p']: y' = [[0, Omega], [-Omega, -C_r]] y, whose
+    // entries are all of the order of the frequencies (the form [[0, I], [-Omega^2, -C_r]] mixes
+    // 1 and omega_max^2 and loses digits in the eigenvectors).
+    let omega: Vec<f64> = omega2.iter().map(|l| l.sqrt()).collect();
     let s = Mat::<f64>::from_fn(2 * m, 2 * m, |i, j| match (i < m, j < m) {
-        (true, false) => f64::from(u8::from(j - m == i)),
-        (false, true) => -if j == i - m { omega2[j] } else { 0.0 },
+        (true, false) => {
+            if j - m == i {
+                omega[i]
+            } else {
+                0.0
+            }
+        }
+        (false, true) => {
+            if j == i - m {
+                -omega[j]
+            } else {
+                0.0
+            }
+        }
         (false, false) => -c_r[(i - m, j - m)],
         (true, true) => 0.0,
     });
@@ -70,7 +91,7 @@ pub fn complex_modes(omega2: &[f64], c_r: &Mat<f64>) -> Result<ComplexModes> {
     let mut order: Vec<usize> = (0..2 * m).collect();
     order.sort_by(|&x, &y| d[x].im.abs().total_cmp(&d[y].im.abs()).then(d[x].im.total_cmp(&d[y].im)));
     let lambda: Vec<c64> = order.iter().map(|&k| d[k]).collect();
-    let p = Mat::<c64>::from_fn(m, 2 * m, |i, k| u[(i, order[k])]);
+    let p = Mat::<c64>::from_fn(m, 2 * m, |i, k| u[(i, order[k])] / omega[i]);
     let a: Vec<c64> = (0..2 * m)
         .map(|k| {
             let mut cpp = c64::new(0.0, 0.0);
@@ -90,6 +111,43 @@ pub fn complex_modes(omega2: &[f64], c_r: &Mat<f64>) -> Result<ComplexModes> {
     Ok(ComplexModes { lambda, p, a })
 }
 
+/// Ritz vectors that extend an M-orthonormal modal basis `phi` by the span of `vectors`
+/// (modal truncation augmentation; Dickens, Nakagawa & Wittbrodt, Comput. Struct. 62 (1997)
+/// 985): `vectors` are M-orthogonalised against `phi` (twice) and M-orthonormalised among
+/// themselves, dropping directions already spanned (after scaling each to unit M-norm, Gram
+/// eigenvalues below 1e-12 of the largest); the projection of K onto them is diagonalised, so that the extended basis stays
+/// M-orthonormal and K-diagonal (Phiᵀ K V = Omega^2 Phiᵀ M V = 0). Returns the Rayleigh
+/// quotients and the vectors.
+pub fn ritz_extension(
+    k: &SparseColMat<usize, f64>,
+    m: &SparseColMat<usize, f64>,
+    phi: &Mat<f64>,
+    mut vectors: Mat<f64>,
+) -> Result<(Vec<f64>, Mat<f64>)> {
+    let sym = |a: Mat<f64>| Mat::from_fn(a.nrows(), a.ncols(), |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
+    let eigen =
+        |a: Mat<f64>| sym(a).self_adjoint_eigen(Side::Lower).map_err(|e| Error::Eigen(format!("augmentation: {e:?}")));
+    for _ in 0..2 {
+        let mv = m * &vectors;
+        vectors -= phi * (phi.transpose() * &mv);
+    }
+    let mv = m * &vectors;
+    for j in 0..vectors.ncols() {
+        let norm = vectors.col(j).transpose() * mv.col(j);
+        if norm > 0.0 {
+            vectors.col_mut(j).iter_mut().for_each(|x| *x /= norm.sqrt());
+        }
+    }
+    let gram = eigen(vectors.transpose() * (m * &vectors))?;
+    let largest = (0..vectors.ncols()).map(|i| gram.S()[i]).fold(0.0, f64::max);
+    let kept: Vec<usize> = (0..vectors.ncols()).filter(|&i| gram.S()[i] > 1e-12 * largest).collect();
+    let scale = Mat::from_fn(vectors.ncols(), kept.len(), |i, j| gram.U()[(i, kept[j])] / gram.S()[kept[j]].sqrt());
+    let orthonormal = &vectors * &scale;
+    let stiff = eigen(orthonormal.transpose() * (k * &orthonormal))?;
+    let values = (0..kept.len()).map(|i| stiff.S()[i]).collect();
+    Ok((values, &orthonormal * stiff.U()))
+}
+
 /// A truncated modal model: real modes, their complex modes, and (optionally) the residual
 /// flexibility used by the static correction.
 #[derive(Debug, Clone)]
@@ -98,13 +156,16 @@ pub struct ModalBasis {
     pub complex: ComplexModes,
     /// C_r = Phiᵀ C Phi
     pub damping: Mat<f64>,
+    /// The last `ritz_vectors` columns of `real.vectors` are augmentation vectors
+    /// ([`ModalBasis::augmented`]), not eigenvectors; their values are Rayleigh quotients.
+    pub ritz_vectors: usize,
 }
 
 impl ModalBasis {
     pub fn new(real: Modes, damping: &SparseColMat<usize, f64>) -> Result<Self> {
         let c_r = project(damping, &real.vectors);
         let complex = complex_modes(&real.values, &c_r)?;
-        Ok(ModalBasis { real, complex, damping: c_r })
+        Ok(ModalBasis { real, complex, damping: c_r, ritz_vectors: 0 })
     }
 
     /// Modal participation Phiᵀ f of a sparse load or observation vector.
@@ -125,14 +186,33 @@ impl ModalBasis {
         (0..cm.lambda.len()).map(|k| output[k] * input[k] / (cm.a[k] * (c64::new(0.0, omega) - cm.lambda[k]))).sum()
     }
 
-    /// The first terms of the reduced model's low-frequency expansion, o_rᵀ Omega^-2 f_r and
-    /// o_rᵀ Omega^-4 f_r, whose full-model counterparts are oᵀ K⁻¹ f and oᵀ K⁻¹ M K⁻¹ f: their
-    /// differences are the residual flexibility and residual inertia of the discarded modes.
-    /// (A first-order damping term K⁻¹ C K⁻¹ was tried and made the 2D track worse above
-    /// 300 Hz: the series of the heavily damped discarded modes converges poorly.)
-    pub fn expansion(&self, f_r: &[f64], o_r: &[f64]) -> [f64; 2] {
-        let terms = f_r.iter().zip(o_r).zip(&self.real.values);
-        terms.fold([0.0, 0.0], |[a, b], ((f, o), l)| [a + f * o / l, b + f * o / (l * l)])
+    /// The basis extended by the first two terms of the low-frequency (Krylov) expansion of the
+    /// static response to each column of `loads`, K⁻¹ f and K⁻¹ M K⁻¹ f ([`ritz_extension`]), and
+    /// its complex modes with C projected onto the whole extended basis. The reduced model then
+    /// reproduces the full model's response to these loads exactly at 0 Hz and to second order
+    /// in omega, and, unlike an additive residual flexibility, it carries the damping coupling
+    /// between the kept modes and the local static deformation under the load (for the slab
+    /// track, the pad dashpots loaded by the rail's local bending).
+    pub fn augmented(
+        &self,
+        stiffness: &SparseColMat<usize, f64>,
+        mass: &SparseColMat<usize, f64>,
+        damping: &SparseColMat<usize, f64>,
+        loads: &Mat<f64>,
+    ) -> Result<ModalBasis> {
+        let solver = StaticSolver::new(stiffness)?;
+        let u0 = solver.solve(loads);
+        let u2 = solver.solve(&(mass * &u0));
+        let q = loads.ncols();
+        let krylov = Mat::from_fn(loads.nrows(), 2 * q, |i, j| if j < q { u0[(i, j)] } else { u2[(i, j - q)] });
+        let (values, vectors) = ritz_extension(stiffness, mass, &self.real.vectors, krylov)?;
+        let mut real = self.real.clone();
+        let m0 = real.vectors.ncols();
+        real.vectors.resize_with(loads.nrows(), m0 + values.len(), |i, j| vectors[(i, j - m0)]);
+        real.values.extend(&values);
+        let mut basis = ModalBasis::new(real, damping)?;
+        basis.ritz_vectors = values.len();
+        Ok(basis)
     }
 }
 
@@ -157,7 +237,7 @@ mod tests {
             max_residual: 0.0,
             max_orthogonality_error: 0.0,
         };
-        let basis = ModalBasis { real, complex: cm, damping: Mat::from_fn(1, 1, |_, _| 0.4) };
+        let basis = ModalBasis { real, complex: cm, damping: Mat::from_fn(1, 1, |_, _| 0.4), ritz_vectors: 0 };
         let p = basis.participation(&[1.0]);
         for omega in [0.0, 1.0, 2.0, 7.5] {
             let h = basis.receptance(&p, &p, omega);

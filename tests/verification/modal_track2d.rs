@@ -7,7 +7,7 @@ use faer::linalg::solvers::Solve;
 use slabtrack::analysis::TrackModel2d;
 use slabtrack::analysis::modal::modal_basis;
 use slabtrack::analysis::model2d::Line;
-use slabtrack::analysis::receptance::{transfer, transfer_modal};
+use slabtrack::analysis::receptance::{augmented_basis, transfer, transfer_modal};
 use slabtrack::model::analyses::ModalSettings;
 use slabtrack::model::track2d::Track2d;
 use slabtrack::solve::eigen::dense_generalized;
@@ -95,61 +95,69 @@ fn reduced_complex_modes_converge_to_full_system() {
     };
     let (e10, e20, e_all) = (error(10), error(20), error(n));
     assert!(e20 < e10, "{e10:e} -> {e20:e}");
+    // The reference, the unbalanced form M⁻¹K of the full system, is itself good to ~1e-7.
     assert!(e_all < 1e-6, "full basis: {e_all:e}");
 }
 
 /// Modal receptance against the direct solution, default track, rail and slab, over the seat and
-/// at midspan, 0–1000 Hz. Measured medians (all six transfer functions): 1.12 % with the
-/// correction and a 1500 Hz cut-off (7.8 % without), 0.54 % with 2500 Hz. The issue asked for
-/// 1 % and 0.3 %; the bounds below hold what is achieved so that a regression fails.
+/// at midspan, 0–1000 Hz (the issue's check of the modal basis). The static correction extends
+/// the basis by the static responses to the load and observation points (modal truncation
+/// augmentation); the issue asks for a median error below 1 % with a 1500 Hz cut-off and 0.3 %
+/// with 2500 Hz. Measured: 0.06 % and 0.02 %; uncorrected 7.8 %. (An additive residual
+/// flexibility + inertia correction reached only 1.1 % and 0.5 %: it misses the pad dashpots'
+/// coupling of the rail's local deformation to the kept modes.) At 0 Hz the corrected basis is
+/// exact.
 #[test]
 fn modal_receptance_against_direct() {
     let model = TrackModel2d::new(&Track2d::default()).unwrap();
-    let inputs = vec![model.point(Line::Rail, 39.0).unwrap(), model.point(Line::Rail, 39.325).unwrap()];
-    let outputs = vec![inputs[0].clone(), inputs[1].clone(), model.point(Line::Slab, 39.0).unwrap()];
+    let (seat, midspan) = (39.0, 39.325);
+    let inputs = vec![model.point(Line::Rail, seat).unwrap(), model.point(Line::Rail, midspan).unwrap()];
+    let outputs = vec![
+        inputs[0].clone(),
+        inputs[1].clone(),
+        model.point(Line::Slab, seat).unwrap(),
+        model.point(Line::Slab, midspan).unwrap(),
+    ];
     let freqs: Vec<f64> = (0..=200).map(|i| 5.0 * i as f64).collect();
     let direct = transfer(&model, &inputs, &outputs, &freqs).unwrap();
-    let median_error = |basis: &ModalBasis, correction: bool| {
-        let modal = transfer_modal(&model, basis, &inputs, &outputs, &freqs, correction).unwrap();
-        let mut e: Vec<f64> = Vec::new();
-        for (d, m) in direct.iter().zip(&modal) {
-            for j in 0..inputs.len() {
-                for o in 0..outputs.len() {
-                    e.push((d[j][o] - m[j][o]).norm() / d[j][o].norm());
-                }
-            }
-        }
+    let errors = |basis: &ModalBasis| -> Vec<Vec<f64>> {
+        let modal = transfer_modal(basis, &inputs, &outputs, &freqs);
+        let mut per_function = Vec::new();
         for j in 0..inputs.len() {
             for o in 0..outputs.len() {
-                let mut eo: Vec<f64> =
-                    direct.iter().zip(&modal).map(|(d, m)| (d[j][o] - m[j][o]).norm() / d[j][o].norm()).collect();
-                if j == 0 && o == 0 && correction {
-                    let line: Vec<String> = eo.iter().step_by(10).map(|e| format!("{:.2}", 100.0 * e)).collect();
-                    println!("  seat direct error % every 50 Hz: {}", line.join(" "));
-                }
-                eo.sort_by(f64::total_cmp);
-                println!(
-                    "  input {j} output {o}: median {:.3} %, max {:.3} %",
-                    100.0 * eo[eo.len() / 2],
-                    100.0 * eo[eo.len() - 1]
+                per_function.push(
+                    direct.iter().zip(&modal).map(|(d, m)| (d[j][o] - m[j][o]).norm() / d[j][o].norm()).collect(),
                 );
             }
         }
+        per_function
+    };
+    let median = |mut e: Vec<f64>| {
         e.sort_by(f64::total_cmp);
         e[e.len() / 2]
     };
+    let report = |name: &str, basis: &ModalBasis| {
+        let e = errors(basis);
+        let medians: Vec<String> = e.iter().map(|f| format!("{:.3}", 100.0 * median(f.clone()))).collect();
+        let all = median(e.concat());
+        println!("{name}: median {:.3} % (per function, %: {})", 100.0 * all, medians.join(" "));
+        (all, e)
+    };
+    let points: Vec<_> = outputs.iter().collect();
     let b1500 = modal_basis(&model, &ModalSettings { f_max: 1500.0, static_correction: true }).unwrap();
     let b2500 = modal_basis(&model, &ModalSettings { f_max: 2500.0, static_correction: true }).unwrap();
-    let (with, without, fine) = (median_error(&b1500, true), median_error(&b1500, false), median_error(&b2500, true));
-    println!(
-        "median error 0-1000 Hz: 1500 Hz basis {:.3} % (uncorrected {:.2} %), 2500 Hz basis {:.3} %",
-        100.0 * with,
-        100.0 * without,
-        100.0 * fine
-    );
-    assert!(with < 0.0125, "{with}");
-    assert!(fine < 0.006, "{fine}");
-    assert!(without > 3.0 * with, "uncorrected {without} vs corrected {with}");
+    let a1500 = augmented_basis(&model, &b1500, &points).unwrap();
+    let a2500 = augmented_basis(&model, &b2500, &points).unwrap();
+    assert_eq!(a1500.ritz_vectors, 2 * points.len());
+    let (without, _) = report("1500 Hz, uncorrected", &b1500);
+    let (with, e1500) = report("1500 Hz, corrected", &a1500);
+    let (fine, _) = report("2500 Hz, corrected", &a2500);
+    assert!(with < 0.01, "{with}");
+    assert!(fine < 0.003, "{fine}");
+    assert!(fine < with && with < 0.1 * without, "{fine} < {with} < {without} / 10");
+    for e in &e1500 {
+        assert!(e[0] < 1e-9, "static response of the corrected basis: error {:e}", e[0]);
+    }
 }
 
 /// With every mode kept, complex modal superposition reproduces the direct receptance exactly
@@ -163,13 +171,13 @@ fn full_modal_basis_reproduces_direct_receptance() {
     let outputs = vec![inputs[0].clone(), model.point(Line::Slab, 2.1).unwrap()];
     let freqs = [0.0, 60.0, 170.0, 950.0, 1400.0];
     let direct = transfer(&model, &inputs, &outputs, &freqs).unwrap();
-    let modal = transfer_modal(&model, &basis, &inputs, &outputs, &freqs, false).unwrap();
+    let modal = transfer_modal(&basis, &inputs, &outputs, &freqs);
     // Errors relative to the direct receptance (the largest response): where the slab barely
     // moves, its small response is a cancellation of many modal terms.
     for (f, (d, m)) in freqs.iter().zip(direct.iter().zip(&modal)) {
         for o in 0..2 {
             let e = (d[0][o] - m[0][o]).norm() / d[0][0].norm();
-            assert!(e < 1e-6, "{f} Hz, output {o}: error {e:e} of the direct receptance");
+            assert!(e < 1e-9, "{f} Hz, output {o}: error {e:e} of the direct receptance");
         }
     }
 }
