@@ -18,7 +18,12 @@ grid:
 ";
 
 fn study(c: &mut Criterion) {
-    let plan = slabtrack::study::load_str(STUDY, std::path::Path::new("bench54.yaml")).unwrap();
+    let plan = slabtrack::study::load_str(
+        STUDY,
+        std::path::Path::new("bench54.yaml"),
+        &slabtrack::output::profile::read_profile_csv,
+    )
+    .unwrap();
     assert_eq!(plan.cases.len(), 54);
     let dir = tempfile::tempdir().unwrap();
     let mut g = c.benchmark_group("study54");

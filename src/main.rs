@@ -57,7 +57,7 @@ enum Command {
 fn load(spec: &Path) -> Result<(Plan, String)> {
     let text = std::fs::read_to_string(spec).with_context(|| format!("{}: cannot read", spec.display()))?;
     let hash: String = Sha256::digest(text.as_bytes()).iter().map(|b| format!("{b:02x}")).collect();
-    Ok((slabtrack::study::load_str(&text, spec)?, hash))
+    Ok((slabtrack::study::load_str(&text, spec, &slabtrack::output::profile::read_profile_csv)?, hash))
 }
 
 fn print_params() {

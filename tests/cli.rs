@@ -447,3 +447,83 @@ fn contact_force_lowpass_filter() {
         (0..s.height()).filter(|&i| freq.get(i).unwrap() < 250.0).map(|i| amp.get(i).unwrap()).fold(0.0, f64::max);
     assert!(above < 0.05 * below, "{above} above the cut-off vs {below} below");
 }
+
+/// A measured profile read from CSV: sampled every 5 mm from the harmonic irregularity, it
+/// reproduces the harmonic case's contact force (linear interpolation of a 0.5 m wave at 5 mm
+/// errs by 5e-4 of its amplitude); the case id follows the file's contents.
+#[test]
+fn csv_profile_reproduces_the_harmonic_irregularity() {
+    use slabtrack::dynamics::irregularity::harmonic;
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("profiles")).unwrap();
+    let (amplitude, wavelength, length) = (1e-4, 0.5, 78.0);
+    let mut csv = String::from("# sampled from the harmonic irregularity\nx_m,z_m\n");
+    for i in 0..=(length / 0.005) as usize {
+        let x = 0.005 * i as f64;
+        csv += &format!("{x},{:e}\n", harmonic(x, amplitude, wavelength, 0.0, length, 1.0));
+    }
+    std::fs::write(dir.path().join("profiles/wave.csv"), &csv).unwrap();
+    let spec = write_spec(
+        dir.path(),
+        "profile.yaml",
+        concat!(
+            "study: profile\n",
+            "base: {irregularity: {amplitude: 0.1 mm, wavelength: 0.5 m, profile_file: profiles/wave.csv}}\n",
+            "analyses:\n  contact: {distance: 4 m, dt: 4e-5, output_rate: 5000 Hz, margin: 0.5 m}\n",
+            "grid:\n  irregularity.kind: [harmonic, profile]\n",
+        ),
+    );
+    // Run from another directory: the path is relative to the study file.
+    let o = study(&["run", spec.to_str().unwrap(), "--out", dir.path().join("out").to_str().unwrap()], Path::new("/"));
+    assert!(o.status.success(), "{}", text(&o));
+    let cases = read(&dir.path().join("out/cases.parquet"));
+    for col in ["contact_force_max_n_w1", "contact_force_min_n_w1", "contact_force_std_n_w2"] {
+        let v = cases.column(col).unwrap().f64().unwrap();
+        let (h, p) = (v.get(0).unwrap(), v.get(1).unwrap());
+        assert!((h - p).abs() < 2e-3 * h.abs(), "{col}: harmonic {h}, profile {p}");
+    }
+    let plan = |dir: &Path| text(&study(&["plan", "profile.yaml"], dir));
+    let before = plan(dir.path());
+    csv.push_str("78.01,0\n");
+    std::fs::write(dir.path().join("profiles/wave.csv"), &csv).unwrap();
+    let after = plan(dir.path());
+    assert_ne!(before, after, "a changed profile must change the case id");
+}
+
+/// Profile errors name the study file and line, the profile file and its bad line, or the
+/// stretch the wheels need.
+#[test]
+fn bad_profiles_are_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = |file: &str| {
+        format!(
+            "study: p\nanalyses:\n  contact: {{distance: 4 m}}\nbase:\n  irregularity:\n    kind: profile\n    profile_file: {file}\n"
+        )
+    };
+    let check = |file: &str| {
+        write_spec(dir.path(), "p.yaml", &spec(file));
+        let o = study(&["check", "p.yaml"], dir.path());
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+        text(&o)
+    };
+    let msg = check("missing.csv");
+    assert!(msg.contains("p.yaml:line 7") && msg.contains("missing.csv") && msg.contains("cannot read"), "{msg}");
+    std::fs::write(dir.path().join("bad.csv"), "x_m,z_m\n0,0\n1,oops\n").unwrap();
+    let msg = check("bad.csv");
+    assert!(msg.contains("bad.csv") && msg.contains("line 3") && msg.contains("oops"), "{msg}");
+    std::fs::write(dir.path().join("short.csv"), "x_m,z_m\n30,0\n40,0\n").unwrap();
+    let msg = check("short.csv");
+    assert!(msg.contains("covers x = 30 to 40 m") && msg.contains("35.7 to 42.3"), "{msg}");
+    write_spec(dir.path(), "p.yaml", "study: p\nanalyses:\n  contact: {}\nbase:\n  irregularity: {kind: profile}\n");
+    let o = study(&["check", "p.yaml"], dir.path());
+    assert!(text(&o).contains("needs a CSV file"), "{}", text(&o));
+}
+
+#[test]
+fn harmonic_stretch_must_not_be_empty() {
+    let msg = bad(concat!(
+        "study: h\nanalyses:\n  contact: {}\n",
+        "base:\n  irregularity: {kind: harmonic, from: 50 m, to: 40 m}\n"
+    ));
+    assert!(msg.contains("irregularity.from") && msg.contains("no irregular stretch before 40 m"), "{msg}");
+}

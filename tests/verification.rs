@@ -7,6 +7,8 @@ mod common;
 mod contact_track2d;
 #[path = "verification/hetenyi_beam_on_winkler.rs"]
 mod hetenyi_beam_on_winkler;
+#[path = "verification/low_speed_limits.rs"]
+mod low_speed_limits;
 #[path = "verification/modal_track2d.rs"]
 mod modal_track2d;
 #[path = "verification/timoshenko_simply_supported.rs"]

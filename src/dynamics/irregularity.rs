@@ -105,6 +105,19 @@ pub fn harmonic(x: f64, amplitude: f64, wavelength: f64, x0: f64, x1: f64, ramp:
     amplitude * (std::f64::consts::TAU * (x - x0) / wavelength).sin() * taper(x - x0) * taper(x1 - x)
 }
 
+/// z(x) of samples (x strictly increasing) by linear interpolation; constant beyond the ends.
+pub fn interpolate(xs: &[f64], zs: &[f64], x: f64) -> f64 {
+    let i = xs.partition_point(|&xi| xi <= x);
+    match i {
+        0 => zs[0],
+        i if i == xs.len() => zs[i - 1],
+        i => {
+            let t = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
+            zs[i - 1] * (1.0 - t) + zs[i] * t
+        }
+    }
+}
+
 /// Wheel-flat depth profile, the standard rounded flat (Nielsen & Igeland 1995): the wheel
 /// centre drops by d/2 (1 - cos(2 pi s / l)) over the flat length l each revolution, s the
 /// rolled distance since the flat's start (modulo the circumference).
@@ -140,6 +153,16 @@ mod tests {
         assert!(outside < 1e-12 * total, "{outside} of {total}");
         assert_eq!(p, iso3095(length, dx, 0.02, 1.0, 42));
         assert_ne!(p.z, iso3095(length, dx, 0.02, 1.0, 43).z);
+    }
+
+    #[test]
+    fn interpolation_of_samples() {
+        let (x, z) = ([0.0, 1.0, 3.0], [0.0, 2.0, -2.0]);
+        assert_eq!(interpolate(&x, &z, -1.0), 0.0);
+        assert_eq!(interpolate(&x, &z, 0.5), 1.0);
+        assert_eq!(interpolate(&x, &z, 1.0), 2.0);
+        assert_eq!(interpolate(&x, &z, 2.5), -1.0);
+        assert_eq!(interpolate(&x, &z, 9.0), -2.0);
     }
 
     #[test]

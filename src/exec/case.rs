@@ -7,7 +7,7 @@ use crate::analysis::stiffness::{self, TrackStiffness};
 use crate::assembly::track2d::bed_modulus_at_nodes;
 use crate::dynamics::fe_track::FeTrack;
 use crate::dynamics::interaction::{History, LocalDeflection, RunSettings, TrackStep, run_with_wheels};
-use crate::dynamics::irregularity::{harmonic, iso3095, wheel_flat};
+use crate::dynamics::irregularity::{harmonic, interpolate, iso3095, wheel_flat};
 use crate::dynamics::modal_track::ModalTrack;
 use crate::dynamics::spectrum::{dft, lowpass};
 use crate::error::{Error, Result};
@@ -160,7 +160,8 @@ fn contact_analysis(
         .then(|| iso3095(length, ir.lambda_min / 10.0, ir.lambda_min, ir.lambda_max, ir.seed));
     let irregularity = |x: f64| match ir.kind {
         IrregularityKind::None => 0.0,
-        IrregularityKind::Harmonic => harmonic(x, ir.amplitude, ir.wavelength, 0.0, length, 1.0),
+        IrregularityKind::Harmonic => harmonic(x, ir.amplitude, ir.wavelength, ir.from, ir.to.min(length), ir.ramp),
+        IrregularityKind::Profile => ir.profile.as_ref().map_or(0.0, |p| interpolate(&p.x, &p.z, x)),
         IrregularityKind::Iso3095 => profile.as_ref().map_or(0.0, |p| p.at(x)),
         IrregularityKind::WheelFlat => 0.0,
     };

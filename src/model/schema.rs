@@ -65,7 +65,7 @@ impl Range {
             Bound::Inclusive(m) => v <= m,
             Bound::Exclusive(m) => v < m,
         };
-        v.is_finite() && lo && hi
+        (v.is_finite() || matches!(self.max, Bound::Inclusive(m) if m == v)) && lo && hi
     }
 }
 
@@ -98,6 +98,8 @@ pub enum Kind {
     ChoiceList(&'static [&'static str]),
     /// A list of `{from, to, factor}` maps (lengths in m).
     Zones,
+    /// A file path, relative to the study file.
+    File,
 }
 
 impl Kind {
@@ -107,6 +109,7 @@ impl Kind {
             Kind::Real { dim, range } => (dim.si_unit().to_string(), range.to_string()),
             Kind::Int { range } => ("integer".into(), range.to_string()),
             Kind::Choice(c) => ("choice".into(), c.join(" | ")),
+            Kind::File => ("path".into(), "a file".into()),
             Kind::ChoiceList(c) => ("list".into(), format!("subset of {}", c.join(", "))),
             Kind::Zones => ("zones".into(), "list of {from: m, to: m, factor: > 0}".into()),
         }
@@ -218,8 +221,8 @@ pub static PARAMS: &[ParamDef] = &[
     ),
     ParamDef {
         path: "irregularity.kind",
-        kind: Kind::Choice(&["none", "harmonic", "iso3095", "wheel_flat"]),
-        doc: "irregularity: none, harmonic, ISO 3095 limit broadband roughness, or a flat on the leading wheel",
+        kind: Kind::Choice(&["none", "harmonic", "iso3095", "wheel_flat", "profile"]),
+        doc: "irregularity: none, harmonic, ISO 3095 limit broadband roughness, a flat on the leading wheel, or a measured profile (CSV)",
         get: |c| {
             Value::Text(
                 match c.irregularity.kind {
@@ -227,6 +230,7 @@ pub static PARAMS: &[ParamDef] = &[
                     IrregularityKind::Harmonic => "harmonic",
                     IrregularityKind::Iso3095 => "iso3095",
                     IrregularityKind::WheelFlat => "wheel_flat",
+                    IrregularityKind::Profile => "profile",
                 }
                 .into(),
             )
@@ -236,12 +240,36 @@ pub static PARAMS: &[ParamDef] = &[
                 "harmonic" => IrregularityKind::Harmonic,
                 "iso3095" => IrregularityKind::Iso3095,
                 "wheel_flat" => IrregularityKind::WheelFlat,
+                "profile" => IrregularityKind::Profile,
                 _ => IrregularityKind::None,
             }
         },
     },
     real!("irregularity.amplitude", nonneg(Dimension::LENGTH), "harmonic: amplitude", irregularity.amplitude),
     real!("irregularity.wavelength", pos(Dimension::LENGTH), "harmonic: wavelength", irregularity.wavelength),
+    real!(
+        "irregularity.from",
+        nonneg(Dimension::LENGTH),
+        "harmonic: start of the irregular stretch along the track",
+        irregularity.from
+    ),
+    real!(
+        "irregularity.to",
+        Kind::Real {
+            dim: Dimension::LENGTH,
+            range: Range { min: Bound::Exclusive(0.0), max: Bound::Inclusive(f64::INFINITY) },
+        },
+        "harmonic: end of the irregular stretch (inf or beyond the track: its end)",
+        irregularity.to
+    ),
+    real!("irregularity.ramp", nonneg(Dimension::LENGTH), "harmonic: length of the cosine ramps", irregularity.ramp),
+    ParamDef {
+        path: "irregularity.profile_file",
+        kind: Kind::File,
+        doc: "profile: CSV file with columns x_m, z_m (x from the track start), relative to the study file",
+        get: |c| Value::Text(c.irregularity.profile_file.clone()),
+        set: |c, v| c.irregularity.profile_file = text(v),
+    },
     real!(
         "irregularity.flat_length",
         pos(Dimension::LENGTH),
@@ -594,6 +622,7 @@ pub fn check(def: &ParamDef, value: &Value) -> Result<(), String> {
                 Ok(())
             }
         }),
+        (Kind::File, Value::Text(_)) => Ok(()),
         (kind, v) => Err(format!("expected {}, got {v}", kind.describe().0)),
     }
 }
@@ -659,6 +688,36 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
             "irregularity.flat_length",
             format!("{} m is not shorter than the wheel circumference {circumference:.3} m", ir.flat_length),
         ));
+    }
+    if ir.kind == super::vehicle::IrregularityKind::Harmonic && ir.from >= ir.to.min(c.track.length()) {
+        out.push((
+            "irregularity.from",
+            format!("{} m leaves no irregular stretch before {} m", ir.from, ir.to.min(c.track.length())),
+        ));
+    }
+    if ir.kind == super::vehicle::IrregularityKind::Profile {
+        match (&ir.profile, c.analyses.contact.as_ref()) {
+            _ if ir.profile_file.is_empty() => out.push((
+                "irregularity.profile_file",
+                "irregularity.kind = profile needs a CSV file (columns x_m, z_m)".to_string(),
+            )),
+            (Some(p), Some(run)) => {
+                let (first, last) = (p.x[0], p.x[p.x.len() - 1]);
+                let half = 0.5 * c.vehicle.wheelset_spacing;
+                let start = 0.5 * (c.track.length() - run.distance);
+                let (need_from, need_to) = (start - half, start + run.distance + half);
+                if first > need_from || last < need_to {
+                    out.push((
+                        "irregularity.profile_file",
+                        format!(
+                            "`{}` covers x = {first} to {last} m; the wheels run over {need_from} to {need_to} m",
+                            ir.profile_file
+                        ),
+                    ));
+                }
+            }
+            _ => {}
+        }
     }
     if ir.lambda_min > ir.lambda_max {
         out.push(("irregularity.lambda_min", format!("{} m exceeds lambda_max {} m", ir.lambda_min, ir.lambda_max)));

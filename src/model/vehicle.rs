@@ -47,6 +47,17 @@ pub enum IrregularityKind {
     Iso3095,
     /// a rounded flat of `flat_length` and `flat_depth` on the leading wheelset
     WheelFlat,
+    /// a measured profile read from `profile_file`
+    Profile,
+}
+
+/// A rail profile z(x) from a CSV file (columns x_m, z_m; x along the track from its start,
+/// strictly increasing), with the SHA-256 of the file so that a changed file changes the case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasuredProfile {
+    pub x: Vec<f64>,
+    pub z: Vec<f64>,
+    pub sha256: String,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -59,6 +70,15 @@ pub struct Irregularity {
     pub seed: u64,
     pub flat_length: f64,
     pub flat_depth: f64,
+    /// harmonic: the stretch [from, to] along the track that carries it (clipped to the track)
+    /// and the length of the cosine ramps at its ends [m]
+    pub from: f64,
+    pub to: f64,
+    pub ramp: f64,
+    /// profile: the CSV file as written in the study (relative to the study file)
+    pub profile_file: String,
+    /// profile: its contents, attached by the planner
+    pub profile: Option<std::sync::Arc<MeasuredProfile>>,
 }
 
 impl Default for Irregularity {
@@ -73,6 +93,11 @@ impl Default for Irregularity {
             seed: 1,
             flat_length: 0.05,
             flat_depth: 0.34e-3,
+            from: 0.0,
+            to: f64::INFINITY,
+            ramp: 1.0,
+            profile_file: String::new(),
+            profile: None,
         }
     }
 }

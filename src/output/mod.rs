@@ -3,6 +3,7 @@
 pub mod cache;
 pub mod files;
 pub mod parquet;
+pub mod profile;
 pub mod summary;
 pub mod table;
 

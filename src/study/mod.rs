@@ -7,11 +7,31 @@ pub mod yaml;
 pub use plan::{Case, Plan};
 
 use crate::error::{Error, Result};
+use crate::model::vehicle::MeasuredProfile;
+use std::cell::RefCell;
+use std::collections::HashMap;
 use std::path::Path;
+use std::sync::Arc;
 
-/// Reads, checks and expands a study given as text; `file` names it in messages.
-pub fn load_str(text: &str, file: &Path) -> Result<Plan> {
+/// Reads, checks and expands a study given as text; `file` names it in messages, and files the
+/// study refers to are resolved against its directory and read by `read` (once each).
+pub fn load_str(
+    text: &str,
+    file: &Path,
+    read: &dyn Fn(&Path) -> std::result::Result<MeasuredProfile, String>,
+) -> Result<Plan> {
     let doc = yaml::parse(text).map_err(|message| Error::Yaml { file: file.to_path_buf(), message })?;
     let spec = spec::read(&doc).map_err(|issues| Error::Spec { file: file.to_path_buf(), issues })?;
-    plan::plan(&spec).map_err(|issues| Error::Spec { file: file.to_path_buf(), issues })
+    let dir = file.parent().unwrap_or(Path::new(""));
+    let seen: RefCell<HashMap<String, std::result::Result<Arc<MeasuredProfile>, String>>> = RefCell::default();
+    let files = |name: &str| {
+        seen.borrow_mut()
+            .entry(name.to_string())
+            .or_insert_with(|| {
+                let path = dir.join(name);
+                read(&path).map(Arc::new).map_err(|e| format!("{}: {e}", path.display()))
+            })
+            .clone()
+    };
+    plan::plan(&spec, &files).map_err(|issues| Error::Spec { file: file.to_path_buf(), issues })
 }

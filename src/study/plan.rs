@@ -5,7 +5,9 @@ use super::spec::{Setting, StudySpec};
 use crate::error::SpecIssue;
 use crate::model::CaseConfig;
 use crate::model::schema::{self, Value};
+use crate::model::vehicle::{IrregularityKind, MeasuredProfile};
 use sha2::{Digest, Sha256};
+use std::sync::Arc;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {
@@ -41,8 +43,15 @@ pub fn canonical(config: &CaseConfig) -> String {
         };
         s += &format!("{}={}\n", def.path, text);
     }
+    if let Some(p) = &config.irregularity.profile {
+        s += &format!("irregularity.profile_sha256={}\n", p.sha256);
+    }
     s
 }
+
+/// Reads the file a `Kind::File` parameter names (as written in the study); the study layer
+/// touches no files itself.
+pub type FileReader<'a> = dyn Fn(&str) -> Result<Arc<MeasuredProfile>, String> + 'a;
 
 pub fn case_id(config: &CaseConfig) -> String {
     let digest = Sha256::digest(canonical(config).as_bytes());
@@ -56,8 +65,9 @@ fn apply(config: &mut CaseConfig, settings: &[&Setting]) {
     }
 }
 
-/// Expands and checks the study. `Err` holds every problem found.
-pub fn plan(spec: &StudySpec) -> Result<Plan, Vec<SpecIssue>> {
+/// Expands and checks the study; measured profiles are read by `files`. `Err` holds every
+/// problem found.
+pub fn plan(spec: &StudySpec, files: &FileReader) -> Result<Plan, Vec<SpecIssue>> {
     let mut issues = Vec::new();
     let mut base = CaseConfig::default();
     for name in &spec.analyses {
@@ -89,15 +99,27 @@ pub fn plan(spec: &StudySpec) -> Result<Plan, Vec<SpecIssue>> {
             spec.axes.iter().zip(&choice).flat_map(|(axis, &c)| axis.alternatives[c].iter()).collect();
         let mut config = base.clone();
         apply(&mut config, &settings);
-        for (path, message) in schema::cross_check(&config) {
-            let span = settings
+        let span_of = |path: &str| {
+            settings
                 .iter()
                 .rev()
                 .chain(spec.base.iter().rev().collect::<Vec<_>>().iter())
                 .find(|s| s.path == path)
-                .map_or(spec.span, |s| s.span);
-            let shown = if total > 1 { format!("{path} (case {index})") } else { path.to_string() };
-            issues.push(SpecIssue { span, path: shown, message });
+                .map_or(spec.span, |s| s.span)
+        };
+        let shown = |path: &str| if total > 1 { format!("{path} (case {index})") } else { path.to_string() };
+        let ir = &mut config.irregularity;
+        if ir.kind == IrregularityKind::Profile && !ir.profile_file.is_empty() {
+            match files(&ir.profile_file) {
+                Ok(p) => ir.profile = Some(p),
+                Err(message) => {
+                    let path = "irregularity.profile_file";
+                    issues.push(SpecIssue { span: span_of(path), path: shown(path), message });
+                }
+            }
+        }
+        for (path, message) in schema::cross_check(&config) {
+            issues.push(SpecIssue { span: span_of(path), path: shown(path), message });
         }
         let varied =
             varied_paths.iter().map(|&p| (p, (schema::find(p).expect("registry path").get)(&config))).collect();

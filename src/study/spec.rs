@@ -388,6 +388,10 @@ pub fn convert(kind: Kind, node: &Node) -> Result<Value, String> {
             NodeKind::Str(s) => Ok(Value::Text(s.clone())),
             _ => Err(format!("expected one of {}, found {}", options.join(", "), found())),
         },
+        Kind::File => match &node.kind {
+            NodeKind::Str(s) if !s.trim().is_empty() => Ok(Value::Text(s.clone())),
+            _ => Err(format!("expected a file path, found {}", found())),
+        },
         Kind::ChoiceList(options) => match &node.kind {
             NodeKind::Str(s) => Ok(Value::Texts(vec![s.clone()])),
             NodeKind::List(items) => items
