@@ -4,7 +4,7 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use sha2::{Digest, Sha256};
-use slabtrack::exec::{Event, RunOptions, explain, run_study};
+use slabtrack::exec::{Event, RunOptions, Shard, StudyReport, collect, explain, run_study};
 use slabtrack::model::{CaseConfig, schema};
 use slabtrack::study::Plan;
 use std::io::IsTerminal;
@@ -43,6 +43,41 @@ enum Command {
         /// Print nothing but errors.
         #[arg(long, short)]
         quiet: bool,
+        /// Run only shard I of N (the cases with index I mod N) into the cache and write no
+        /// tables; `slurm` takes I and N from the Slurm job array. Then `study collect`.
+        #[arg(long, value_name = "I/N|slurm")]
+        shard: Option<String>,
+    },
+    /// Write the tables of a study run in shards, from its cache; cases no shard finished are
+    /// marked `not_run` (exit code 1).
+    Collect {
+        spec: PathBuf,
+        /// Output folder the shards ran into (default: results/<study name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Print a Slurm job-array script that runs the study in shards (submit it with sbatch,
+    /// then `study collect`, e.g. as a dependent job: the script's header shows how).
+    Slurm {
+        spec: PathBuf,
+        /// Number of array tasks.
+        #[arg(long)]
+        shards: usize,
+        /// Output folder on a file system every node sees (default: results/<study name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// CPUs per task (worker threads of each shard).
+        #[arg(long, default_value_t = 2)]
+        cpus_per_task: usize,
+        /// Time limit per task (Slurm format).
+        #[arg(long, default_value = "01:00:00")]
+        time: String,
+        /// Memory per task (Slurm format).
+        #[arg(long, default_value = "4G")]
+        mem: String,
+        /// Partition, if the cluster needs one.
+        #[arg(long)]
+        partition: Option<String>,
     },
     /// Validate a study file without running it.
     Check { spec: PathBuf },
@@ -58,6 +93,50 @@ fn load(spec: &Path) -> Result<(Plan, String)> {
     let text = std::fs::read_to_string(spec).with_context(|| format!("{}: cannot read", spec.display()))?;
     let hash: String = Sha256::digest(text.as_bytes()).iter().map(|b| format!("{b:02x}")).collect();
     Ok((slabtrack::study::load_str(&text, spec, &slabtrack::output::profile::read_profile_csv)?, hash))
+}
+
+fn options(plan: &Plan, spec: &Path, spec_hash: String, out: Option<PathBuf>) -> RunOptions {
+    RunOptions {
+        out_dir: out.unwrap_or_else(|| Path::new("results").join(&plan.name)),
+        provenance: vec![
+            ("git_commit".to_string(), slabtrack::GIT_COMMIT.to_string()),
+            ("spec_file".to_string(), spec.display().to_string()),
+            ("spec_sha256".to_string(), spec_hash),
+        ],
+        ..RunOptions::default()
+    }
+}
+
+/// Prints the outcome; exit code 1 if a case failed or was not run.
+fn finish(plan: &Plan, report: &StudyReport, quiet: bool) -> ExitCode {
+    if !quiet {
+        let tables = if report.tables_written {
+            format!("tables in {}", report.out_dir.display())
+        } else {
+            format!("results cached in {} (tables: `study collect`)", report.out_dir.display())
+        };
+        println!(
+            "{}: {} case(s) ok ({} from cache), {} failed or not run; {tables}",
+            plan.name,
+            report.ok,
+            report.cached,
+            report.failed.len(),
+        );
+        if report.modal_bases > 0 {
+            println!(
+                "{}: {} modal basis(es) computed, shared by the cases on the same track",
+                plan.name, report.modal_bases
+            );
+        }
+    }
+    if report.failed.is_empty() {
+        return ExitCode::SUCCESS;
+    }
+    eprintln!("{} case(s) failed:", report.failed.len());
+    for (index, id, error) in &report.failed {
+        eprintln!("  case {index} ({id}): {error}");
+    }
+    ExitCode::from(1)
 }
 
 fn print_params() {
@@ -175,15 +254,63 @@ fn run(cli: Cli) -> Result<ExitCode> {
             }
             println!("{}", slabtrack::output::summary::cases(&results)?);
         }
-        Command::Run { spec, out, jobs, force, fail_fast, explain: why, quiet } => {
+        Command::Collect { spec, out } => {
             let (plan, spec_hash) = load(&spec)?;
-            let out_dir = out.unwrap_or_else(|| Path::new("results").join(&plan.name));
-            let provenance = vec![
-                ("git_commit".to_string(), slabtrack::GIT_COMMIT.to_string()),
-                ("spec_file".to_string(), spec.display().to_string()),
-                ("spec_sha256".to_string(), spec_hash),
-            ];
-            let opts = RunOptions { out_dir, threads: jobs, force, fail_fast, provenance };
+            let opts = options(&plan, &spec, spec_hash, out);
+            return Ok(finish(&plan, &collect(&plan, &opts)?, false));
+        }
+        Command::Slurm { spec, shards, out, cpus_per_task, time, mem, partition } => {
+            let (plan, _) = load(&spec)?;
+            anyhow::ensure!(
+                (1..=plan.cases.len()).contains(&shards),
+                "--shards {shards}: needs 1 to {} (the number of cases)",
+                plan.cases.len()
+            );
+            let out = std::path::absolute(out.unwrap_or_else(|| Path::new("results").join(&plan.name)))?;
+            let logs = out.join("slurm");
+            std::fs::create_dir_all(&logs).with_context(|| format!("{}: cannot create", logs.display()))?;
+            let (exe, spec) = (std::env::current_exe()?, std::path::absolute(&spec)?);
+            let run = format!("{} run {} --out {}", exe.display(), spec.display(), out.display());
+            let collect = format!("{} collect {} --out {}", exe.display(), spec.display(), out.display());
+            print!(
+                concat!(
+                    "#!/bin/bash\n",
+                    "# slabtrack study `{name}`: {cases} case(s) in {shards} shard(s) (case i runs in task i mod {shards}).\n",
+                    "# Submit, then collect the tables once every task has ended:\n",
+                    "#   jid=$(sbatch --parsable this_script.sh)\n",
+                    "#   sbatch --dependency=afterany:$jid --wrap \"{collect}\"\n",
+                    "# A task cut off by its time limit leaves its finished cases in the cache: resubmit, and\n",
+                    "# only what is missing runs.\n",
+                    "#SBATCH --job-name=slabtrack-{name}\n",
+                    "#SBATCH --array=0-{last}\n",
+                    "#SBATCH --cpus-per-task={cpus}\n",
+                    "#SBATCH --time={time}\n",
+                    "#SBATCH --mem={mem}\n",
+                    "{partition}",
+                    "#SBATCH --output={logs}/%A_%a.log\n",
+                    "srun {run} --shard slurm -j \"$SLURM_CPUS_PER_TASK\" --quiet\n",
+                ),
+                name = plan.name,
+                cases = plan.cases.len(),
+                shards = shards,
+                collect = collect,
+                last = shards - 1,
+                cpus = cpus_per_task,
+                time = time,
+                mem = mem,
+                partition = partition.map(|p| format!("#SBATCH --partition={p}\n")).unwrap_or_default(),
+                logs = logs.display(),
+                run = run,
+            );
+        }
+        Command::Run { spec, out, jobs, force, fail_fast, explain: why, quiet, shard } => {
+            let (plan, spec_hash) = load(&spec)?;
+            let mut opts = options(&plan, &spec, spec_hash, out);
+            opts.threads = jobs;
+            opts.force = force;
+            opts.fail_fast = fail_fast;
+            opts.shard =
+                shard.map(|s| Shard::parse(&s, |k| std::env::var(k).ok())).transpose().map_err(anyhow::Error::msg)?;
             if why {
                 for (case, reason) in plan.cases.iter().zip(explain(&plan, &opts)?) {
                     println!("case {:>4} {}: {}", case.index, case.id, reason.describe());
@@ -192,29 +319,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let progress = Progress::new(quiet);
             let report = run_study(&plan, &opts, &|e| progress.event(e))?;
             progress.finish();
-            if !quiet {
-                println!(
-                    "{}: {} case(s) ok ({} from cache), {} failed; tables in {}",
-                    plan.name,
-                    report.ok,
-                    report.cached,
-                    report.failed.len(),
-                    report.out_dir.display()
-                );
-                if report.modal_bases > 0 {
-                    println!(
-                        "{}: {} modal basis(es) computed, shared by the cases on the same track",
-                        plan.name, report.modal_bases
-                    );
-                }
-            }
-            if !report.failed.is_empty() {
-                eprintln!("{} case(s) failed:", report.failed.len());
-                for (index, id, error) in &report.failed {
-                    eprintln!("  case {index} ({id}): {error}");
-                }
-                return Ok(ExitCode::from(1));
-            }
+            return Ok(finish(&plan, &report, quiet));
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -1,8 +1,8 @@
 //! The track as a truncated complex modal model (DIFF's method, thesis section 2.3.2) for the
 //! coupled integrator: each complex modal coordinate obeys q_n' = lambda_n q_n + Σ_i b_n(x_i) F_i
 //! (eq. 2.23 with b_n = p_nᵀ Phiᵀ N(x)ᵀ / a_n) and is advanced exactly over a step for a force
-//! varying linearly in time (exponential integration: q(t+h) = e^{lambda h} q(t) + b (phi_0 F(t)
-//! + phi_1 F(t+h))); the rail deflection under wheel i is w_i = Re Σ_n c_n(x_i) q_n plus the
+//! varying linearly in time (exponential integration: q(t+h) = e^{lambda h} q(t) +
+//! b (phi_0 F(t) + phi_1 F(t+h))); the rail deflection under wheel i is w_i = Re Σ_n c_n(x_i) q_n plus the
 //! residual flexibility of the discarded modes R_ij(x) F_j, R = N K⁻¹ Nᵀ - Σ_k phi_k phi_kᵀ / omega_k^2
 //! (quasi-static, exact for the static load). The contact point moves within a step; the force
 //! terms use the operators at the start and end of the step. The run starts in the static state

@@ -2,11 +2,15 @@
 //! re-run (or a run resumed after a kill) only computes what is missing; a failing case is
 //! recorded with its error and the others finish. At the end `cases.parquet`, one long table
 //! per analysis and `manifest.json` are written, each atomically.
+//!
+//! A study too big for one machine runs as a Slurm job array: each task runs one shard (the
+//! cases with index = I mod N) into the shared cache and writes no tables; [`collect`] then
+//! assembles the tables from the cache, marking the cases no shard finished.
 
 use super::case::{ModalStore, run_case};
 use crate::error::{Error, Result};
 use crate::model::schema::{self, Value};
-use crate::output::cache::Cache;
+use crate::output::cache::{Cache, Cleanup};
 use crate::output::{self, CaseOutput, Scalar, Table};
 use crate::study::{Case, Plan};
 use rayon::prelude::*;
@@ -25,6 +29,44 @@ pub struct RunOptions {
     pub fail_fast: bool,
     /// Provenance written into every table and the manifest (e.g. spec hash, git commit).
     pub provenance: Vec<(String, String)>,
+    /// Run only this shard of the cases, into the cache, without writing tables.
+    pub shard: Option<Shard>,
+}
+
+/// Shard `index` of `count`: the cases whose index is `index` modulo `count` (round robin, so
+/// that every shard gets a similar mix of a grid's cases).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    /// `I/N` with 0 <= I < N, or `slurm`: the task of a Slurm job array, I = SLURM_ARRAY_TASK_ID
+    /// - SLURM_ARRAY_TASK_MIN, N = SLURM_ARRAY_TASK_COUNT, read through `env`.
+    pub fn parse(text: &str, env: impl Fn(&str) -> Option<String>) -> std::result::Result<Shard, String> {
+        if text == "slurm" {
+            let var = |name: &str| -> std::result::Result<usize, String> {
+                let v =
+                    env(name).ok_or_else(|| format!("--shard slurm: {name} is not set (not inside a job array?)"))?;
+                v.trim().parse().map_err(|_| format!("--shard slurm: {name} = `{v}` is not a whole number"))
+            };
+            let (id, min, count) =
+                (var("SLURM_ARRAY_TASK_ID")?, var("SLURM_ARRAY_TASK_MIN")?, var("SLURM_ARRAY_TASK_COUNT")?);
+            return Shard::new(id.checked_sub(min).ok_or("--shard slurm: task id below the array's minimum")?, count);
+        }
+        let bad = || format!("--shard `{text}`: expected I/N with 0 <= I < N (e.g. 3/8), or `slurm`");
+        let (i, n) = text.split_once('/').ok_or_else(bad)?;
+        Shard::new(i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?)
+    }
+
+    fn new(index: usize, count: usize) -> std::result::Result<Shard, String> {
+        if index < count { Ok(Shard { index, count }) } else { Err(format!("shard {index}/{count}: needs 0 <= I < N")) }
+    }
+
+    pub fn selects(&self, case_index: usize) -> bool {
+        case_index % self.count == self.index
+    }
 }
 
 /// Why a case runs or not.
@@ -52,30 +94,59 @@ pub enum Event<'a> {
     Finished { case: &'a Case, elapsed_s: f64, error: Option<&'a str> },
 }
 
-/// The outcome of one case.
+/// What became of a case.
+#[derive(Debug)]
+pub enum Outcome {
+    Done(CaseOutput),
+    Failed(String),
+    /// Not run: --fail-fast stopped the study, or (collecting) no shard finished it.
+    NotRun(String),
+}
+
+impl Outcome {
+    fn status(&self) -> &'static str {
+        match self {
+            Outcome::Done(_) => "ok",
+            Outcome::Failed(_) => "failed",
+            Outcome::NotRun(_) => "not_run",
+        }
+    }
+
+    fn error(&self) -> Option<&str> {
+        match self {
+            Outcome::Done(_) => None,
+            Outcome::Failed(e) | Outcome::NotRun(e) => Some(e),
+        }
+    }
+}
+
 #[derive(Debug)]
 pub struct CaseResult {
     pub index: usize,
     pub id: String,
     pub elapsed_s: f64,
     pub cached: bool,
-    pub outcome: std::result::Result<CaseOutput, String>,
+    pub outcome: Outcome,
 }
 
 #[derive(Debug)]
 pub struct StudyReport {
+    /// Cases of the plan this run dealt with (all, or one shard's).
+    pub selected: usize,
     pub ok: usize,
     pub cached: usize,
     /// Modal bases computed (cases on the same track share one).
     pub modal_bases: usize,
-    /// (case index, case id, error)
+    /// (case index, case id, error) of the cases that failed or were not run
     pub failed: Vec<(usize, String, String)>,
     pub out_dir: PathBuf,
+    /// Whether the tables were written (not by a shard).
+    pub tables_written: bool,
 }
 
 /// Why each case of the plan would run, given the cache in `opts.out_dir`.
 pub fn explain(plan: &Plan, opts: &RunOptions) -> Result<Vec<Reason>> {
-    let cache = Cache::open(&opts.out_dir)?;
+    let cache = Cache::open(&opts.out_dir, Cleanup::Nothing)?;
     Ok(plan
         .cases
         .iter()
@@ -97,52 +168,100 @@ fn compute(case: &Case, store: &ModalStore) -> (std::result::Result<CaseOutput, 
     (outcome.map_err(|e| e.to_string()), start.elapsed().as_secs_f64())
 }
 
+/// Runs the study (or `opts.shard` of it) and, unless sharded, writes the tables.
 pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Sync)) -> Result<StudyReport> {
     crate::solve::sequential_kernels();
     output::files::create_dir(&opts.out_dir)?;
-    output::files::remove_partial_files(&opts.out_dir)?;
-    let reasons = explain(plan, opts)?;
-    let cache = Cache::open(&opts.out_dir)?;
-    let cached = reasons.iter().filter(|r| **r == Reason::Cached).count();
-    on_event(Event::Start { total: plan.cases.len(), cached });
+    let cleanup = if opts.shard.is_some() { Cleanup::Nothing } else { Cleanup::Leftovers };
+    if cleanup == Cleanup::Leftovers {
+        output::files::remove_partial_files(&opts.out_dir)?;
+    }
+    let cache = Cache::open(&opts.out_dir, cleanup)?;
+    let selected: Vec<(&Case, Reason)> = plan
+        .cases
+        .iter()
+        .zip(explain(plan, opts)?)
+        .filter(|(c, _)| opts.shard.is_none_or(|s| s.selects(c.index)))
+        .collect();
+    let cached = selected.iter().filter(|(_, r)| *r == Reason::Cached).count();
+    on_event(Event::Start { total: selected.len(), cached });
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(n) = opts.threads {
         builder = builder.num_threads(n);
     }
     let pool = builder.build().map_err(|e| Error::Assembly(format!("thread pool: {e}")))?;
     let stop = AtomicBool::new(false);
-    let to_run = plan.cases.iter().zip(&reasons).filter(|(_, r)| **r != Reason::Cached).map(|(c, _)| &c.config);
-    let store = ModalStore::for_cases(to_run);
-    let run_one = |(case, reason): (&Case, &Reason)| -> Result<CaseResult> {
-        let (outcome, elapsed_s, was_cached) = if *reason == Reason::Cached {
+    let store = ModalStore::for_cases(selected.iter().filter(|(_, r)| *r != Reason::Cached).map(|(c, _)| &c.config));
+    let run_one = |&(case, reason): &(&Case, Reason)| -> Result<CaseResult> {
+        let (outcome, elapsed_s, was_cached) = if reason == Reason::Cached {
             let (out, elapsed) = cache.load(&case.id)?;
-            (Ok(out), elapsed, true)
+            (Outcome::Done(out), elapsed, true)
         } else if stop.load(Ordering::SeqCst) {
-            (Err("not run: --fail-fast stopped the study after a failure".to_string()), 0.0, false)
+            (Outcome::NotRun("not run: --fail-fast stopped the study after a failure".to_string()), 0.0, false)
         } else {
             let (outcome, elapsed) = compute(case, &store);
-            match &outcome {
-                Ok(out) => cache.store(&case.id, out, elapsed)?,
-                Err(_) if opts.fail_fast => stop.store(true, Ordering::SeqCst),
-                Err(_) => {}
-            }
-            on_event(Event::Finished { case, elapsed_s: elapsed, error: outcome.as_ref().err().map(String::as_str) });
+            let outcome = match outcome {
+                Ok(out) => {
+                    cache.store(&case.id, &out, elapsed)?;
+                    Outcome::Done(out)
+                }
+                Err(e) => {
+                    cache.store_failure(&case.id, &e, elapsed)?;
+                    if opts.fail_fast {
+                        stop.store(true, Ordering::SeqCst);
+                    }
+                    Outcome::Failed(e)
+                }
+            };
+            on_event(Event::Finished { case, elapsed_s: elapsed, error: outcome.error() });
             (outcome, elapsed, false)
         };
         Ok(CaseResult { index: case.index, id: case.id.clone(), elapsed_s, cached: was_cached, outcome })
     };
-    let results: Vec<CaseResult> =
-        pool.install(|| plan.cases.par_iter().zip(reasons.par_iter()).map(run_one).collect::<Result<_>>())?;
+    let results: Vec<CaseResult> = pool.install(|| selected.par_iter().map(run_one).collect::<Result<_>>())?;
+    if opts.shard.is_none() {
+        write_tables(plan, &results, opts)?;
+    }
+    Ok(report(&results, cached, store.computed(), opts, opts.shard.is_none()))
+}
+
+/// Writes the tables of a study from its cache (after the shards of a job array have run):
+/// cases with a result are `ok`, those whose last run failed `failed`, the others `not_run`.
+pub fn collect(plan: &Plan, opts: &RunOptions) -> Result<StudyReport> {
+    let cache = Cache::open(&opts.out_dir, Cleanup::Leftovers)?;
+    output::files::remove_partial_files(&opts.out_dir)?;
+    let results = plan
+        .cases
+        .iter()
+        .map(|case| {
+            let (outcome, elapsed_s) = if cache.contains(&case.id) {
+                let (out, elapsed) = cache.load(&case.id)?;
+                (Outcome::Done(out), elapsed)
+            } else if let Some((error, elapsed)) = cache.failure(&case.id)? {
+                (Outcome::Failed(error), elapsed)
+            } else {
+                (Outcome::NotRun("not run: no shard has finished this case".to_string()), 0.0)
+            };
+            Ok(CaseResult { index: case.index, id: case.id.clone(), elapsed_s, cached: true, outcome })
+        })
+        .collect::<Result<Vec<_>>>()?;
     write_tables(plan, &results, opts)?;
+    let cached = results.iter().filter(|r| matches!(r.outcome, Outcome::Done(_))).count();
+    Ok(report(&results, cached, 0, opts, true))
+}
+
+fn report(results: &[CaseResult], cached: usize, modal_bases: usize, opts: &RunOptions, tables: bool) -> StudyReport {
     let failed: Vec<_> =
-        results.iter().filter_map(|r| r.outcome.as_ref().err().map(|e| (r.index, r.id.clone(), e.clone()))).collect();
-    Ok(StudyReport {
+        results.iter().filter_map(|r| r.outcome.error().map(|e| (r.index, r.id.clone(), e.to_string()))).collect();
+    StudyReport {
+        selected: results.len(),
         ok: results.len() - failed.len(),
         cached,
-        modal_bases: store.computed(),
+        modal_bases,
         failed,
         out_dir: opts.out_dir.clone(),
-    })
+        tables_written: tables,
+    }
 }
 
 fn scalar(v: &Value) -> Scalar {
@@ -162,14 +281,10 @@ fn case_record(case: &Case, result: &CaseResult) -> Vec<(String, Scalar)> {
     for def in schema::PARAMS {
         rec.push((def.path.to_string(), scalar(&(def.get)(&case.config))));
     }
-    let (status, error) = match &result.outcome {
-        Ok(_) => ("ok", Scalar::Null),
-        Err(e) => ("failed", Scalar::Str(e.clone())),
-    };
-    rec.push(("status".into(), Scalar::Str(status.into())));
-    rec.push(("error".into(), error));
+    rec.push(("status".into(), Scalar::Str(result.outcome.status().into())));
+    rec.push(("error".into(), result.outcome.error().map_or(Scalar::Null, |e| Scalar::Str(e.to_string()))));
     rec.push(("elapsed_s".into(), Scalar::F64(result.elapsed_s)));
-    if let Ok(out) = &result.outcome {
+    if let Outcome::Done(out) = &result.outcome {
         rec.extend(out.summaries.iter().cloned());
     }
     rec
@@ -185,7 +300,7 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
     output::parquet::write(&opts.out_dir.join("cases.parquet"), &Table::from_records(&records), &meta)?;
     let mut long: Vec<(&str, Table)> = Vec::new();
     for r in results {
-        let Ok(out) = &r.outcome else { continue };
+        let Outcome::Done(out) = &r.outcome else { continue };
         for (name, table) in &out.tables {
             let rows = table.clone().keyed("case_id", &r.id);
             match long.iter_mut().find(|(n, _)| n == name) {
@@ -208,8 +323,8 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
                 .collect();
             serde_json::json!({
                 "case_id": c.id, "case_index": c.index,
-                "status": if r.outcome.is_ok() { "ok" } else { "failed" },
-                "error": r.outcome.as_ref().err(), "cached": r.cached, "elapsed_s": r.elapsed_s,
+                "status": r.outcome.status(),
+                "error": r.outcome.error(), "cached": r.cached, "elapsed_s": r.elapsed_s,
                 "parameters": params,
             })
         })

@@ -1,6 +1,8 @@
 //! The per-case result cache under `<out>/cache/<case_id>/`: one Parquet file per long table
 //! and `summary.json`. An entry is written in a temporary folder and renamed into place, so an
-//! entry that exists is complete, whatever moment a run was killed at.
+//! entry that exists is complete, whatever moment a run was killed at. A case that failed
+//! leaves `<case_id>.failed.json` (its error) instead, so that the tables of a study run in
+//! shards can be collected; it is retried by the next run.
 
 use super::parquet;
 use super::table::{Scalar, Table};
@@ -16,6 +18,14 @@ pub struct CaseOutput {
 
 pub struct Cache {
     dir: PathBuf,
+}
+
+/// Whether opening the cache removes the temporary folders of interrupted writes: not while
+/// other processes (the shards of a Slurm job array) may be writing into it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cleanup {
+    Leftovers,
+    Nothing,
 }
 
 const SUMMARY: &str = "summary.json";
@@ -44,12 +54,12 @@ fn from_json(v: &serde_json::Value) -> Scalar {
 }
 
 impl Cache {
-    /// Opens (creating) the cache of an output folder and removes the remains of killed writes.
-    pub fn open(out_dir: &Path) -> Result<Self> {
+    /// Opens (creating) the cache of an output folder.
+    pub fn open(out_dir: &Path, cleanup: Cleanup) -> Result<Self> {
         let dir = out_dir.join("cache");
         std::fs::create_dir_all(&dir).map_err(io(&dir))?;
         for entry in std::fs::read_dir(&dir).map_err(io(&dir))?.flatten() {
-            if entry.file_name().to_string_lossy().starts_with(TMP_PREFIX) {
+            if cleanup == Cleanup::Leftovers && entry.file_name().to_string_lossy().starts_with(TMP_PREFIX) {
                 let p = entry.path();
                 std::fs::remove_dir_all(&p).map_err(io(&p))?;
             }
@@ -61,7 +71,26 @@ impl Cache {
         self.dir.join(id).join(SUMMARY).is_file()
     }
 
-    /// Stores a finished case: written aside, then renamed into place.
+    fn failure_path(&self, id: &str) -> PathBuf {
+        self.dir.join(format!("{id}.failed.json"))
+    }
+
+    /// Records that a case failed, with its error and the time it took.
+    pub fn store_failure(&self, id: &str, error: &str, elapsed_s: f64) -> Result<()> {
+        super::files::write_json(&self.failure_path(id), &serde_json::json!({ "error": error, "elapsed_s": elapsed_s }))
+    }
+
+    /// The recorded failure of a case, if its last run failed.
+    pub fn failure(&self, id: &str) -> Result<Option<(String, f64)>> {
+        let path = self.failure_path(id);
+        let Ok(text) = std::fs::read_to_string(&path) else { return Ok(None) };
+        let json: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| Error::Table { path: path.clone(), reason: e.to_string() })?;
+        let error = json["error"].as_str().unwrap_or("unknown error").to_string();
+        Ok(Some((error, json["elapsed_s"].as_f64().unwrap_or(0.0))))
+    }
+
+    /// Stores a finished case: written aside, then renamed into place; clears a recorded failure.
     pub fn store(&self, id: &str, output: &CaseOutput, elapsed_s: f64) -> Result<()> {
         let tmp = self.dir.join(format!("{TMP_PREFIX}{id}-{}", std::process::id()));
         std::fs::create_dir_all(&tmp).map_err(io(&tmp))?;
@@ -77,7 +106,12 @@ impl Cache {
         if dest.exists() {
             std::fs::remove_dir_all(&dest).map_err(io(&dest))?;
         }
-        std::fs::rename(&tmp, &dest).map_err(io(&dest))
+        std::fs::rename(&tmp, &dest).map_err(io(&dest))?;
+        let failure = self.failure_path(id);
+        if failure.exists() {
+            std::fs::remove_file(&failure).map_err(io(&failure))?;
+        }
+        Ok(())
     }
 
     /// Loads a stored case and the time it took when it ran.
@@ -106,15 +140,19 @@ impl Cache {
 mod tests {
     use super::*;
 
-    /// A stored case reads back exactly (values bit for bit, nulls kept), and leftovers of a
-    /// killed write are removed when the cache is opened again.
+    /// A stored case reads back exactly (values bit for bit, including ones JSON parsers get
+    /// wrong without exact float parsing; nulls kept), and leftovers of a killed write are
+    /// removed when the cache is opened again (not by a shard).
     #[test]
     fn store_and_load_round_trip() {
         let dir = tempfile::tempdir().unwrap();
-        let cache = Cache::open(dir.path()).unwrap();
+        let cache = Cache::open(dir.path(), Cleanup::Leftovers).unwrap();
         let out = CaseOutput {
             summaries: vec![
                 ("a_hz".into(), Scalar::F64(0.1 + 0.2)),
+                ("hard".into(), Scalar::F64(72_123_456.789_012_34 / 3.0)),
+                ("tiny".into(), Scalar::F64(5e-324)),
+                ("root".into(), Scalar::F64(2f64.sqrt() * 1e-7)),
                 ("b".into(), Scalar::Null),
                 ("n".into(), Scalar::I64(7)),
             ],
@@ -125,9 +163,15 @@ mod tests {
         };
         cache.store("abc", &out, 1.5).unwrap();
         assert!(cache.contains("abc") && !cache.contains("abd"));
-        assert_eq!(cache.load("abc").unwrap(), (out, 1.5));
+        assert_eq!(cache.load("abc").unwrap(), (out.clone(), 1.5));
         std::fs::create_dir_all(dir.path().join("cache/.tmp-zzz-1")).unwrap();
-        Cache::open(dir.path()).unwrap();
+        Cache::open(dir.path(), Cleanup::Nothing).unwrap();
+        assert!(dir.path().join("cache/.tmp-zzz-1").exists(), "a shard leaves others' writes alone");
+        Cache::open(dir.path(), Cleanup::Leftovers).unwrap();
         assert!(!dir.path().join("cache/.tmp-zzz-1").exists());
+        cache.store_failure("bad", "it broke", 0.5).unwrap();
+        assert_eq!(cache.failure("bad").unwrap(), Some(("it broke".to_string(), 0.5)));
+        cache.store("bad", &out, 1.0).unwrap();
+        assert_eq!(cache.failure("bad").unwrap(), None, "a success clears the failure");
     }
 }

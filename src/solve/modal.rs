@@ -61,7 +61,7 @@ pub fn project(c: &SparseColMat<usize, f64>, phi: &Mat<f64>) -> Mat<f64> {
 /// Complex modes of the reduced system with real eigenvalues `omega2` and damping `c_r`.
 pub fn complex_modes(omega2: &[f64], c_r: &Mat<f64>) -> Result<ComplexModes> {
     let m = omega2.len();
-    if let Some(bad) = omega2.iter().find(|&&l| !(l > 0.0)) {
+    if let Some(bad) = omega2.iter().find(|&&l| l.is_nan() || l <= 0.0) {
         return Err(Error::Eigen(format!("complex modes need positive eigenvalues, got {bad:e}")));
     }
     // Balanced first-order form in y = [Omega p; p']: y' = [[0, Omega], [-Omega, -C_r]] y, whose

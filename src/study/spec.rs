@@ -224,7 +224,7 @@ impl Reader {
                     Err(m) => self.issue(child.span, p, m),
                 },
                 "num" => match child.kind {
-                    NodeKind::Int(n) if n >= 2 && n <= 100_000 => num = Some(n as usize),
+                    NodeKind::Int(n) if (2..=100_000).contains(&n) => num = Some(n as usize),
                     _ => self.issue(
                         child.span,
                         p,
