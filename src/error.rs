@@ -58,6 +58,11 @@ pub enum Error {
     #[error("linear solve failed at {frequency_hz} Hz: {reason}")]
     HarmonicSolve { frequency_hz: f64, reason: String },
 
+    #[error(
+        "time-step control: the contact force still changes by {estimate_n:.1} N RMS (tolerance {tolerance_n:.1} N) between dt = {dt_s:e} s and dt / 2 after {halvings} halvings; lower analyses.contact.dt or raise step_tolerance"
+    )]
+    StepControl { estimate_n: f64, tolerance_n: f64, dt_s: f64, halvings: usize },
+
     #[error("non-finite result in {what}")]
     NonFinite { what: String },
 

@@ -601,3 +601,52 @@ fn slurm_script_runs_one_shard_per_task() {
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).contains("needs 1 to 2"), "{}", text(&o));
 }
+
+/// Time-step control by step doubling: from a coarse dt the run halves the step until dt and
+/// dt / 2 agree within the tolerance, records the step used and the difference, and that
+/// difference bounds the true error of the kept run (against a run at 5 us). A tolerance that
+/// four halvings cannot meet fails the case with the figures.
+#[test]
+fn time_step_control_bounds_the_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        dir.path(),
+        "steps.yaml",
+        concat!(
+            "study: steps\nbase: {irregularity: {kind: harmonic, amplitude: 0.05 mm, wavelength: 0.1 m}}\n",
+            "analyses:\n  contact: {distance: 4 m, output_rate: 5000 Hz, margin: 0.5 m}\n",
+            "cases:\n",
+            "  - {analyses.contact.dt: 2e-4, analyses.contact.step_tolerance: 0.002}\n",
+            "  - {analyses.contact.dt: 5e-6}\n",
+            "  - {analyses.contact.dt: 2e-4, analyses.contact.step_tolerance: 1e-9}\n",
+        ),
+    );
+    let o = study(&["run", spec.to_str().unwrap(), "--out", "out", "--quiet"], dir.path());
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("time-step control") && text(&o).contains("after 4 halvings"), "{}", text(&o));
+    let cases = read(&dir.path().join("out/cases.parquet"));
+    let dt = cases.column("contact_dt_s").unwrap().f64().unwrap().get(0).unwrap();
+    let estimate = cases.column("contact_step_difference_n").unwrap().f64().unwrap().get(0).unwrap();
+    let q = cases.column("contact_static_load_n").unwrap().f64().unwrap().get(0).unwrap();
+    assert!(dt < 2e-4 && estimate < 0.002 * q, "dt {dt}, estimate {estimate}");
+    let f = read(&dir.path().join("out/contact_force.parquet"));
+    let ids = cases.column("case_id").unwrap().str().unwrap().clone();
+    let force = |case: usize| -> Vec<(f64, f64)> {
+        let id = ids.get(case).unwrap();
+        let rows =
+            f.clone().lazy().filter(col("case_id").eq(lit(id)).and(col("wheelset").eq(lit(1)))).collect().unwrap();
+        let (t, v) = (rows.column("t_s").unwrap().f64().unwrap(), rows.column("force_n").unwrap().f64().unwrap());
+        (0..rows.height()).map(|i| (t.get(i).unwrap(), v.get(i).unwrap())).collect()
+    };
+    let (controlled, reference) = (force(0), force(1));
+    assert_eq!(controlled.len(), reference.len());
+    let window: Vec<f64> = controlled
+        .iter()
+        .zip(&reference)
+        .filter(|((t, _), _)| *t * 250.0 / 3.6 >= 0.5 && *t * 250.0 / 3.6 <= 3.5)
+        .map(|((_, a), (_, b))| (a - b).powi(2))
+        .collect();
+    let error = (window.iter().sum::<f64>() / window.len() as f64).sqrt();
+    println!("dt {dt:e} s: step difference {estimate:.1} N, error against 5 us {error:.1} N");
+    assert!(error < estimate, "error {error} N exceeds the estimate {estimate} N");
+}

@@ -159,6 +159,21 @@ pub struct History {
     pub irregularity: [Vec<f64>; 2],
 }
 
+impl History {
+    /// The larger over the wheelsets of the RMS difference of the contact force from a run at
+    /// half the time step (`finer`, whose every second sample falls on one of these), over
+    /// t0 <= t <= t1: the step-doubling estimate of this run's time-discretisation error.
+    pub fn step_difference(&self, finer: &History, t0: f64, t1: f64) -> f64 {
+        let steps: Vec<usize> =
+            (0..self.t.len()).filter(|&k| self.t[k] >= t0 && self.t[k] <= t1 && 2 * k < finer.t.len()).collect();
+        let rms = |w: usize| {
+            let sum: f64 = steps.iter().map(|&k| (self.force[w][k] - finer.force[w][2 * k]).powi(2)).sum();
+            (sum / steps.len().max(1) as f64).sqrt()
+        };
+        rms(0).max(rms(1))
+    }
+}
+
 /// 4x4 solve by Gaussian elimination with partial pivoting (the bogie's effective matrix).
 fn solve4(a: &[[f64; 4]; 4], b: &[f64; 4]) -> [f64; 4] {
     let mut m = *a;

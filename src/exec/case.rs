@@ -137,6 +137,40 @@ impl ModalStore {
     }
 }
 
+/// Most halvings of the time step the step control tries.
+const MAX_STEP_HALVINGS: usize = 4;
+
+/// Runs `simulate` at `c.dt` and, with `c.step_tolerance` > 0, halves the step until the run
+/// at dt / 2 differs from the run at dt by less than the tolerance (RMS over the evaluation
+/// window, in units of Q): step doubling on a second-order scheme, whose difference bounds the
+/// error of the finer run (about a third of it). Keeps the finer run; records the step used and
+/// the last difference.
+fn controlled(
+    simulate: &dyn Fn(f64) -> Result<History>,
+    c: &ContactSettings,
+    q: f64,
+    (t0, t1): (f64, f64),
+    out: &mut CaseOutput,
+) -> Result<(History, f64)> {
+    let (mut h, mut dt) = (simulate(c.dt)?, c.dt);
+    if c.step_tolerance > 0.0 {
+        let tolerance = c.step_tolerance * q;
+        let mut estimate = f64::INFINITY;
+        let mut halvings = 0;
+        while estimate > tolerance && halvings < MAX_STEP_HALVINGS {
+            let finer = simulate(0.5 * dt)?;
+            estimate = h.step_difference(&finer, t0, t1);
+            (h, dt, halvings) = (finer, 0.5 * dt, halvings + 1);
+        }
+        if estimate > tolerance {
+            return Err(Error::StepControl { estimate_n: estimate, tolerance_n: tolerance, dt_s: 2.0 * dt, halvings });
+        }
+        put(out, "contact_step_difference_n", Some(estimate));
+    }
+    put(out, "contact_dt_s", Some(dt));
+    Ok((h, dt))
+}
+
 /// The bogie's run (thesis section 3.3.2): contact-force histories (decimated to the output
 /// rate), their spectra over the evaluation window, and the summaries of each wheelset.
 fn contact_analysis(
@@ -148,13 +182,6 @@ fn contact_analysis(
 ) -> Result<()> {
     let bogie = &config.vehicle;
     let length = config.track.length();
-    let settings = RunSettings {
-        speed: bogie.speed,
-        start: 0.5 * (length - c.distance),
-        distance: c.distance,
-        dt: c.dt,
-        hertz_constant: bogie.hertz_constant,
-    };
     let ir = &config.irregularity;
     let profile = (ir.kind == IrregularityKind::Iso3095)
         .then(|| iso3095(length, ir.lambda_min / 10.0, ir.lambda_min, ir.lambda_max, ir.seed));
@@ -174,27 +201,33 @@ fn contact_analysis(
             0.0
         }
     };
-    let inner: Box<dyn TrackStep + '_> = match (c.method, basis) {
-        (ContactMethod::Modal, Some(b)) => Box::new(ModalTrack::new(model, b, c.dt, config.modes.static_correction)?),
-        _ => Box::new(FeTrack::new(model, c.dt)?),
+    let simulate = |dt: f64| -> Result<History> {
+        let inner: Box<dyn TrackStep + '_> = match (c.method, basis) {
+            (ContactMethod::Modal, Some(b)) => Box::new(ModalTrack::new(model, b, dt, config.modes.static_correction)?),
+            _ => Box::new(FeTrack::new(model, dt)?),
+        };
+        let mut track: Box<dyn TrackStep + '_> = if c.local_deflection {
+            Box::new(LocalDeflection::new(inner, Box::new(|x: f64| model.rail_local_compliance(x))))
+        } else {
+            inner
+        };
+        let start = 0.5 * (length - c.distance);
+        let settings =
+            RunSettings { speed: bogie.speed, start, distance: c.distance, dt, hertz_constant: bogie.hertz_constant };
+        run_with_wheels(track.as_mut(), bogie, &settings, &irregularity, &wheel)
     };
-    let mut track: Box<dyn TrackStep + '_> = if c.local_deflection {
-        Box::new(LocalDeflection::new(inner, Box::new(|x: f64| model.rail_local_compliance(x))))
-    } else {
-        inner
-    };
-    let h: History = run_with_wheels(track.as_mut(), bogie, &settings, &irregularity, &wheel)?;
     let q = bogie.static_wheel_load();
+    let (t0, t1) = (c.margin / bogie.speed, (c.distance - c.margin) / bogie.speed);
+    let (h, dt) = controlled(&simulate, c, q, (t0, t1), out)?;
     put(out, "contact_static_load_n", Some(q));
     put(out, "contact_lowpass_hz", (c.lowpass > 0.0).then_some(c.lowpass));
-    let stride = ((1.0 / (c.dt * c.output_rate)).round() as usize).max(1);
-    let (t0, t1) = (c.margin / bogie.speed, (c.distance - c.margin) / bogie.speed);
+    let stride = ((1.0 / (dt * c.output_rate)).round() as usize).max(1);
     let mut table = Table::default();
     let mut spectrum = Table::default();
     for w in 0..2 {
         let rows: Vec<usize> = (0..h.t.len()).step_by(stride).collect();
         let pick = |v: &Vec<f64>| rows.iter().map(|&i| v[i]).collect::<Vec<f64>>();
-        let step = stride as f64 * c.dt;
+        let step = stride as f64 * dt;
         let raw = pick(&h.force[w]);
         let force = if c.lowpass > 0.0 { lowpass(&raw, step, c.lowpass) } else { raw.clone() };
         let in_window = |i: usize| h.t[rows[i]] >= t0 && h.t[rows[i]] <= t1;

@@ -131,6 +131,10 @@ pub struct ContactSettings {
     pub local_deflection: bool,
     /// Cut-off of the zero-phase low-pass filter of the output force [Hz]; 0: no filter.
     pub lowpass: f64,
+    /// Time-step control: halve dt until the RMS change of the contact force over the
+    /// evaluation window between dt and dt / 2 is below this fraction of the static wheel
+    /// load; 0: off (one run at dt).
+    pub step_tolerance: f64,
 }
 
 impl Default for ContactSettings {
@@ -143,6 +147,7 @@ impl Default for ContactSettings {
             margin: 1.0,
             local_deflection: false,
             lowpass: 0.0,
+            step_tolerance: 0.0,
         }
     }
 }

@@ -333,6 +333,16 @@ pub static PARAMS: &[ParamDef] = &[
         set: |c, v| contact(c).lowpass = real(v),
     },
     ParamDef {
+        path: "analyses.contact.step_tolerance",
+        kind: Kind::Real {
+            dim: Dimension::NONE,
+            range: Range { min: Bound::Inclusive(0.0), max: Bound::Inclusive(0.1) },
+        },
+        doc: "time-step control: halve dt until the force changes by less than this fraction of Q RMS (0: off)",
+        get: |c| Value::Real(contact_or_default(c).step_tolerance),
+        set: |c, v| contact(c).step_tolerance = real(v),
+    },
+    ParamDef {
         path: "analyses.contact.local_deflection",
         kind: Kind::Choice(&["off", "on"]),
         doc: "add the exact local deflection of the loaded rail element (off: shape functions only, as DIFF)",
