@@ -1,6 +1,8 @@
 //! Element routines: small pure functions returning local matrices. No global indices.
 
+pub mod beam3d;
 pub mod quadrature;
+pub mod tet10;
 pub mod timoshenko2d;
 
 /// Two-node spring (or dashpot) along one DOF: k [[1, -1], [-1, 1]].
