@@ -11,6 +11,8 @@ mod hetenyi_beam_on_winkler;
 mod low_speed_limits;
 #[path = "verification/modal_track2d.rs"]
 mod modal_track2d;
+#[path = "verification/solid_cantilever.rs"]
+mod solid_cantilever;
 #[path = "verification/timoshenko_simply_supported.rs"]
 mod timoshenko_simply_supported;
 #[path = "verification/track2d_properties.rs"]

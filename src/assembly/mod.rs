@@ -1,6 +1,7 @@
 //! Local → global: element blocks are scattered through the DOF map into sparse K, C and M
 //! that share one sparsity pattern, built once; values are refilled for new parameters.
 
+pub mod elements3d;
 pub mod track2d;
 
 use crate::error::{Error, Result};

@@ -231,10 +231,8 @@ mod tests {
             assert!((quadratic(&u) - s.mass_per_length * l).abs() < 1e-12 * s.mass_per_length * l);
         }
         let mut u = [0.0; 12];
-        for d in 0..3 {
-            u[3 + d] = axes[0][d];
-            u[9 + d] = axes[0][d];
-        }
+        u[3..6].copy_from_slice(&axes[0]);
+        u[9..12].copy_from_slice(&axes[0]);
         assert!((quadratic(&u) - s.polar_inertia * l).abs() < 1e-12 * s.polar_inertia * l);
     }
 }

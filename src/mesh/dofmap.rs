@@ -76,6 +76,15 @@ impl DofMapBuilder {
         Ok(())
     }
 
+    /// Ties the translations of `node` to a rigid link from the 6-DOF `master` (ABAQUS
+    /// MPC BEAM): u = u_m + θ_m × r, r = x_node - x_master.
+    pub fn tie_rigid(&mut self, node: NodeId, master: NodeId, r: [f64; 3]) -> Result<(), DofError> {
+        use Dof::*;
+        self.tie(node, Ux, vec![(master, Ux, 1.0), (master, Ry, r[2]), (master, Rz, -r[1])])?;
+        self.tie(node, Uy, vec![(master, Uy, 1.0), (master, Rz, r[0]), (master, Rx, -r[2])])?;
+        self.tie(node, Uz, vec![(master, Uz, 1.0), (master, Rx, r[1]), (master, Ry, -r[0])])
+    }
+
     pub fn build(self) -> Result<DofMap, DofError> {
         let mut offsets = Vec::with_capacity(self.node_dofs.len() + 1);
         let mut equation = Vec::new();

@@ -1,6 +1,7 @@
 //! Geometry and degrees of freedom; no physics.
 
 pub mod dofmap;
+pub mod solid;
 pub mod track2d;
 
 pub use dofmap::{Dof, DofMap, DofMapBuilder, NodeId};
