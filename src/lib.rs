@@ -12,6 +12,9 @@
 //!
 //! Units are SI everywhere inside; the study reader converts values with units.
 
+// Matrix routines index several arrays by the same loop variables, as the formulas do.
+#![allow(clippy::needless_range_loop)]
+
 pub mod analysis;
 pub mod assembly;
 pub mod dynamics;

@@ -331,11 +331,13 @@ mod tests {
     /// integration agrees within 1 % once the start-up has decayed.
     #[test]
     fn single_wheel_on_rigid_rail_harmonic_irregularity() {
-        let mut b = Bogie::default();
-        b.frame_mass = 1e12;
-        b.frame_pitch_inertia = 1e12;
-        b.suspension_stiffness = 1e5;
-        b.wheelset_spacing = 100.0;
+        let mut b = Bogie {
+            frame_mass: 1e12,
+            frame_pitch_inertia: 1e12,
+            suspension_stiffness: 1e5,
+            wheelset_spacing: 100.0,
+            ..Bogie::default()
+        };
         let c_h = 93e9;
         let k_h = contact::linear_stiffness(c_h, b.static_wheel_load());
         let zeta = 0.2;

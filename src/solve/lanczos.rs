@@ -332,7 +332,10 @@ pub fn check(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, values:
 
 /// Lanczos on (K - sigma M)⁻¹ M for the `want` eigenvalues in [a, b); returns them with
 /// their vectors and the number of Lanczos steps taken.
-fn slice(pencil: &Pencil, a: f64, b: f64, want: usize, seed: u64) -> Result<(Vec<(f64, Vec<f64>)>, usize)> {
+/// Eigenpairs (value, vector) found in a slice.
+type Pairs = Vec<(f64, Vec<f64>)>;
+
+fn slice(pencil: &Pencil, a: f64, b: f64, want: usize, seed: u64) -> Result<(Pairs, usize)> {
     let n = pencil.k.nrows();
     let mut sigma = (0.5 * (a.max(0.0).sqrt() + b.sqrt())).powi(2);
     let ldlt = loop {
