@@ -55,7 +55,7 @@ fn track2d(c: &mut Criterion) {
         b.iter(|| run(&mut ModalTrack::new(&model, &basis, dt, true).unwrap(), &bogie, &run40, &|_| 0.0).unwrap())
     });
     g.bench_function("contact_40m_250kmh_direct_newmark", |b| {
-        b.iter(|| run(&mut FeTrack::new(&model, dt).unwrap(), &bogie, &run40, &|_| 0.0).unwrap())
+        b.iter(|| run(&mut FeTrack::new(&model, dt, 0.0).unwrap(), &bogie, &run40, &|_| 0.0).unwrap())
     });
     g.finish();
 }

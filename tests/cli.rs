@@ -650,3 +650,11 @@ fn time_step_control_bounds_the_error() {
     println!("dt {dt:e} s: step difference {estimate:.1} N, error against 5 us {error:.1} N");
     assert!(error < estimate, "error {error} N exceeds the estimate {estimate} N");
 }
+
+#[test]
+fn hht_alpha_needs_the_direct_integrator() {
+    let msg = bad("study: h\nanalyses:\n  contact: {hht_alpha: -0.05}\n");
+    assert!(msg.contains("analyses.contact.hht_alpha") && msg.contains("method direct only"), "{msg}");
+    let msg = bad("study: h\nanalyses:\n  contact: {method: direct, hht_alpha: -0.5}\n");
+    assert!(msg.contains("[-0.333"), "{msg}");
+}

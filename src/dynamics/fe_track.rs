@@ -1,90 +1,69 @@
-//! The 2D FE track as a [`TrackStep`] for the direct Newmark integrator: the effective matrix
-//! K + a0 M + a1 C is factored once; each step solves for the force-free prediction and the
-//! responses to unit forces at the two contact points (beam shape functions, thesis eq. 2.9).
+//! The 2D FE track as a [`TrackStep`] for direct integration by Newmark / HHT-α
+//! ([`crate::solve::newmark`]): the effective matrix is factored once; each step solves for the
+//! force-free prediction and the responses to unit forces at the two contact points (beam shape
+//! functions, thesis eq. 2.9).
 
-use super::interaction::{Newmark, TrackStep};
+use super::interaction::TrackStep;
 use crate::analysis::TrackModel2d;
 use crate::analysis::model2d::{Line, PointOperator, apply};
 use crate::error::Result;
+use crate::solve::newmark::LinearStepper;
 use crate::solve::statics::StaticSolver;
 use faer::Mat;
-use faer::sparse::SparseColMat;
 
 pub struct FeTrack<'a> {
     model: &'a TrackModel2d,
-    newmark: Newmark,
-    effective: StaticSolver,
-    u: Vec<f64>,
-    v: Vec<f64>,
-    a: Vec<f64>,
+    stepper: LinearStepper<'a>,
     /// Of the current step: force-free prediction, unit-force responses, contact operators.
     prediction: Mat<f64>,
     ops: [PointOperator; 2],
 }
 
 impl<'a> FeTrack<'a> {
-    pub fn new(model: &'a TrackModel2d, dt: f64) -> Result<Self> {
+    /// HHT-α with `alpha` in [-1/3, 0]; 0 is average acceleration.
+    pub fn new(model: &'a TrackModel2d, dt: f64, alpha: f64) -> Result<Self> {
         let s = &model.system;
-        let newmark = Newmark::average_acceleration(dt);
-        let (k, c, m) = (s.stiffness.val(), s.damping.val(), s.mass.val());
-        let values: Vec<f64> = (0..k.len()).map(|i| k[i] + newmark.a0 * m[i] + newmark.a1 * c[i]).collect();
-        let symbolic =
-            s.stiffness.symbolic().to_owned().map_err(|e| crate::error::Error::Assembly(format!("{e:?}")))?;
-        let effective = StaticSolver::new(&SparseColMat::new(symbolic, values))?;
-        let n = s.n();
-        Ok(FeTrack {
-            model,
-            newmark,
-            effective,
-            u: vec![0.0; n],
-            v: vec![0.0; n],
-            a: vec![0.0; n],
-            prediction: Mat::zeros(n, 3),
-            ops: [Vec::new(), Vec::new()],
-        })
+        let stepper = LinearStepper::new(&s.stiffness, &s.damping, &s.mass, dt, alpha)?;
+        Ok(FeTrack { model, stepper, prediction: Mat::zeros(s.n(), 3), ops: [Vec::new(), Vec::new()] })
     }
 
     fn operators(&self, x: &[f64; 2]) -> Result<[PointOperator; 2]> {
         Ok([self.model.point(Line::Rail, x[0])?, self.model.point(Line::Rail, x[1])?])
     }
+
+    /// The load vector of contact forces `f` at the current contact points.
+    fn load(&self, f: &[f64; 2]) -> Vec<f64> {
+        let mut load = vec![0.0; self.model.system.n()];
+        for (op, fi) in self.ops.iter().zip(f) {
+            for &(eq, c) in op {
+                load[eq] += c * fi;
+            }
+        }
+        load
+    }
 }
 
 impl TrackStep for FeTrack<'_> {
     fn equilibrium(&mut self, x: &[f64; 2], loads: &[f64; 2]) -> Result<[f64; 2]> {
-        let ops = self.operators(x)?;
-        let n = self.u.len();
-        let mut rhs = Mat::<f64>::zeros(n, 1);
-        for (op, load) in ops.iter().zip(loads) {
-            for &(eq, c) in op {
-                rhs[(eq, 0)] += c * load;
-            }
-        }
-        let u = StaticSolver::new(&self.model.system.stiffness)?.solve(&rhs);
-        self.u = (0..n).map(|i| u[(i, 0)]).collect();
-        self.v.fill(0.0);
-        self.a.fill(0.0);
-        let w = [apply(&ops[0], |eq| self.u[eq]), apply(&ops[1], |eq| self.u[eq])];
-        self.ops = ops;
+        self.ops = self.operators(x)?;
+        let load = self.load(loads);
+        let n = load.len();
+        let u = StaticSolver::new(&self.model.system.stiffness)?.solve(&Mat::from_fn(n, 1, |i, _| load[i]));
+        let u: Vec<f64> = (0..n).map(|i| u[(i, 0)]).collect();
+        let w = [apply(&self.ops[0], |eq| u[eq]), apply(&self.ops[1], |eq| u[eq])];
+        self.stepper.start_static(u, load);
         Ok(w)
     }
 
     fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])> {
-        let s = &self.model.system;
-        let (hm, hc) = self.newmark.history(&self.u, &self.v, &self.a);
-        let n = self.u.len();
-        let to_mat = |v: &[f64]| Mat::<f64>::from_fn(n, 1, |i, _| v[i]);
-        let r = &s.mass * to_mat(&hm) + &s.damping * to_mat(&hc);
         self.ops = self.operators(x)?;
-        let mut rhs = Mat::<f64>::zeros(n, 3);
-        for i in 0..n {
-            rhs[(i, 0)] = r[(i, 0)];
-        }
+        let mut unit = Mat::<f64>::zeros(self.model.system.n(), 2);
         for (j, op) in self.ops.iter().enumerate() {
             for &(eq, c) in op {
-                rhs[(eq, j + 1)] += c;
+                unit[(eq, j)] += c;
             }
         }
-        self.prediction = self.effective.solve(&rhs);
+        self.prediction = self.stepper.predict(&unit);
         let p = &self.prediction;
         let w0 = [apply(&self.ops[0], |eq| p[(eq, 0)]), apply(&self.ops[1], |eq| p[(eq, 0)])];
         let g = std::array::from_fn(|i| std::array::from_fn(|j| apply(&self.ops[i], |eq| p[(eq, j + 1)])));
@@ -93,9 +72,11 @@ impl TrackStep for FeTrack<'_> {
 
     fn commit(&mut self, f: &[f64; 2]) -> [f64; 2] {
         let p = &self.prediction;
-        let u_new: Vec<f64> = (0..self.u.len()).map(|i| p[(i, 0)] + f[0] * p[(i, 1)] + f[1] * p[(i, 2)]).collect();
-        self.newmark.update(&u_new, &mut self.u, &mut self.v, &mut self.a);
-        [apply(&self.ops[0], |eq| self.u[eq]), apply(&self.ops[1], |eq| self.u[eq])]
+        let u_new: Vec<f64> = (0..p.nrows()).map(|i| p[(i, 0)] + f[0] * p[(i, 1)] + f[1] * p[(i, 2)]).collect();
+        let load = self.load(f);
+        self.stepper.commit(&u_new, load);
+        let u = &self.stepper.u;
+        [apply(&self.ops[0], |eq| u[eq]), apply(&self.ops[1], |eq| u[eq])]
     }
 }
 
@@ -116,7 +97,7 @@ mod tests {
         let bogie = Bogie::default();
         let (dt, speed) = (2e-3, 0.5);
         let s = RunSettings { speed, start: 39.0, distance: 0.65, dt, hertz_constant: 93e9 };
-        let mut track = FeTrack::new(&model, dt).unwrap();
+        let mut track = FeTrack::new(&model, dt, 0.0).unwrap();
         let h = run(&mut track, &bogie, &s, &|_| 0.0).unwrap();
         let q = bogie.static_wheel_load();
         for i in 0..2 {

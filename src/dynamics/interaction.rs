@@ -1,6 +1,6 @@
-//! Vertical vehicle–track interaction in the time domain by direct Newmark integration
-//! (average acceleration, gamma = 1/2, beta = 1/4) of the track and the bogie in physical
-//! coordinates, coupled through nonlinear Hertz contact (thesis sections 2.3, 3.3.2). This is
+//! Vertical vehicle–track interaction in the time domain: the bogie by Newmark integration
+//! (average acceleration, gamma = 1/2, beta = 1/4) in physical coordinates, the track behind
+//! [`TrackStep`] (direct FE integration or modal superposition), coupled through nonlinear Hertz contact (thesis sections 2.3, 3.3.2). This is
 //! the independent check for the modal (DIFF) integrator; it is exact in the linear parts and
 //! unconditionally stable, and the contact forces are solved at every step by Newton's method.
 //!
@@ -13,53 +13,7 @@
 use super::contact;
 use super::vehicle::Bogie;
 use crate::error::{Error, Result};
-
-/// Newmark coefficients for a step dt (Bathe, Finite Element Procedures, 1996, table 9.3).
-#[derive(Debug, Clone, Copy)]
-pub struct Newmark {
-    pub a0: f64,
-    pub a1: f64,
-    pub a2: f64,
-    pub a3: f64,
-    pub a4: f64,
-    pub a5: f64,
-    pub a6: f64,
-    pub a7: f64,
-}
-
-impl Newmark {
-    pub fn average_acceleration(dt: f64) -> Self {
-        let (gamma, beta) = (0.5, 0.25);
-        Newmark {
-            a0: 1.0 / (beta * dt * dt),
-            a1: gamma / (beta * dt),
-            a2: 1.0 / (beta * dt),
-            a3: 1.0 / (2.0 * beta) - 1.0,
-            a4: gamma / beta - 1.0,
-            a5: dt / 2.0 * (gamma / beta - 2.0),
-            a6: dt * (1.0 - gamma),
-            a7: gamma * dt,
-        }
-    }
-
-    /// The effective load terms M (a0 u + a2 v + a3 a) and C (a1 u + a4 v + a5 a): the
-    /// vectors to multiply by M and C.
-    pub fn history(&self, u: &[f64], v: &[f64], a: &[f64]) -> (Vec<f64>, Vec<f64>) {
-        let m = (0..u.len()).map(|i| self.a0 * u[i] + self.a2 * v[i] + self.a3 * a[i]).collect();
-        let c = (0..u.len()).map(|i| self.a1 * u[i] + self.a4 * v[i] + self.a5 * a[i]).collect();
-        (m, c)
-    }
-
-    /// New acceleration and velocity from the new displacement.
-    pub fn update(&self, u_new: &[f64], u: &mut [f64], v: &mut [f64], a: &mut [f64]) {
-        for i in 0..u.len() {
-            let a_new = self.a0 * (u_new[i] - u[i]) - self.a2 * v[i] - self.a3 * a[i];
-            v[i] += self.a6 * a[i] + self.a7 * a_new;
-            a[i] = a_new;
-            u[i] = u_new[i];
-        }
-    }
-}
+use crate::solve::newmark::Newmark;
 
 /// What the coupled integrator needs from a track: at each step, the rail deflection under
 /// each wheel if no contact force acted (w0) and the flexibility G_ij = dw_i / dF_j of the

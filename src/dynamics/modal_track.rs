@@ -243,7 +243,7 @@ mod tests {
         name: &str,
     ) {
         let dt = s.dt;
-        let direct = run(&mut FeTrack::new(model, dt).unwrap(), bogie, s, r).unwrap();
+        let direct = run(&mut FeTrack::new(model, dt, 0.0).unwrap(), bogie, s, r).unwrap();
         let modal = run(&mut ModalTrack::new(model, basis, dt, true).unwrap(), bogie, s, r).unwrap();
         let q = bogie.static_wheel_load();
         for i in 0..2 {

@@ -204,7 +204,7 @@ fn contact_analysis(
     let simulate = |dt: f64| -> Result<History> {
         let inner: Box<dyn TrackStep + '_> = match (c.method, basis) {
             (ContactMethod::Modal, Some(b)) => Box::new(ModalTrack::new(model, b, dt, config.modes.static_correction)?),
-            _ => Box::new(FeTrack::new(model, dt)?),
+            _ => Box::new(FeTrack::new(model, dt, c.hht_alpha)?),
         };
         let mut track: Box<dyn TrackStep + '_> = if c.local_deflection {
             Box::new(LocalDeflection::new(inner, Box::new(|x: f64| model.rail_local_compliance(x))))

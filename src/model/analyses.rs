@@ -135,6 +135,9 @@ pub struct ContactSettings {
     /// evaluation window between dt and dt / 2 is below this fraction of the static wheel
     /// load; 0: off (one run at dt).
     pub step_tolerance: f64,
+    /// HHT-α of the direct integrator, in [-1/3, 0]; 0: average acceleration (no numerical
+    /// damping).
+    pub hht_alpha: f64,
 }
 
 impl Default for ContactSettings {
@@ -148,6 +151,7 @@ impl Default for ContactSettings {
             local_deflection: false,
             lowpass: 0.0,
             step_tolerance: 0.0,
+            hht_alpha: 0.0,
         }
     }
 }

@@ -343,6 +343,16 @@ pub static PARAMS: &[ParamDef] = &[
         set: |c, v| contact(c).step_tolerance = real(v),
     },
     ParamDef {
+        path: "analyses.contact.hht_alpha",
+        kind: Kind::Real {
+            dim: Dimension::NONE,
+            range: Range { min: Bound::Inclusive(-1.0 / 3.0), max: Bound::Inclusive(0.0) },
+        },
+        doc: "method direct: HHT-alpha numerical damping of the track (0: average acceleration; ABAQUS uses -0.05)",
+        get: |c| Value::Real(contact_or_default(c).hht_alpha),
+        set: |c, v| contact(c).hht_alpha = real(v),
+    },
+    ParamDef {
         path: "analyses.contact.local_deflection",
         kind: Kind::Choice(&["off", "on"]),
         doc: "add the exact local deflection of the loaded rail element (off: shape functions only, as DIFF)",
@@ -679,6 +689,12 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
             out.push((
                 "analyses.contact.margin",
                 format!("margins of 2 x {} m leave no evaluation window in a run of {} m", run.margin, run.distance),
+            ));
+        }
+        if run.hht_alpha != 0.0 && run.method != super::analyses::ContactMethod::Direct {
+            out.push((
+                "analyses.contact.hht_alpha",
+                format!("{} applies to method direct only (the modal integrator is exact per mode)", run.hht_alpha),
             ));
         }
         if run.output_rate > 1.0 / run.dt {

@@ -6,6 +6,7 @@ pub mod harmonic;
 pub mod lanczos;
 pub mod ldlt;
 pub mod modal;
+pub mod newmark;
 pub mod statics;
 
 /// Runs faer's kernels on the calling thread: parallelism comes from running cases and

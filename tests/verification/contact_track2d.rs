@@ -20,7 +20,7 @@ fn smooth_run(elements_per_bay: usize, local: bool) -> History {
     let model = TrackModel2d::new(&t).unwrap();
     let dt = 4e-5;
     let s = RunSettings { speed: SPEED, start: 34.0, distance: 10.0, dt, hertz_constant: 93e9 };
-    let fe = FeTrack::new(&model, dt).unwrap();
+    let fe = FeTrack::new(&model, dt, 0.0).unwrap();
     let mut track: Box<dyn TrackStep + '_> = if local {
         Box::new(LocalDeflection::new(fe, Box::new(|x| model.rail_local_compliance(x))))
     } else {

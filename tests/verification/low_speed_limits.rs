@@ -48,8 +48,9 @@ fn moving_force(track: &mut dyn TrackStep, p: f64) -> Vec<f64> {
 /// Hetényi (1946): an infinite beam on a Winkler bed k under a point load deflects
 /// w(0) = P beta / (2 k), beta = (k / 4 EI)^(1/4). A force moving well below the critical speed
 /// (4 k EI / m^2)^(1/4) keeps that deflection at every position, on and between nodes, for
-/// both integrators: direct Newmark on the FE model and modal superposition with the residual
-/// flexibility (quasi-static, so exact for a slowly moving load). Measured: well under 0.1 %.
+/// every integrator: direct Newmark on the FE model (also with HHT-α numerical damping, which
+/// must leave slow responses alone) and modal superposition with the residual flexibility
+/// (quasi-static, so exact for a slowly moving load). Measured: well under 0.1 %.
 #[test]
 fn hetenyi_moving_force_on_winkler_beam() {
     let (model, t, k) = rail_on_winkler_bed();
@@ -58,10 +59,12 @@ fn hetenyi_moving_force_on_winkler_beam() {
     let exact = p * beta / (2.0 * k);
     let critical = (4.0 * k * t.rail.bending_stiffness / t.rail.mass_per_length.powi(2)).powf(0.25);
     assert!(5.0 / critical < 0.01, "not a low speed: v_cr = {critical} m/s");
-    let mut fe = FeTrack::new(&model, 1e-3).unwrap();
+    let mut fe = FeTrack::new(&model, 1e-3, 0.0).unwrap();
+    let mut hht = FeTrack::new(&model, 1e-3, -0.05).unwrap();
     let basis = modal_basis(&model, &ModalSettings::default()).unwrap();
     let mut modal = ModalTrack::new(&model, &basis, 1e-3, true).unwrap();
-    for (name, track) in [("Newmark", &mut fe as &mut dyn TrackStep), ("modal", &mut modal)] {
+    let tracks = [("Newmark", &mut fe as &mut dyn TrackStep), ("HHT-α -0.05", &mut hht), ("modal", &mut modal)];
+    for (name, track) in tracks {
         let w = moving_force(track, p);
         let worst = w.iter().map(|&w| rel(w, exact)).fold(0.0, f64::max);
         println!("{name}: worst deviation from Hetényi {:.4} % (w = {exact:e} m)", 100.0 * worst);
@@ -80,7 +83,7 @@ fn low_speed_wheel_deflects_rail_by_load_over_static_stiffness() {
     let bogie = Bogie { wheelset_spacing: 23.0 * 2.0 * 0.65, ..Bogie::default() };
     let (speed, dt) = (0.1625, 0.01);
     let s = RunSettings { speed, start: 39.0, distance: 0.65, dt, hertz_constant: 93e9 };
-    let mut track = FeTrack::new(&model, dt).unwrap();
+    let mut track = FeTrack::new(&model, dt, 0.0).unwrap();
     let h = run(&mut track, &bogie, &s, &|_| 0.0).unwrap();
     let q = bogie.static_wheel_load();
     let windows =
