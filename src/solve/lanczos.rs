@@ -17,6 +17,8 @@ use faer::{Mat, Side};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 #[derive(Debug, Clone, Copy)]
 pub struct EigenOptions {
@@ -58,6 +60,16 @@ fn matvec(a: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
     }
 }
 
+/// The columns as a matrix, copied column by column (`Mat::from_fn` fills by rows and would
+/// jump between the vectors at every element).
+fn to_mat<'a>(n: usize, columns: impl ExactSizeIterator<Item = &'a [f64]>) -> Mat<f64> {
+    let mut out = Mat::<f64>::zeros(n, columns.len());
+    for (j, c) in columns.enumerate() {
+        out.col_mut(j).iter_mut().zip(c).for_each(|(o, &v)| *o = v);
+    }
+    out
+}
+
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
@@ -66,14 +78,14 @@ struct Pencil<'a> {
     k: &'a SparseColMat<usize, f64>,
     m: &'a SparseColMat<usize, f64>,
     symbolic: LdltSymbolic,
-    factorizations: std::cell::Cell<usize>,
+    factorizations: AtomicUsize,
 }
 
 impl<'a> Pencil<'a> {
     fn shifted(&self, sigma: f64) -> Result<Ldlt<'_>> {
         let (k, m) = (self.k.val(), self.m.val());
         let values: Vec<f64> = k.iter().zip(m).map(|(k, m)| k - sigma * m).collect();
-        self.factorizations.set(self.factorizations.get() + 1);
+        self.factorizations.fetch_add(1, Ordering::Relaxed);
         self.symbolic.factor(SparseColMatRef::new(self.k.symbolic(), &values))
     }
 
@@ -101,7 +113,7 @@ pub fn modes_below(
     if k.symbolic().row_idx() != m.symbolic().row_idx() || k.symbolic().col_ptr() != m.symbolic().col_ptr() {
         return Err(Error::Eigen("K and M must share one sparsity pattern".into()));
     }
-    let pencil = Pencil { k, m, symbolic: LdltSymbolic::new(k.as_ref())?, factorizations: std::cell::Cell::new(0) };
+    let pencil = Pencil { k, m, symbolic: LdltSymbolic::new(k.as_ref())?, factorizations: AtomicUsize::new(0) };
     let (lo, below_lo) = pencil.count(-1e-9 * lambda_max.abs().max(1.0))?;
     if below_lo != 0 {
         return Err(Error::Eigen(format!("{below_lo} negative eigenvalue(s): K is not positive semi-definite")));
@@ -123,16 +135,17 @@ pub fn modes_below(
         pending.push((a, ca, mid, cm));
     }
     let n = k.nrows();
-    let mut pairs: Vec<(f64, Vec<f64>)> = Vec::with_capacity(total);
-    let mut steps = 0;
-    for (i, &(a, ca, b, cb)) in slices.iter().enumerate() {
-        let (found, s) = slice(&pencil, a, b, cb - ca, i as u64)?;
-        steps += s;
-        pairs.extend(found);
-    }
+    // Slices are independent: they run side by side on the rayon pool when it has idle workers.
+    let results: Vec<(Pairs, usize)> = slices
+        .par_iter()
+        .enumerate()
+        .map(|(i, &(a, ca, b, cb))| slice(&pencil, a, b, cb - ca, i as u64))
+        .collect::<Result<_>>()?;
+    let steps = results.iter().map(|r| r.1).sum();
+    let mut pairs: Pairs = results.into_iter().flat_map(|r| r.0).collect();
     pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
     orthonormalize_clusters(m.as_ref(), &mut pairs);
-    let mut vectors = Mat::from_fn(n, pairs.len(), |i, j| pairs[j].1[i]);
+    let mut vectors = to_mat(n, pairs.iter().map(|p| p.1.as_slice()));
     // Rayleigh quotients xᵀ K x (xᵀ M x = 1): accurate to the square of the vector error,
     // where sigma + 1/theta loses digits when the shift lies close to an eigenvalue.
     let mut values: Vec<f64> = pairs
@@ -148,7 +161,7 @@ pub fn modes_below(
         let mut refined: Vec<(f64, Vec<f64>)> =
             values.iter().enumerate().map(|(j, &l)| (l, (0..n).map(|i| vectors[(i, j)]).collect())).collect();
         orthonormalize_clusters(m.as_ref(), &mut refined);
-        vectors = Mat::from_fn(n, refined.len(), |i, j| refined[j].1[i]);
+        vectors = to_mat(n, refined.iter().map(|p| p.1.as_slice()));
         resolve_clusters(k, m, &mut values, &mut vectors)?;
     }
     lowdin(m, &mut vectors);
@@ -162,7 +175,7 @@ pub fn modes_below(
     Ok(Modes {
         values,
         vectors,
-        factorizations: pencil.factorizations.get(),
+        factorizations: pencil.factorizations.load(Ordering::Relaxed),
         lanczos_steps: steps,
         slices: slices.len(),
         max_residual,
@@ -172,7 +185,22 @@ pub fn modes_below(
 
 /// K X and M X for the columns of X.
 fn apply_both(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, x: &Mat<f64>) -> (Mat<f64>, Mat<f64>) {
-    (k * x, m * x)
+    (apply(k.as_ref(), x), apply(m.as_ref(), x))
+}
+
+/// A X column by column (contiguous reads of each column of X; faer's product walks X by rows),
+/// the columns side by side on the rayon pool.
+fn apply(a: SparseColMatRef<'_, usize, f64>, x: &Mat<f64>) -> Mat<f64> {
+    let n = x.nrows();
+    let columns: Vec<Vec<f64>> = (0..x.ncols())
+        .into_par_iter()
+        .map(|j| {
+            let mut y = vec![0.0; n];
+            matvec(a, x.col(j).try_as_col_major().expect("a column of a Mat is contiguous").as_slice(), &mut y);
+            y
+        })
+        .collect();
+    to_mat(n, columns.iter().map(Vec::as_slice))
 }
 
 /// Convergence of a Ritz value: |beta_m s_m| <= RITZ_TOL |theta|.
@@ -216,45 +244,52 @@ fn orthonormalize_clusters(m: SparseColMatRef<'_, usize, f64>, pairs: &mut [(f64
 fn refine_inaccurate(pencil: &Pencil, values: &mut [f64], vectors: &mut Mat<f64>, tol: f64) -> Result<bool> {
     let n = vectors.nrows();
     let (kx, mx) = apply_both(pencil.k, pencil.m, vectors);
-    let mut any = false;
-    for j in 0..values.len() {
-        let (mut r, mut norm) = (0.0, 0.0);
-        for i in 0..n {
-            r += (kx[(i, j)] - values[j] * mx[(i, j)]).powi(2);
-            norm += kx[(i, j)].powi(2);
-        }
-        if (r / norm).sqrt() <= tol {
-            continue;
-        }
-        any = true;
-        let mut shift = values[j] * (1.0 + 1e-9);
-        let ldlt = loop {
-            match pencil.shifted(shift) {
-                Ok(f) => break f,
-                Err(Error::ZeroPivot { .. }) => shift *= 1.0 + 1e-9,
-                Err(e) => return Err(e),
-            }
-        };
-        let mut x: Vec<f64> = (0..n).map(|i| vectors[(i, j)]).collect();
-        let (mut y, mut w) = (vec![0.0; n], Mat::<f64>::zeros(n, 1));
-        for _ in 0..2 {
-            matvec(pencil.m.as_ref(), &x, &mut y);
+    let inaccurate: Vec<usize> = (0..values.len())
+        .filter(|&j| {
+            let (mut r, mut norm) = (0.0, 0.0);
             for i in 0..n {
-                w[(i, 0)] = y[i];
+                r += (kx[(i, j)] - values[j] * mx[(i, j)]).powi(2);
+                norm += kx[(i, j)].powi(2);
             }
-            ldlt.solve_in_place(w.as_mut());
-            x = (0..n).map(|i| w[(i, 0)]).collect();
-            matvec(pencil.m.as_ref(), &x, &mut y);
-            let s = dot(&x, &y).sqrt();
-            x.iter_mut().for_each(|v| *v /= s);
-        }
-        matvec(pencil.k.as_ref(), &x, &mut y);
-        values[j] = dot(&x, &y);
+            (r / norm).sqrt() > tol
+        })
+        .collect();
+    // Independent pairs, refined side by side on the rayon pool.
+    let refined: Vec<(usize, f64, Vec<f64>)> = inaccurate
+        .par_iter()
+        .map(|&j| {
+            let mut shift = values[j] * (1.0 + 1e-9);
+            let ldlt = loop {
+                match pencil.shifted(shift) {
+                    Ok(f) => break f,
+                    Err(Error::ZeroPivot { .. }) => shift *= 1.0 + 1e-9,
+                    Err(e) => return Err(e),
+                }
+            };
+            let mut x: Vec<f64> = (0..n).map(|i| vectors[(i, j)]).collect();
+            let (mut y, mut w) = (vec![0.0; n], Mat::<f64>::zeros(n, 1));
+            for _ in 0..2 {
+                matvec(pencil.m.as_ref(), &x, &mut y);
+                for i in 0..n {
+                    w[(i, 0)] = y[i];
+                }
+                ldlt.solve_in_place(w.as_mut());
+                x = (0..n).map(|i| w[(i, 0)]).collect();
+                matvec(pencil.m.as_ref(), &x, &mut y);
+                let s = dot(&x, &y).sqrt();
+                x.iter_mut().for_each(|v| *v /= s);
+            }
+            matvec(pencil.k.as_ref(), &x, &mut y);
+            Ok((j, dot(&x, &y), x))
+        })
+        .collect::<Result<_>>()?;
+    for (j, value, x) in &refined {
+        values[*j] = *value;
         for i in 0..n {
-            vectors[(i, j)] = x[i];
+            vectors[(i, *j)] = x[i];
         }
     }
-    Ok(any)
+    Ok(!refined.is_empty())
 }
 
 /// Symmetric (Löwdin) M-orthonormalization to first order, Phi <- Phi (I - E/2) with
@@ -264,7 +299,7 @@ fn lowdin(m: &SparseColMat<usize, f64>, phi: &mut Mat<f64>) {
     if phi.ncols() == 0 {
         return;
     }
-    let mut e = phi.transpose() * (m * &*phi);
+    let mut e = phi.transpose() * apply(m.as_ref(), phi);
     for i in 0..e.nrows() {
         e[(i, i)] -= 1.0;
     }
@@ -351,8 +386,9 @@ fn slice(pencil: &Pencil, a: f64, b: f64, want: usize, seed: u64) -> Result<(Pai
     // Lanczos vectors and their M-images as columns, for classical Gram–Schmidt with the DGKS
     // second pass when the first removed most of the vector (Daniel, Gragg, Kaufman & Stewart,
     // Math. Comp. 30 (1976) 772), done with matrix–vector kernels.
-    let mut q = Mat::<f64>::zeros(n, max_steps);
-    let mut mq = Mat::<f64>::zeros(n, max_steps);
+    // Columns are allocated as the basis grows (most slices converge in under 2 want + 20 steps).
+    let mut q = Mat::<f64>::zeros(n, max_steps.min(2 * want + 20));
+    let mut mq = Mat::<f64>::zeros(n, q.ncols());
     let mut len = 0;
     let (mut alpha, mut beta) = (Vec::new(), Vec::new());
     let mut v = Mat::<f64>::from_fn(n, 1, |_, _| StandardNormal.sample(&mut rng));
@@ -400,6 +436,11 @@ fn slice(pencil: &Pencil, a: f64, b: f64, want: usize, seed: u64) -> Result<(Pai
         }
         if invariant {
             return Err(Error::Eigen("Lanczos broke down before the slice converged".into()));
+        }
+        if len == q.ncols() {
+            let cols = max_steps.min(q.ncols() + q.ncols() / 2 + 1);
+            q.resize_with(n, cols, |_, _| 0.0);
+            mq.resize_with(n, cols, |_, _| 0.0);
         }
         for i in 0..n {
             q[(i, len)] = vs[i] / norm;
