@@ -658,3 +658,51 @@ fn hht_alpha_needs_the_direct_integrator() {
     let msg = bad("study: h\nanalyses:\n  contact: {method: direct, hht_alpha: -0.5}\n");
     assert!(msg.contains("[-0.333"), "{msg}");
 }
+
+/// The modal contact integrator is unstable for long steps (measured: at omega_c dt = 0.85, with
+/// omega_c of the wheelset on the Hertz spring); such a step is refused with the limit.
+#[test]
+fn modal_integrator_refuses_unstable_steps() {
+    let msg = bad("study: s\nanalyses:\n  contact: {dt: 1e-3, output_rate: 500 Hz}\n");
+    assert!(msg.contains("too long for the modal integrator") && msg.contains("5.78e-4 s"), "{msg}");
+    let ok = tempfile::tempdir().unwrap();
+    std::fs::write(
+        ok.path().join("d.yaml"),
+        "study: s\nanalyses:\n  contact: {dt: 1e-3, method: direct, output_rate: 500 Hz}\n",
+    )
+    .unwrap();
+    let o = study(&["check", "d.yaml"], ok.path());
+    assert!(o.status.success(), "{}", text(&o));
+}
+
+/// Slab envelopes through the binary: `slab_moment` and `foundation_force` are written for both
+/// integrators, which agree on the extreme moment and foundation force within 3 %, and the
+/// foundation force peaks near the static wheel load spread over the bed (order Q per metre).
+#[test]
+fn slab_moment_and_foundation_force_envelopes() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        dir.path(),
+        "slab.yaml",
+        concat!(
+            "study: slab\nanalyses:\n  contact: {distance: 4 m, dt: 4e-5, output_rate: 5000 Hz, margin: 0.5 m, slab_response: on}\n",
+            "grid:\n  analyses.contact.method: [modal, direct]\n",
+        ),
+    );
+    let o = study(&["run", spec.to_str().unwrap(), "--out", "out", "--quiet"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let cases = read(&dir.path().join("out/cases.parquet"));
+    let pair = |col: &str| {
+        let v = cases.column(col).unwrap().f64().unwrap();
+        (v.get(0).unwrap(), v.get(1).unwrap())
+    };
+    for col in ["slab_moment_max_nm", "slab_moment_min_nm", "foundation_force_max_n_per_m"] {
+        let (modal, direct) = pair(col);
+        assert!((modal - direct).abs() < 0.03 * direct.abs(), "{col}: modal {modal}, direct {direct}");
+    }
+    let (force, _) = pair("foundation_force_max_n_per_m");
+    assert!(force > 2e4 && force < 1e5, "{force} N/m");
+    let m = read(&dir.path().join("out/slab_moment.parquet"));
+    let f = read(&dir.path().join("out/foundation_force.parquet"));
+    assert!(m.height() > 50 && f.height() == m.height() + 2, "{} {}", m.height(), f.height());
+}

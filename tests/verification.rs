@@ -11,6 +11,8 @@ mod hetenyi_beam_on_winkler;
 mod low_speed_limits;
 #[path = "verification/modal_track2d.rs"]
 mod modal_track2d;
+#[path = "verification/slab_fields.rs"]
+mod slab_fields;
 #[path = "verification/solid_cantilever.rs"]
 mod solid_cantilever;
 #[path = "verification/timoshenko_simply_supported.rs"]

@@ -78,6 +78,11 @@ impl TrackStep for FeTrack<'_> {
         let u = &self.stepper.u;
         [apply(&self.ops[0], |eq| u[eq]), apply(&self.ops[1], |eq| u[eq])]
     }
+
+    fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>) {
+        let (u, v) = (&self.stepper.u, &self.stepper.v);
+        (ops.iter().map(|op| apply(op, |eq| u[eq])).collect(), ops.iter().map(|op| apply(op, |eq| v[eq])).collect())
+    }
 }
 
 #[cfg(test)]

@@ -12,6 +12,7 @@
 
 use super::contact;
 use super::vehicle::Bogie;
+use crate::analysis::model2d::PointOperator;
 use crate::error::{Error, Result};
 use crate::solve::newmark::Newmark;
 
@@ -26,6 +27,8 @@ pub trait TrackStep {
     fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])>;
     /// Completes the step with contact forces `f`; returns the rail deflections under the wheels.
     fn commit(&mut self, f: &[f64; 2]) -> [f64; 2];
+    /// Displacement and velocity Σ c_i u_i of each operator in the committed state.
+    fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>);
 }
 
 /// Adds the exact local deflection of the loaded rail element to another track model: the
@@ -55,6 +58,9 @@ impl<T: TrackStep + ?Sized> TrackStep for Box<T> {
     fn commit(&mut self, f: &[f64; 2]) -> [f64; 2] {
         (**self).commit(f)
     }
+    fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>) {
+        (**self).state(ops)
+    }
 }
 
 impl<T: TrackStep> TrackStep for LocalDeflection<'_, T> {
@@ -74,6 +80,10 @@ impl<T: TrackStep> TrackStep for LocalDeflection<'_, T> {
         let w = self.inner.commit(f);
         std::array::from_fn(|i| w[i] + self.current[i] * f[i])
     }
+    /// The local deflection stays inside the loaded rail element.
+    fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>) {
+        self.inner.state(ops)
+    }
 }
 
 /// A rigid rail: no deflection (for checking the vehicle and contact alone).
@@ -88,6 +98,9 @@ impl TrackStep for RigidTrack {
     }
     fn commit(&mut self, _: &[f64; 2]) -> [f64; 2] {
         [0.0; 2]
+    }
+    fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>) {
+        (vec![0.0; ops.len()], vec![0.0; ops.len()])
     }
 }
 
@@ -199,18 +212,20 @@ pub fn run(
     s: &RunSettings,
     irregularity: &dyn Fn(f64) -> f64,
 ) -> Result<History> {
-    run_with_wheels(track, bogie, s, irregularity, &|_, _| 0.0)
+    run_with_wheels(track, bogie, s, irregularity, &|_, _| 0.0, &mut |_, _| {})
 }
 
 /// As [`run`], with wheel irregularities too: `wheel(i, rolled)` is the depth [m] of the tread
 /// of wheelset i below its nominal radius after rolling `rolled` metres (a wheel flat), which
-/// reduces the compression. The irregularity recorded is r(x) - wheel(i, rolled).
+/// reduces the compression. The irregularity recorded is r(x) - wheel(i, rolled). `observe` is
+/// called after every step with its time and the track (for fields beyond the contact points).
 pub fn run_with_wheels(
     track: &mut dyn TrackStep,
     bogie: &Bogie,
     s: &RunSettings,
     rail: &dyn Fn(f64) -> f64,
     wheel: &dyn Fn(usize, f64) -> f64,
+    observe: &mut dyn FnMut(f64, &dyn TrackStep),
 ) -> Result<History> {
     let irregularity = |i: usize, x: f64, t: f64| rail(x) - wheel(i, s.speed * t);
     let half = 0.5 * bogie.wheelset_spacing;
@@ -270,6 +285,7 @@ pub fn run_with_wheels(
         nm.update(&z_new, &mut z, &mut zv, &mut za);
         let w = track.commit(&f);
         record(&mut out, t, x, f, &z, w);
+        observe(t, &*track);
     }
     Ok(out)
 }

@@ -17,9 +17,9 @@ use crate::solve::modal::ModalBasis;
 use crate::solve::statics::StaticSolver;
 use faer::{Mat, c64};
 
-/// R = K⁻¹ - Phi Omega^-2 Phiᵀ between every pair of rail equations, from one factorization
-/// and one solve per rail equation.
-fn rail_residual(
+/// R = K⁻¹ - Phi Omega^-2 Phiᵀ from every equation (rows) to every rail equation (columns),
+/// from one factorization and one solve per rail equation, and the column of each rail equation.
+fn residual_to_rail(
     model: &TrackModel2d,
     basis: &ModalBasis,
 ) -> Result<(Mat<f64>, std::collections::HashMap<usize, usize>)> {
@@ -39,19 +39,18 @@ fn rail_residual(
     }
     let u = StaticSolver::new(&model.system.stiffness)?.solve(&e);
     let phi = &basis.real.vectors;
-    let scaled = Mat::<f64>::from_fn(eqs.len(), phi.ncols(), |i, k| phi[(eqs[i], k)] / basis.real.values[k]);
+    let scaled = Mat::<f64>::from_fn(n, phi.ncols(), |i, k| phi[(i, k)] / basis.real.values[k]);
     let rail_phi = Mat::<f64>::from_fn(eqs.len(), phi.ncols(), |i, k| phi[(eqs[i], k)]);
-    let modal = &scaled * rail_phi.transpose();
-    let r = Mat::from_fn(eqs.len(), eqs.len(), |i, j| u[(eqs[i], j)] - modal[(i, j)]);
+    let r = u - &scaled * rail_phi.transpose();
     Ok((r, eqs.iter().enumerate().map(|(i, &eq)| (eq, i)).collect()))
 }
 
 pub struct ModalTrack<'a> {
     model: &'a TrackModel2d,
     basis: &'a ModalBasis,
-    /// Residual flexibility between the rail equations, R = K⁻¹ - Phi Omega^-2 Phiᵀ restricted to
-    /// them (computed once: every contact operator lives on the rail), and their positions in it.
-    rail_residual: Mat<f64>,
+    /// Residual flexibility R = K⁻¹ - Phi Omega^-2 Phiᵀ from every equation to the rail equations
+    /// (computed once: every contact operator lives on the rail), and the rail equations' columns.
+    residual: Mat<f64>,
     rail_index: std::collections::HashMap<usize, usize>,
     /// Physical complex mode shapes Phi p_n (n x 2m).
     shapes: Mat<c64>,
@@ -65,9 +64,13 @@ pub struct ModalTrack<'a> {
     q_free: Vec<c64>,
     b_new: [Vec<c64>; 2],
     ops: [PointOperator; 2],
+    /// Contact operators of the committed state.
+    ops_prev: [PointOperator; 2],
     c_new: [Vec<c64>; 2],
-    residual: [[f64; 2]; 2],
+    contact_residual: [[f64; 2]; 2],
     static_correction: bool,
+    /// The operators last asked for by [`TrackStep::state`] and their modal rows c_n.
+    state_rows: std::cell::RefCell<(Vec<PointOperator>, Vec<Vec<c64>>)>,
 }
 
 impl<'a> ModalTrack<'a> {
@@ -96,12 +99,12 @@ impl<'a> ModalTrack<'a> {
                 (e, phi0, phi1)
             })
             .collect();
-        let (rail_residual, rail_index) =
-            if static_correction { rail_residual(model, basis)? } else { (Mat::zeros(0, 0), Default::default()) };
+        let (residual, rail_index) =
+            if static_correction { residual_to_rail(model, basis)? } else { (Mat::zeros(0, 0), Default::default()) };
         Ok(ModalTrack {
             model,
             basis,
-            rail_residual,
+            residual,
             rail_index,
             shapes,
             propagator,
@@ -111,9 +114,11 @@ impl<'a> ModalTrack<'a> {
             q_free: Vec::new(),
             b_new: [Vec::new(), Vec::new()],
             ops: [Vec::new(), Vec::new()],
+            ops_prev: [Vec::new(), Vec::new()],
             c_new: [Vec::new(), Vec::new()],
-            residual: [[0.0; 2]; 2],
+            contact_residual: [[0.0; 2]; 2],
             static_correction,
+            state_rows: Default::default(),
         })
     }
 
@@ -136,7 +141,7 @@ impl<'a> ModalTrack<'a> {
                 let mut r = 0.0;
                 for &(a, ca) in &ops[i] {
                     for &(b, cb) in &ops[j] {
-                        r += ca * cb * self.rail_residual[(self.rail_index[&a], self.rail_index[&b])];
+                        r += ca * cb * self.residual[(a, self.rail_index[&b])];
                     }
                 }
                 r
@@ -163,6 +168,7 @@ impl TrackStep for ModalTrack<'_> {
         ];
         self.b_prev = [b0, b1];
         self.f_prev = *loads;
+        self.ops_prev = ops;
         Ok(w)
     }
 
@@ -176,14 +182,14 @@ impl TrackStep for ModalTrack<'_> {
                 e * self.q[k] + p0 * (self.b_prev[0][k] * self.f_prev[0] + self.b_prev[1][k] * self.f_prev[1])
             })
             .collect();
-        self.residual = self.residual(&self.ops);
+        self.contact_residual = self.residual(&self.ops);
         let c = [c0, c1];
         let b = [b0, b1];
         let w0 = [Self::deflection(&c[0], &self.q_free), Self::deflection(&c[1], &self.q_free)];
         let g = std::array::from_fn(|i| {
             std::array::from_fn(|j| {
                 let modal: f64 = (0..self.q.len()).map(|k| (c[i][k] * self.propagator[k].2 * b[j][k]).re).sum();
-                modal + self.residual[i][j]
+                modal + self.contact_residual[i][j]
             })
         });
         self.c_new = c;
@@ -198,8 +204,40 @@ impl TrackStep for ModalTrack<'_> {
         }
         self.b_prev = std::mem::take(&mut self.b_new);
         self.f_prev = *f;
-        let r = self.residual;
+        self.ops_prev = std::mem::take(&mut self.ops);
+        let r = self.contact_residual;
         std::array::from_fn(|i| Self::deflection(&self.c_new[i], &self.q) + r[i][0] * f[0] + r[i][1] * f[1])
+    }
+
+    /// Modal part Re Σ_n c_n q_n (velocity Re Σ_n c_n q_n', q_n' = lambda_n q_n + b_n F) plus the
+    /// residual flexibility's response to the contact forces (its velocity, of the quasi-static
+    /// remainder, is left out).
+    fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>) {
+        let lambda = &self.basis.complex.lambda;
+        let rate: Vec<c64> = (0..self.q.len())
+            .map(|k| lambda[k] * self.q[k] + self.b_prev[0][k] * self.f_prev[0] + self.b_prev[1][k] * self.f_prev[1])
+            .collect();
+        let mut rows = self.state_rows.borrow_mut();
+        if rows.0 != ops {
+            *rows = (ops.to_vec(), ops.iter().map(|op| self.point(op).0).collect());
+        }
+        let mut u = Vec::with_capacity(ops.len());
+        let mut v = Vec::with_capacity(ops.len());
+        for (op, c) in ops.iter().zip(&rows.1) {
+            let mut residual = 0.0;
+            if self.static_correction {
+                for (contact, f) in self.ops_prev.iter().zip(self.f_prev) {
+                    for &(a, ca) in op {
+                        for &(b, cb) in contact {
+                            residual += ca * cb * f * self.residual[(a, self.rail_index[&b])];
+                        }
+                    }
+                }
+            }
+            u.push(Self::deflection(c, &self.q) + residual);
+            v.push(Self::deflection(c, &rate));
+        }
+        (u, v)
     }
 }
 

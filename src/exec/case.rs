@@ -3,6 +3,7 @@
 use crate::analysis::TrackModel2d;
 use crate::analysis::modal::modal_basis;
 use crate::analysis::receptance::{self, ReceptanceCurve};
+use crate::analysis::slab::{Envelope, SlabProbe};
 use crate::analysis::stiffness::{self, TrackStiffness};
 use crate::assembly::track2d::bed_modulus_at_nodes;
 use crate::dynamics::fe_track::FeTrack;
@@ -137,6 +138,39 @@ impl ModalStore {
     }
 }
 
+/// One run of the bogie: the histories and, if asked for, the slab envelopes (moment, force).
+struct Run {
+    history: History,
+    slab: Option<(Envelope, Envelope)>,
+}
+
+/// Metres of slab beyond the wheels at the ends of the run whose envelopes are recorded.
+const SLAB_REACH: f64 = 5.0;
+
+/// Tables `slab_moment` and `foundation_force` and their extreme values in `cases`.
+fn slab_tables(p: &SlabProbe, moment: &Envelope, force: &Envelope, width: f64, out: &mut CaseOutput) {
+    let extreme = |v: &[f64], f: fn(f64, f64) -> f64| v.iter().cloned().reduce(f);
+    put(out, "slab_moment_max_nm", extreme(&moment.max, f64::max));
+    put(out, "slab_moment_min_nm", extreme(&moment.min, f64::min));
+    put(out, "foundation_force_max_n_per_m", extreme(&force.max, f64::max));
+    put(out, "foundation_pressure_max_pa", extreme(&force.max, f64::max).map(|f| f / width));
+    out.tables.push((
+        "slab_moment".into(),
+        Table::default()
+            .f64("x_m", p.element_x.clone())
+            .f64("moment_max_nm", moment.max.clone())
+            .f64("moment_min_nm", moment.min.clone()),
+    ));
+    out.tables.push((
+        "foundation_force".into(),
+        Table::default()
+            .f64("x_m", p.node_x.clone())
+            .f64("force_max_n_per_m", force.max.clone())
+            .f64("force_min_n_per_m", force.min.clone())
+            .f64("pressure_max_pa", force.max.iter().map(|f| f / width).collect()),
+    ));
+}
+
 /// Most halvings of the time step the step control tries.
 const MAX_STEP_HALVINGS: usize = 4;
 
@@ -146,12 +180,12 @@ const MAX_STEP_HALVINGS: usize = 4;
 /// error of the finer run (about a third of it). Keeps the finer run; records the step used and
 /// the last difference.
 fn controlled(
-    simulate: &dyn Fn(f64) -> Result<History>,
+    simulate: &dyn Fn(f64) -> Result<Run>,
     c: &ContactSettings,
     q: f64,
     (t0, t1): (f64, f64),
     out: &mut CaseOutput,
-) -> Result<(History, f64)> {
+) -> Result<(Run, f64)> {
     let (mut h, mut dt) = (simulate(c.dt)?, c.dt);
     if c.step_tolerance > 0.0 {
         let tolerance = c.step_tolerance * q;
@@ -159,7 +193,7 @@ fn controlled(
         let mut halvings = 0;
         while estimate > tolerance && halvings < MAX_STEP_HALVINGS {
             let finer = simulate(0.5 * dt)?;
-            estimate = h.step_difference(&finer, t0, t1);
+            estimate = h.history.step_difference(&finer.history, t0, t1);
             (h, dt, halvings) = (finer, 0.5 * dt, halvings + 1);
         }
         if estimate > tolerance {
@@ -201,7 +235,12 @@ fn contact_analysis(
             0.0
         }
     };
-    let simulate = |dt: f64| -> Result<History> {
+    let q = bogie.static_wheel_load();
+    let (t0, t1) = (c.margin / bogie.speed, (c.distance - c.margin) / bogie.speed);
+    let start = 0.5 * (length - c.distance);
+    let reach = 0.5 * bogie.wheelset_spacing + SLAB_REACH;
+    let probe = c.slab_response.then(|| SlabProbe::new(model, start - reach, start + c.distance + reach));
+    let simulate = |dt: f64| -> Result<Run> {
         let inner: Box<dyn TrackStep + '_> = match (c.method, basis) {
             (ContactMethod::Modal, Some(b)) => Box::new(ModalTrack::new(model, b, dt, config.modes.static_correction)?),
             _ => Box::new(FeTrack::new(model, dt, c.hht_alpha)?),
@@ -211,14 +250,30 @@ fn contact_analysis(
         } else {
             inner
         };
-        let start = 0.5 * (length - c.distance);
         let settings =
             RunSettings { speed: bogie.speed, start, distance: c.distance, dt, hertz_constant: bogie.hertz_constant };
-        run_with_wheels(track.as_mut(), bogie, &settings, &irregularity, &wheel)
+        let every = ((1.0 / (dt * c.slab_rate)).round() as usize).max(1);
+        let mut slab = probe.as_ref().map(|_| (Envelope::default(), Envelope::default()));
+        let mut observe = |t: f64, track: &dyn TrackStep| {
+            if let (Some(p), Some((moment, force))) = (&probe, slab.as_mut())
+                && t >= t0
+                && t <= t1
+                && ((t / dt).round() as usize).is_multiple_of(every)
+            {
+                let (u, v) = track.state(p.operators());
+                let (m, f) = p.fields(&u, &v);
+                moment.add(&m);
+                force.add(&f);
+            }
+        };
+        let history = run_with_wheels(track.as_mut(), bogie, &settings, &irregularity, &wheel, &mut observe)?;
+        Ok(Run { history, slab })
     };
-    let q = bogie.static_wheel_load();
-    let (t0, t1) = (c.margin / bogie.speed, (c.distance - c.margin) / bogie.speed);
-    let (h, dt) = controlled(&simulate, c, q, (t0, t1), out)?;
+    let (run, dt) = controlled(&simulate, c, q, (t0, t1), out)?;
+    if let (Some(p), Some((moment, force))) = (&probe, &run.slab) {
+        slab_tables(p, moment, force, config.track.slab.width, out);
+    }
+    let h = run.history;
     put(out, "contact_static_load_n", Some(q));
     put(out, "contact_lowpass_hz", (c.lowpass > 0.0).then_some(c.lowpass));
     let stride = ((1.0 / (dt * c.output_rate)).round() as usize).max(1);

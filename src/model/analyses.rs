@@ -138,6 +138,10 @@ pub struct ContactSettings {
     /// HHT-α of the direct integrator, in [-1/3, 0]; 0: average acceleration (no numerical
     /// damping).
     pub hht_alpha: f64,
+    /// Envelopes of the slab bending moment and the foundation force along the run.
+    pub slab_response: bool,
+    /// Samples per second of those envelopes [Hz].
+    pub slab_rate: f64,
 }
 
 impl Default for ContactSettings {
@@ -152,6 +156,8 @@ impl Default for ContactSettings {
             lowpass: 0.0,
             step_tolerance: 0.0,
             hht_alpha: 0.0,
+            slab_response: false,
+            slab_rate: 2000.0,
         }
     }
 }

@@ -178,6 +178,32 @@ macro_rules! real {
     };
 }
 
+/// A real setting of the contact analysis (setting it requests the analysis).
+macro_rules! contact_real {
+    ($path:literal, $kind:expr, $doc:literal, $field:ident) => {
+        ParamDef {
+            path: $path,
+            kind: $kind,
+            doc: $doc,
+            get: |c| Value::Real(contact_or_default(c).$field),
+            set: |c, v| contact(c).$field = real(v),
+        }
+    };
+}
+
+/// An on / off setting of the contact analysis.
+macro_rules! contact_switch {
+    ($path:literal, $doc:literal, $field:ident) => {
+        ParamDef {
+            path: $path,
+            kind: Kind::Choice(&["off", "on"]),
+            doc: $doc,
+            get: |c| Value::Text(if contact_or_default(c).$field { "on" } else { "off" }.into()),
+            set: |c, v| contact(c).$field = text(v) == "on",
+        }
+    };
+}
+
 /// Every parameter. Paths under `analyses.` belong to an analysis; setting one requests it.
 pub static PARAMS: &[ParamDef] = &[
     real!("vehicle.speed", pos(Dimension::SPEED), "running speed of the bogie", vehicle.speed),
@@ -308,57 +334,55 @@ pub static PARAMS: &[ParamDef] = &[
         get: |c| Value::Int(c.irregularity.seed as i64),
         set: |c, v| c.irregularity.seed = int(v) as u64,
     },
-    ParamDef {
-        path: "analyses.contact.distance",
-        kind: pos(Dimension::LENGTH),
-        doc: "distance run by the bogie, centred on the track",
-        get: |c| Value::Real(contact_or_default(c).distance),
-        set: |c, v| contact(c).distance = real(v),
-    },
-    ParamDef {
-        path: "analyses.contact.dt",
-        kind: Kind::Real {
-            dim: Dimension::TIME,
-            range: Range { min: Bound::Exclusive(0.0), max: Bound::Inclusive(1e-3) },
-        },
-        doc: "time step",
-        get: |c| Value::Real(contact_or_default(c).dt),
-        set: |c, v| contact(c).dt = real(v),
-    },
-    ParamDef {
-        path: "analyses.contact.lowpass",
-        kind: nonneg(Dimension::FREQUENCY),
-        doc: "cut-off of the zero-phase low-pass filter of the output force (0: none); adds force_filtered_n",
-        get: |c| Value::Real(contact_or_default(c).lowpass),
-        set: |c, v| contact(c).lowpass = real(v),
-    },
-    ParamDef {
-        path: "analyses.contact.step_tolerance",
-        kind: Kind::Real {
-            dim: Dimension::NONE,
-            range: Range { min: Bound::Inclusive(0.0), max: Bound::Inclusive(0.1) },
-        },
-        doc: "time-step control: halve dt until the force changes by less than this fraction of Q RMS (0: off)",
-        get: |c| Value::Real(contact_or_default(c).step_tolerance),
-        set: |c, v| contact(c).step_tolerance = real(v),
-    },
-    ParamDef {
-        path: "analyses.contact.hht_alpha",
-        kind: Kind::Real {
+    contact_real!(
+        "analyses.contact.distance",
+        pos(Dimension::LENGTH),
+        "distance run by the bogie, centred on the track",
+        distance
+    ),
+    contact_real!(
+        "analyses.contact.dt",
+        Kind::Real { dim: Dimension::TIME, range: Range { min: Bound::Exclusive(0.0), max: Bound::Inclusive(1e-3) } },
+        "time step",
+        dt
+    ),
+    contact_real!(
+        "analyses.contact.lowpass",
+        nonneg(Dimension::FREQUENCY),
+        "cut-off of the zero-phase low-pass filter of the output force (0: none); adds force_filtered_n",
+        lowpass
+    ),
+    contact_real!(
+        "analyses.contact.step_tolerance",
+        Kind::Real { dim: Dimension::NONE, range: Range { min: Bound::Inclusive(0.0), max: Bound::Inclusive(0.1) } },
+        "time-step control: halve dt until the force changes by less than this fraction of Q RMS (0: off)",
+        step_tolerance
+    ),
+    contact_real!(
+        "analyses.contact.hht_alpha",
+        Kind::Real {
             dim: Dimension::NONE,
             range: Range { min: Bound::Inclusive(-1.0 / 3.0), max: Bound::Inclusive(0.0) },
         },
-        doc: "method direct: HHT-alpha numerical damping of the track (0: average acceleration; ABAQUS uses -0.05)",
-        get: |c| Value::Real(contact_or_default(c).hht_alpha),
-        set: |c, v| contact(c).hht_alpha = real(v),
-    },
-    ParamDef {
-        path: "analyses.contact.local_deflection",
-        kind: Kind::Choice(&["off", "on"]),
-        doc: "add the exact local deflection of the loaded rail element (off: shape functions only, as DIFF)",
-        get: |c| Value::Text(if contact_or_default(c).local_deflection { "on" } else { "off" }.into()),
-        set: |c, v| contact(c).local_deflection = text(v) == "on",
-    },
+        "method direct: HHT-alpha numerical damping of the track (0: average acceleration; ABAQUS uses -0.05)",
+        hht_alpha
+    ),
+    contact_switch!(
+        "analyses.contact.slab_response",
+        "envelopes of the slab bending moment and the foundation force along the run (slab_moment, foundation_force)",
+        slab_response
+    ),
+    contact_real!(
+        "analyses.contact.slab_rate",
+        pos(Dimension::FREQUENCY),
+        "samples per second of the slab envelopes",
+        slab_rate
+    ),
+    contact_switch!(
+        "analyses.contact.local_deflection",
+        "add the exact local deflection of the loaded rail element (off: shape functions only, as DIFF)",
+        local_deflection
+    ),
     ParamDef {
         path: "analyses.contact.method",
         kind: Kind::Choice(&["modal", "direct"]),
@@ -368,20 +392,18 @@ pub static PARAMS: &[ParamDef] = &[
         },
         set: |c, v| contact(c).method = if text(v) == "direct" { ContactMethod::Direct } else { ContactMethod::Modal },
     },
-    ParamDef {
-        path: "analyses.contact.output_rate",
-        kind: pos(Dimension::FREQUENCY),
-        doc: "samples per second written to contact_force",
-        get: |c| Value::Real(contact_or_default(c).output_rate),
-        set: |c, v| contact(c).output_rate = real(v),
-    },
-    ParamDef {
-        path: "analyses.contact.margin",
-        kind: nonneg(Dimension::LENGTH),
-        doc: "metres left out of the evaluation window at each end of the run",
-        get: |c| Value::Real(contact_or_default(c).margin),
-        set: |c, v| contact(c).margin = real(v),
-    },
+    contact_real!(
+        "analyses.contact.output_rate",
+        pos(Dimension::FREQUENCY),
+        "samples per second written to contact_force",
+        output_rate
+    ),
+    contact_real!(
+        "analyses.contact.margin",
+        nonneg(Dimension::LENGTH),
+        "metres left out of the evaluation window at each end of the run",
+        margin
+    ),
     real!(
         "modes.f_max",
         pos(Dimension::FREQUENCY),
@@ -600,6 +622,9 @@ pub fn enable_analysis(c: &mut CaseConfig, name: &str) {
     }
 }
 
+/// Largest omega_c dt of the modal contact integrator (see `cross_check`).
+const MODAL_STEP_LIMIT: f64 = 0.5;
+
 /// Checks a value against a parameter's kind; the message names the allowed range.
 pub fn check(def: &ParamDef, value: &Value) -> Result<(), String> {
     match (&def.kind, value) {
@@ -695,6 +720,27 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
             out.push((
                 "analyses.contact.hht_alpha",
                 format!("{} applies to method direct only (the modal integrator is exact per mode)", run.hht_alpha),
+            ));
+        }
+        // The modal track coupled to the Newmark bogie went unstable at omega_c dt = 0.85 and
+        // stayed stable at 0.43 (omega_c of a wheelset on the linearised Hertz spring).
+        let wheel_load = 0.5 * c.vehicle.axle_load * c.vehicle.gravity;
+        let hertz = 1.5 * c.vehicle.hertz_constant.powf(2.0 / 3.0) * wheel_load.powf(1.0 / 3.0);
+        let omega_c = (hertz / c.vehicle.wheelset_mass).sqrt();
+        if run.method == super::analyses::ContactMethod::Modal && omega_c * run.dt > MODAL_STEP_LIMIT {
+            out.push((
+                "analyses.contact.dt",
+                format!(
+                    "{} s is too long for the modal integrator: needs dt <= {MODAL_STEP_LIMIT} / omega_c = {:.2e} s (omega_c = {omega_c:.0} rad/s, wheelset on the Hertz spring); use method direct for longer steps",
+                    run.dt,
+                    MODAL_STEP_LIMIT / omega_c
+                ),
+            ));
+        }
+        if run.slab_response && run.slab_rate > 1.0 / run.dt {
+            out.push((
+                "analyses.contact.slab_rate",
+                format!("{} Hz exceeds the time-step rate {} Hz", run.slab_rate, 1.0 / run.dt),
             ));
         }
         if run.output_rate > 1.0 / run.dt {

@@ -386,6 +386,10 @@ pub fn convert(kind: Kind, node: &Node) -> Result<Value, String> {
         },
         Kind::Choice(options) => match &node.kind {
             NodeKind::Str(s) => Ok(Value::Text(s.clone())),
+            // YAML 1.1 reads a bare on / off (yes / no, true / false) as a boolean.
+            NodeKind::Bool(b) if options.contains(&"on") && options.contains(&"off") => {
+                Ok(Value::Text(if *b { "on" } else { "off" }.into()))
+            }
             _ => Err(format!("expected one of {}, found {}", options.join(", "), found())),
         },
         Kind::File => match &node.kind {

@@ -96,8 +96,15 @@ fn wheel_flat_impacts_once_per_revolution() {
     let flat = |i: usize, rolled: f64| {
         if i == 0 { wheel_flat(rolled + 0.5 * circumference, circumference, 0.05, 0.34e-3) } else { 0.0 }
     };
-    let h =
-        run_with_wheels(&mut ModalTrack::new(&model, &basis, dt, true).unwrap(), &bogie, &s, &|_| 0.0, &flat).unwrap();
+    let h = run_with_wheels(
+        &mut ModalTrack::new(&model, &basis, dt, true).unwrap(),
+        &bogie,
+        &s,
+        &|_| 0.0,
+        &flat,
+        &mut |_, _| {},
+    )
+    .unwrap();
     let q = bogie.static_wheel_load();
     let max = |v: &[f64]| v.iter().cloned().fold(f64::MIN, f64::max);
     assert!(max(&h.force[0]) > 1.5 * q, "impact peak {} kN", max(&h.force[0]) / 1e3);

@@ -1,0 +1,121 @@
+//! Slab bending moments and foundation forces (the thesis's further work) against statics: under
+//! the static bogie the foundation carries the two wheel loads, and the moment from the slab's
+//! curvature equals the moment of the forces on the free body left of each section (pad forces
+//! down, foundation reaction up). The modal integrator's reconstruction of the slab state at
+//! walking speed equals the static solution.
+
+use super::common::rel;
+use slabtrack::analysis::TrackModel2d;
+use slabtrack::analysis::modal::modal_basis;
+use slabtrack::analysis::model2d::{Line, apply};
+use slabtrack::analysis::slab::SlabProbe;
+use slabtrack::dynamics::interaction::{RunSettings, TrackStep, run_with_wheels};
+use slabtrack::dynamics::modal_track::ModalTrack;
+use slabtrack::dynamics::vehicle::Bogie;
+use slabtrack::mesh::Dof;
+use slabtrack::model::analyses::ModalSettings;
+use slabtrack::model::track2d::Track2d;
+use slabtrack::solve::statics::StaticSolver;
+
+const WHEELS: [f64; 2] = [40.3, 37.7];
+
+/// u of K u = F for the static wheel loads at `WHEELS`.
+fn static_state(model: &TrackModel2d, q: f64) -> Vec<f64> {
+    let n = model.system.n();
+    let mut f = faer::Mat::<f64>::zeros(n, 1);
+    for x in WHEELS {
+        for (eq, c) in model.point(Line::Rail, x).unwrap() {
+            f[(eq, 0)] += c * q;
+        }
+    }
+    let u = StaticSolver::new(&model.system.stiffness).unwrap().solve(&f);
+    (0..n).map(|i| u[(i, 0)]).collect()
+}
+
+/// The default track under the static bogie (wheels at 37.7 and 40.3 m).
+#[test]
+fn static_slab_fields_satisfy_equilibrium() {
+    let t = Track2d::default();
+    let model = TrackModel2d::new(&t).unwrap();
+    let q = Bogie::default().static_wheel_load();
+    let u = static_state(&model, q);
+    let probe = SlabProbe::new(&model, 0.0, t.length());
+    let values: Vec<f64> = probe.operators().iter().map(|op| apply(op, |eq| u[eq])).collect();
+    let (moment, force) = probe.fields(&values, &vec![0.0; values.len()]);
+    // Foundation reaction along the slab, sampled 16 times per element (Simpson).
+    let k_bed = t.foundation.stiffness * t.slab.width;
+    let bed = |s: f64| k_bed * apply(&model.point(Line::Slab, s).unwrap(), |eq| u[eq]);
+    let h = model.mesh.element_length / 16.0;
+    let simpson = |f: &dyn Fn(f64) -> f64, upto: f64| -> f64 {
+        let n = ((upto / h).floor() as usize) & !1;
+        let mut sum = f(0.0) + f(n as f64 * h);
+        for i in 1..n {
+            sum += f(i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+        }
+        sum * h / 3.0 + 0.5 * (upto - n as f64 * h) * (f(n as f64 * h) + f(upto))
+    };
+    let total = simpson(&bed, t.length());
+    assert!(rel(total, 2.0 * q) < 1e-3, "foundation carries {total} N of {} N", 2.0 * q);
+    // The nodal force field integrates (trapezoid) to the same total.
+    let nodal: f64 = force.windows(2).map(|p| 0.5 * (p[0] + p[1]) * model.mesh.element_length).sum();
+    assert!(rel(nodal, 2.0 * q) < 2e-3, "{nodal}");
+    // Moment equilibrium of the free body [0, x]: pad forces P_i = k_p (w_rail - w_slab) down at
+    // the seats, foundation reaction up; the far clamped end carries nothing measurable.
+    let mesh = &model.mesh;
+    let value = |node: usize, d: Dof| mesh.dofs.value(&u, node, d);
+    let pads: Vec<(f64, f64)> = mesh
+        .seat_index
+        .iter()
+        .map(|&i| {
+            (mesh.x[i], t.pads.stiffness * (value(mesh.rail_nodes[i], Dof::Uz) - value(mesh.slab_nodes[i], Dof::Uz)))
+        })
+        .collect();
+    let peak = moment.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let mut checked = 0;
+    for (e, &x) in probe.element_x.iter().enumerate() {
+        if (x - 39.0).abs() > 4.0 {
+            continue;
+        }
+        let reaction = simpson(&|s: f64| bed(s) * (x - s), x);
+        let loads: f64 = pads.iter().filter(|p| p.0 < x).map(|p| p.1 * (x - p.0)).sum();
+        let statics = reaction - loads;
+        assert!((moment[e] - statics).abs() < 0.01 * peak, "x = {x}: FE {} vs statics {statics} N m", moment[e]);
+        checked += 1;
+    }
+    assert!(checked > 40);
+    println!(
+        "peak slab moment {peak:.0} N m, foundation force max {:.0} N/m",
+        force.iter().cloned().fold(0.0, f64::max)
+    );
+}
+
+/// The modal integrator's slab state (complex modes plus residual flexibility) at walking speed
+/// equals the static solution at the bogie's final position within 0.5 % of its peak.
+#[test]
+fn modal_slab_state_at_low_speed_is_static() {
+    let model = TrackModel2d::new(&Track2d::default()).unwrap();
+    let bogie = Bogie::default();
+    let basis = modal_basis(&model, &ModalSettings::default()).unwrap();
+    let dt = 5e-4;
+    let mut track = ModalTrack::new(&model, &basis, dt, true).unwrap();
+    let s = RunSettings { speed: 0.5, start: 39.0 - 0.65, distance: 0.65, dt, hertz_constant: 93e9 };
+    let probe = SlabProbe::new(&model, 30.0, 48.0);
+    let end = s.distance / s.speed;
+    let mut last = Vec::new();
+    run_with_wheels(&mut track, &bogie, &s, &|_| 0.0, &|_, _| 0.0, &mut |t, tr: &dyn TrackStep| {
+        if t > end - 0.5 * dt {
+            last = tr.state(probe.operators()).0;
+        }
+    })
+    .unwrap();
+    let u = static_state(&model, bogie.static_wheel_load());
+    let exact: Vec<f64> = probe.operators().iter().map(|op| apply(op, |eq| u[eq])).collect();
+    let zero = vec![0.0; exact.len()];
+    let ((m_modal, f_modal), (m_static, f_static)) = (probe.fields(&last, &zero), probe.fields(&exact, &zero));
+    let worst = |a: &[f64], b: &[f64]| {
+        let peak = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        a.iter().zip(b).map(|(x, y)| (x - y).abs() / peak).fold(0.0, f64::max)
+    };
+    assert!(worst(&m_modal, &m_static) < 5e-3, "moment {}", worst(&m_modal, &m_static));
+    assert!(worst(&f_modal, &f_static) < 5e-3, "force {}", worst(&f_modal, &f_static));
+}
