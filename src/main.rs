@@ -83,6 +83,15 @@ enum Command {
     Check { spec: PathBuf },
     /// Print the expanded case table without running.
     Plan { spec: PathBuf },
+    /// Compare two results folders of a study: cases matched on the parameters the new run
+    /// varies; reports parameters that differ and summaries that changed (exit 1 if any).
+    Compare {
+        old: PathBuf,
+        new: PathBuf,
+        /// Relative change below which a summary counts as unchanged.
+        #[arg(long, default_value_t = 1e-9)]
+        tolerance: f64,
+    },
     /// Print the case table of a finished study (a results folder).
     Summary { results: PathBuf },
     /// List every parameter: path, unit, default, allowed range, meaning.
@@ -137,6 +146,36 @@ fn finish(plan: &Plan, report: &StudyReport, quiet: bool) -> ExitCode {
         eprintln!("  case {index} ({id}): {error}");
     }
     ExitCode::from(1)
+}
+
+fn print_comparison(c: &slabtrack::output::compare::Comparison, tolerance: f64) {
+    println!(
+        "{} case(s) matched on the varied parameters; {} only in the old run, {} only in the new",
+        c.matched,
+        c.only_old.len(),
+        c.only_new.len()
+    );
+    for k in &c.only_old {
+        println!("  only old: {k}");
+    }
+    for k in &c.only_new {
+        println!("  only new: {k}");
+    }
+    for (path, a, b) in &c.parameters {
+        println!("parameter {path}: {a} -> {b}");
+    }
+    for (k, a, b) in &c.status {
+        println!("status {k}: {a} -> {b}");
+    }
+    if c.changes.is_empty() {
+        println!("no summary changed by more than {tolerance:e} (relative)");
+        return;
+    }
+    println!("{:<36} {:>12}  {:>14} {:>14}  case", "summary", "max change", "old", "new");
+    let show = |v: Option<f64>| v.map_or("null".to_string(), |x| format!("{x:.6e}"));
+    for ch in &c.changes {
+        println!("{:<36} {:>12.3e}  {:>14} {:>14}  {}", ch.column, ch.relative, show(ch.old), show(ch.new), ch.case);
+    }
 }
 
 fn print_params() {
@@ -253,6 +292,11 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 }
             }
             println!("{}", slabtrack::output::summary::cases(&results)?);
+        }
+        Command::Compare { old, new, tolerance } => {
+            let c = slabtrack::output::compare::compare(&old, &new, tolerance)?;
+            print_comparison(&c, tolerance);
+            return Ok(if c.identical() { ExitCode::SUCCESS } else { ExitCode::from(1) });
         }
         Command::Collect { spec, out } => {
             let (plan, spec_hash) = load(&spec)?;

@@ -706,3 +706,31 @@ fn slab_moment_and_foundation_force_envelopes() {
     let f = read(&dir.path().join("out/foundation_force.parquet"));
     assert!(m.height() > 50 && f.height() == m.height() + 2, "{} {}", m.height(), f.height());
 }
+
+/// `study compare`: a rerun of the same study is identical (exit 0); the same grid with a stiffer
+/// pad in the base matches case by case on the varied foundation stiffness, names the changed
+/// parameter, reports the track stiffness rising, and exits 1.
+#[test]
+fn compare_two_runs_of_a_study() {
+    let dir = tempfile::tempdir().unwrap();
+    let smoke = std::fs::read_to_string(repo("studies/smoke.yaml")).unwrap();
+    let stiffer = smoke
+        .replace("  mesh: {elements_per_bay: 2}\n", "  mesh: {elements_per_bay: 2}\n  pads: {stiffness: 80 MN/m}\n");
+    assert_ne!(smoke, stiffer);
+    for (name, yaml) in [("a.yaml", &smoke), ("b.yaml", &smoke), ("c.yaml", &stiffer)] {
+        let spec = write_spec(dir.path(), name, yaml);
+        let out = name.trim_end_matches(".yaml");
+        let o = study(&["run", spec.to_str().unwrap(), "--out", out, "--quiet"], dir.path());
+        assert!(o.status.success(), "{}", text(&o));
+    }
+    let same = study(&["compare", "a", "b"], dir.path());
+    assert!(same.status.success(), "{}", text(&same));
+    assert!(text(&same).contains("2 case(s) matched") && text(&same).contains("no summary changed"), "{}", text(&same));
+    let changed = study(&["compare", "a", "c"], dir.path());
+    let msg = text(&changed);
+    assert_eq!(changed.status.code(), Some(1), "{msg}");
+    assert!(msg.contains("parameter pads.stiffness: 40000000 -> 80000000"), "{msg}");
+    let line = msg.lines().find(|l| l.starts_with("stiffness_mean_n_per_m")).unwrap_or_else(|| panic!("{msg}"));
+    let values: Vec<f64> = line.split_whitespace().filter_map(|w| w.parse().ok()).collect();
+    assert!(values.len() >= 3 && values[2] > values[1], "stiffer pads raise the track stiffness: {line}");
+}

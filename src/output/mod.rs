@@ -1,6 +1,7 @@
 //! The only layer that touches files: Parquet tables, written atomically.
 
 pub mod cache;
+pub mod compare;
 pub mod files;
 pub mod parquet;
 pub mod profile;

@@ -23,7 +23,8 @@ pub fn cases(dir: &Path) -> Result<pl::DataFrame> {
     df.select(keep).map_err(|e| fail(e.to_string()))
 }
 
-fn varied_paths(dir: &Path) -> Result<Vec<String>> {
+/// The parameter paths a study varies, from its `manifest.json`.
+pub(crate) fn varied_paths(dir: &Path) -> Result<Vec<String>> {
     let path = dir.join("manifest.json");
     let text = std::fs::read_to_string(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
     let json: serde_json::Value =
