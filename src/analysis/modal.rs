@@ -4,13 +4,27 @@
 
 use super::model2d::TrackModel2d;
 use crate::error::Result;
+use crate::mesh::Dof;
 use crate::model::analyses::ModalSettings;
 use crate::solve::lanczos::{self, EigenOptions};
 use crate::solve::modal::ModalBasis;
+use faer::Mat;
 
 pub fn modal_basis(model: &TrackModel2d, settings: &ModalSettings) -> Result<ModalBasis> {
     let s = &model.system;
     let lambda_max = (2.0 * std::f64::consts::PI * settings.f_max).powi(2);
     let real = lanczos::modes_below(&s.stiffness, &s.mass, lambda_max, &EigenOptions::default())?;
-    ModalBasis::new(real, &s.damping)
+    if !settings.augment_seats {
+        return ModalBasis::new(real, &s.damping);
+    }
+    // Static responses to a vertical rail force at every seat (K⁻¹ f, K⁻¹ M K⁻¹ f): the local
+    // deformation of rail and pads that the moving wheel excites, damped by the pad dashpots.
+    let mesh = &model.mesh;
+    let mut loads = Mat::<f64>::zeros(s.n(), mesh.seat_index.len());
+    for (j, &i) in mesh.seat_index.iter().enumerate() {
+        for &(eq, c) in mesh.dofs.terms(mesh.rail_nodes[i], Dof::Uz) {
+            loads[(eq, j)] += c;
+        }
+    }
+    ModalBasis::with_augmentation(real, &s.stiffness, &s.mass, &s.damping, &loads)
 }

@@ -47,14 +47,15 @@ fn receptance_table(curves: &[ReceptanceCurve]) -> Table {
     t
 }
 
-/// Real modes, then the complex modes with Im(lambda) >= 0 (one of each conjugate pair).
+/// Real modes (kind `ritz` for the augmentation vectors of an augmented basis, with their Rayleigh
+/// quotients), then the complex modes with Im(lambda) >= 0 (one of each conjugate pair).
 fn modes_table(b: &ModalBasis) -> Table {
     let two_pi = 2.0 * std::f64::consts::PI;
     let mut kind = Vec::new();
     let mut mode = Vec::new();
     let (mut freq, mut zeta, mut re, mut im) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for (i, &l) in b.real.values.iter().enumerate() {
-        kind.push(Some("real".to_string()));
+        kind.push(Some(if i < b.eigenpairs() { "real" } else { "ritz" }.to_string()));
         mode.push(Some(i as i64 + 1));
         freq.push(Some(l.sqrt() / two_pi));
         zeta.push(None);
@@ -352,8 +353,10 @@ pub fn run_case(config: &CaseConfig, store: &ModalStore) -> Result<CaseOutput> {
     };
     if let Some(b) = &basis {
         let r = &b.real;
-        out.summaries.push(("modes_count".into(), Scalar::I64(r.values.len() as i64)));
-        put(&mut out, "modes_max_hz", r.values.last().map(|l| l.sqrt() / (2.0 * std::f64::consts::PI)));
+        let eigen = &r.values[..b.eigenpairs()];
+        out.summaries.push(("modes_count".into(), Scalar::I64(eigen.len() as i64)));
+        out.summaries.push(("modes_ritz_vectors".into(), Scalar::I64(b.ritz_vectors as i64)));
+        put(&mut out, "modes_max_hz", eigen.last().map(|l| l.sqrt() / (2.0 * std::f64::consts::PI)));
         put(&mut out, "modes_max_residual", Some(r.max_residual));
         put(&mut out, "modes_max_orthogonality_error", Some(r.max_orthogonality_error));
         if config.analyses.modes {

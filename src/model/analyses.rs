@@ -87,11 +87,13 @@ pub struct ModalSettings {
     /// Static correction of the truncated basis (augmentation for receptance, residual
     /// flexibility for the contact integrator).
     pub static_correction: bool,
+    /// Extend the basis by the static responses to a force on the rail at every seat.
+    pub augment_seats: bool,
 }
 
 impl Default for ModalSettings {
     fn default() -> Self {
-        ModalSettings { f_max: 1500.0, static_correction: true }
+        ModalSettings { f_max: 1500.0, static_correction: true, augment_seats: false }
     }
 }
 

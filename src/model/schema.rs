@@ -411,6 +411,13 @@ pub static PARAMS: &[ParamDef] = &[
         modes.f_max
     ),
     ParamDef {
+        path: "modes.augmentation",
+        kind: Kind::Choice(&["none", "seats"]),
+        doc: "seats: add the static responses to a rail force at every seat to the modal basis (Ritz vectors)",
+        get: |c| Value::Text(if c.modes.augment_seats { "seats" } else { "none" }.into()),
+        set: |c, v| c.modes.augment_seats = text(v) == "seats",
+    },
+    ParamDef {
         path: "modes.static_correction",
         kind: Kind::Choice(&["on", "off"]),
         doc: "static correction of the truncated modal basis: augmentation vectors (receptance), residual flexibility (contact)",

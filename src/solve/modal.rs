@@ -200,19 +200,34 @@ impl ModalBasis {
         damping: &SparseColMat<usize, f64>,
         loads: &Mat<f64>,
     ) -> Result<ModalBasis> {
+        Self::with_augmentation(self.real.clone(), stiffness, mass, damping, loads)
+    }
+
+    /// The basis of the modes `real` extended as by [`Self::augmented`].
+    pub fn with_augmentation(
+        mut real: Modes,
+        stiffness: &SparseColMat<usize, f64>,
+        mass: &SparseColMat<usize, f64>,
+        damping: &SparseColMat<usize, f64>,
+        loads: &Mat<f64>,
+    ) -> Result<ModalBasis> {
         let solver = StaticSolver::new(stiffness)?;
         let u0 = solver.solve(loads);
         let u2 = solver.solve(&(mass * &u0));
         let q = loads.ncols();
         let krylov = Mat::from_fn(loads.nrows(), 2 * q, |i, j| if j < q { u0[(i, j)] } else { u2[(i, j - q)] });
-        let (values, vectors) = ritz_extension(stiffness, mass, &self.real.vectors, krylov)?;
-        let mut real = self.real.clone();
+        let (values, vectors) = ritz_extension(stiffness, mass, &real.vectors, krylov)?;
         let m0 = real.vectors.ncols();
         real.vectors.resize_with(loads.nrows(), m0 + values.len(), |i, j| vectors[(i, j - m0)]);
         real.values.extend(&values);
         let mut basis = ModalBasis::new(real, damping)?;
         basis.ritz_vectors = values.len();
         Ok(basis)
+    }
+
+    /// Number of eigenpairs (the leading columns; the rest are Ritz vectors).
+    pub fn eigenpairs(&self) -> usize {
+        self.real.values.len() - self.ritz_vectors
     }
 }
 

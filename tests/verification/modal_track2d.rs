@@ -144,8 +144,10 @@ fn modal_receptance_against_direct() {
         (all, e)
     };
     let points: Vec<_> = outputs.iter().collect();
-    let b1500 = modal_basis(&model, &ModalSettings { f_max: 1500.0, static_correction: true }).unwrap();
-    let b2500 = modal_basis(&model, &ModalSettings { f_max: 2500.0, static_correction: true }).unwrap();
+    let b1500 =
+        modal_basis(&model, &ModalSettings { f_max: 1500.0, static_correction: true, ..Default::default() }).unwrap();
+    let b2500 =
+        modal_basis(&model, &ModalSettings { f_max: 2500.0, static_correction: true, ..Default::default() }).unwrap();
     let a1500 = augmented_basis(&model, &b1500, &points).unwrap();
     let a2500 = augmented_basis(&model, &b2500, &points).unwrap();
     assert_eq!(a1500.ritz_vectors, 2 * points.len());
@@ -165,7 +167,8 @@ fn modal_receptance_against_direct() {
 #[test]
 fn full_modal_basis_reproduces_direct_receptance() {
     let model = short_track(6, 2);
-    let basis = modal_basis(&model, &ModalSettings { f_max: 1e7, static_correction: false }).unwrap();
+    let basis =
+        modal_basis(&model, &ModalSettings { f_max: 1e7, static_correction: false, ..Default::default() }).unwrap();
     assert_eq!(basis.real.values.len(), model.system.n());
     let inputs = vec![model.point(Line::Rail, 1.95).unwrap()];
     let outputs = vec![inputs[0].clone(), model.point(Line::Slab, 2.1).unwrap()];
