@@ -342,7 +342,8 @@ fn odd_documents_never_panic() {
 }
 
 /// The modal analyses through the binary: `modes` writes the real and complex modes, the modal
-/// receptance agrees with the direct one at low frequency, and the summaries report the basis.
+/// receptance agrees with the direct one within 0.2 % on rail and slab up to 200 Hz, and the
+/// summaries report the basis.
 #[test]
 fn modes_table_and_modal_receptance() {
     let dir = tempfile::tempdir().unwrap();
@@ -369,10 +370,10 @@ fn modes_table_and_modal_receptance() {
     let r = read(&dir.path().join("out/receptance.parquet"));
     let abs = r.column("abs_m_per_n").unwrap().f64().unwrap();
     let n = r.height() / 4;
-    for i in 0..n {
-        // rows: case 0 (direct) rail, slab; case 1 (modal) rail, slab
+    for i in 0..2 * n {
+        // rows: case 0 (direct) rail, slab; case 1 (modal, corrected by augmentation) rail, slab
         let (d, m) = (abs.get(i).unwrap(), abs.get(2 * n + i).unwrap());
-        assert!((d - m).abs() < 0.01 * d, "row {i}: direct {d} vs modal {m}");
+        assert!((d - m).abs() < 0.002 * d, "row {i}: direct {d} vs modal {m}");
     }
 }
 
