@@ -104,6 +104,11 @@ fn load(spec: &Path) -> Result<(Plan, String)> {
     Ok((slabtrack::study::load_str(&text, spec, &slabtrack::output::profile::read_profile_csv)?, hash))
 }
 
+/// A word for a POSIX shell: single-quoted, with embedded quotes escaped.
+fn shell_quote(word: &str) -> String {
+    format!("'{}'", word.replace('\'', r"'\''"))
+}
+
 fn options(plan: &Plan, spec: &Path, spec_hash: String, out: Option<PathBuf>) -> RunOptions {
     RunOptions {
         out_dir: out.unwrap_or_else(|| Path::new("results").join(&plan.name)),
@@ -314,8 +319,9 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let logs = out.join("slurm");
             std::fs::create_dir_all(&logs).with_context(|| format!("{}: cannot create", logs.display()))?;
             let (exe, spec) = (std::env::current_exe()?, std::path::absolute(&spec)?);
-            let run = format!("{} run {} --out {}", exe.display(), spec.display(), out.display());
-            let collect = format!("{} collect {} --out {}", exe.display(), spec.display(), out.display());
+            let q = |p: &Path| shell_quote(&p.display().to_string());
+            let run = format!("{} run {} --out {}", q(&exe), q(&spec), q(&out));
+            let collect = format!("{} collect {} --out {}", q(&exe), q(&spec), q(&out));
             print!(
                 concat!(
                     "#!/bin/bash\n",
@@ -331,7 +337,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     "#SBATCH --time={time}\n",
                     "#SBATCH --mem={mem}\n",
                     "{partition}",
-                    "#SBATCH --output={logs}/%A_%a.log\n",
+                    "#SBATCH --output={log}\n",
                     "srun {run} --shard slurm -j \"$SLURM_CPUS_PER_TASK\" --quiet\n",
                 ),
                 name = plan.name,
@@ -343,7 +349,11 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 time = time,
                 mem = mem,
                 partition = partition.map(|p| format!("#SBATCH --partition={p}\n")).unwrap_or_default(),
-                logs = logs.display(),
+                // #SBATCH lines are split like a command line: quote a path with spaces.
+                log = {
+                    let log = format!("{}/%A_%a.log", logs.display());
+                    if log.contains(char::is_whitespace) { format!("\"{log}\"") } else { log }
+                },
                 run = run,
             );
         }

@@ -583,7 +583,8 @@ fn sharded_run_and_collect_equal_a_single_run() {
 }
 
 /// `study slurm` prints a job-array script: one task per shard, each running its shard into
-/// the shared output folder, and the dependent collect job to submit after it.
+/// the shared output folder, and the dependent collect job to submit after it. The script runs
+/// (bash, with a stand-in `srun`) as the two tasks, and collecting gives both cases.
 #[test]
 fn slurm_script_runs_one_shard_per_task() {
     let dir = tempfile::tempdir().unwrap();
@@ -598,6 +599,28 @@ fn slurm_script_runs_one_shard_per_task() {
         assert!(script.contains(line), "missing `{line}`:\n{script}");
     }
     assert!(dir.path().join("out/slurm").is_dir(), "log folder exists before submission");
+    // Run the script as the two array tasks would, with `srun` standing in for Slurm's.
+    let bin = dir.path().join("bin");
+    std::fs::create_dir(&bin).unwrap();
+    std::fs::write(bin.join("srun"), "#!/bin/sh\nexec \"$@\"\n").unwrap();
+    std::fs::write(dir.path().join("job.sh"), &script).unwrap();
+    Command::new("chmod").arg("+x").arg(bin.join("srun")).status().unwrap();
+    let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
+    for task in ["0", "1"] {
+        let o = Command::new("bash")
+            .arg("job.sh")
+            .env("PATH", &path)
+            .envs([("SLURM_ARRAY_TASK_ID", task), ("SLURM_ARRAY_TASK_MIN", "0"), ("SLURM_ARRAY_TASK_COUNT", "2")])
+            .env("SLURM_CPUS_PER_TASK", "1")
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "task {task}: {}", text(&o));
+    }
+    let o = study(&["collect", spec.to_str().unwrap(), "--out", "out"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let status = read(&dir.path().join("out/cases.parquet")).column("status").unwrap().str().unwrap().clone();
+    assert_eq!((0..2).map(|i| status.get(i).unwrap()).collect::<Vec<_>>(), ["ok", "ok"]);
     let o = study(&["slurm", spec.to_str().unwrap(), "--shards", "3"], dir.path());
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).contains("needs 1 to 2"), "{}", text(&o));
