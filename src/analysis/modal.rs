@@ -2,13 +2,12 @@
 //! `modes.f_max` by shift-invert Lanczos, then the complex modes of the non-proportionally
 //! damped track in that basis.
 
-use super::model2d::TrackModel2d;
+use super::model2d::{PointOperator, TrackModel2d, unit_loads};
 use crate::error::Result;
 use crate::mesh::Dof;
 use crate::model::analyses::ModalSettings;
 use crate::solve::lanczos::{self, EigenOptions};
 use crate::solve::modal::ModalBasis;
-use faer::Mat;
 
 pub fn modal_basis(model: &TrackModel2d, settings: &ModalSettings) -> Result<ModalBasis> {
     let s = &model.system;
@@ -20,11 +19,7 @@ pub fn modal_basis(model: &TrackModel2d, settings: &ModalSettings) -> Result<Mod
     // Static responses to a vertical rail force at every seat (K⁻¹ f, K⁻¹ M K⁻¹ f): the local
     // deformation of rail and pads that the moving wheel excites, damped by the pad dashpots.
     let mesh = &model.mesh;
-    let mut loads = Mat::<f64>::zeros(s.n(), mesh.seat_index.len());
-    for (j, &i) in mesh.seat_index.iter().enumerate() {
-        for &(eq, c) in mesh.dofs.terms(mesh.rail_nodes[i], Dof::Uz) {
-            loads[(eq, j)] += c;
-        }
-    }
-    ModalBasis::with_augmentation(real, &s.stiffness, &s.mass, &s.damping, &loads)
+    let seats: Vec<PointOperator> =
+        mesh.seat_index.iter().map(|&i| mesh.dofs.terms(mesh.rail_nodes[i], Dof::Uz).to_vec()).collect();
+    ModalBasis::with_augmentation(real, &s.stiffness, &s.mass, &s.damping, &unit_loads(s.n(), &seats))
 }

@@ -90,3 +90,15 @@ where
 {
     op.iter().map(|&(eq, c)| u(eq) * c).sum()
 }
+
+/// The operators as columns of an n-row matrix: unit forces at the points they describe.
+pub fn unit_loads<'a>(n: usize, ops: impl IntoIterator<Item = &'a PointOperator>) -> faer::Mat<f64> {
+    let ops: Vec<&PointOperator> = ops.into_iter().collect();
+    let mut loads = faer::Mat::<f64>::zeros(n, ops.len());
+    for (j, op) in ops.iter().enumerate() {
+        for &(eq, c) in op.iter() {
+            loads[(eq, j)] += c;
+        }
+    }
+    loads
+}

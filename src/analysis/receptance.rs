@@ -3,7 +3,7 @@
 //! and the cross receptance on the slab at the same x. One LU per frequency serves every
 //! excitation; frequencies run in parallel.
 
-use super::model2d::{Line, PointOperator, TrackModel2d, apply};
+use super::model2d::{Line, PointOperator, TrackModel2d, apply, unit_loads};
 use crate::error::Result;
 use crate::model::analyses::{Excitation, ReceptanceMethod, ReceptanceSettings};
 use crate::solve::harmonic::HarmonicSolver;
@@ -50,13 +50,8 @@ pub fn transfer(
     outputs: &[PointOperator],
     frequencies: &[f64],
 ) -> Result<Vec<Vec<Vec<c64>>>> {
-    let n = model.system.n();
-    let mut rhs = Mat::<c64>::zeros(n, inputs.len());
-    for (j, op) in inputs.iter().enumerate() {
-        for &(eq, c) in op {
-            rhs[(eq, j)] += c64::new(c, 0.0);
-        }
-    }
+    let real = unit_loads(model.system.n(), inputs);
+    let rhs = Mat::<c64>::from_fn(real.nrows(), real.ncols(), |i, j| c64::new(real[(i, j)], 0.0));
     let solver = HarmonicSolver::new(&model.system)?;
     solver.sweep(frequencies, &rhs, |u| {
         (0..inputs.len()).map(|j| outputs.iter().map(|op| apply(op, |eq| u[(eq, j)])).collect()).collect()
@@ -89,13 +84,7 @@ pub fn transfer_modal(
 /// output points matter as much as the inputs).
 pub fn augmented_basis(model: &TrackModel2d, basis: &ModalBasis, points: &[&PointOperator]) -> Result<ModalBasis> {
     let s = &model.system;
-    let mut loads = Mat::<f64>::zeros(s.n(), points.len());
-    for (j, op) in points.iter().enumerate() {
-        for &(eq, c) in op.iter() {
-            loads[(eq, j)] += c;
-        }
-    }
-    basis.augmented(&s.stiffness, &s.mass, &s.damping, &loads)
+    basis.augmented(&s.stiffness, &s.mass, &s.damping, &unit_loads(s.n(), points.iter().copied()))
 }
 
 /// Receptance curves; `basis` (and `static_correction`) are used with the modal method.

@@ -2,11 +2,10 @@
 //! under a unit vertical force at rail node x, i.e. H(omega = 0)^-1, for every rail node in a
 //! window of seats, from one Cholesky factorization with one right-hand side per node.
 
-use super::model2d::{Line, TrackModel2d, apply};
+use super::model2d::{Line, TrackModel2d, apply, unit_loads};
 use crate::error::{Error, Result};
 use crate::model::analyses::StiffnessWindow;
 use crate::solve::statics::StaticSolver;
-use faer::Mat;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackStiffness {
@@ -28,13 +27,7 @@ pub fn track_stiffness(model: &TrackModel2d, window: &StiffnessWindow) -> Result
     let mut stiffness = Vec::with_capacity(ops.len());
     // Right-hand sides in blocks, so a long window on a fine mesh needs little memory.
     for block in ops.chunks(RHS_BLOCK) {
-        let mut rhs = Mat::<f64>::zeros(n, block.len());
-        for (j, op) in block.iter().enumerate() {
-            for &(eq, c) in op {
-                rhs[(eq, j)] += c;
-            }
-        }
-        let u = solver.solve(&rhs);
+        let u = solver.solve(&unit_loads(n, block));
         stiffness.extend(block.iter().enumerate().map(|(j, op)| 1.0 / apply(op, |eq| u[(eq, j)])));
     }
     if stiffness.iter().any(|k| !k.is_finite() || *k <= 0.0) {

@@ -11,10 +11,7 @@ pub fn static_compression(hertz_constant: f64, load: f64) -> f64 {
     (load.max(0.0) / hertz_constant).powf(2.0 / 3.0)
 }
 
-/// Linearised contact stiffness dF/ddelta = (3/2) C_H^(2/3) F^(1/3) [N/m] at the load F.
-pub fn linear_stiffness(hertz_constant: f64, load: f64) -> f64 {
-    1.5 * hertz_constant.powf(2.0 / 3.0) * load.max(0.0).powf(1.0 / 3.0)
-}
+pub use crate::model::vehicle::hertz_linear_stiffness as linear_stiffness;
 
 #[cfg(test)]
 mod tests {

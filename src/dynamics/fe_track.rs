@@ -5,7 +5,7 @@
 
 use super::interaction::TrackStep;
 use crate::analysis::TrackModel2d;
-use crate::analysis::model2d::{Line, PointOperator, apply};
+use crate::analysis::model2d::{Line, PointOperator, apply, unit_loads};
 use crate::error::Result;
 use crate::solve::newmark::LinearStepper;
 use crate::solve::statics::StaticSolver;
@@ -57,13 +57,7 @@ impl TrackStep for FeTrack<'_> {
 
     fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])> {
         self.ops = self.operators(x)?;
-        let mut unit = Mat::<f64>::zeros(self.model.system.n(), 2);
-        for (j, op) in self.ops.iter().enumerate() {
-            for &(eq, c) in op {
-                unit[(eq, j)] += c;
-            }
-        }
-        self.prediction = self.stepper.predict(&unit);
+        self.prediction = self.stepper.predict(&unit_loads(self.model.system.n(), &self.ops));
         let p = &self.prediction;
         let w0 = [apply(&self.ops[0], |eq| p[(eq, 0)]), apply(&self.ops[1], |eq| p[(eq, 0)])];
         let g = std::array::from_fn(|i| std::array::from_fn(|j| apply(&self.ops[i], |eq| p[(eq, j + 1)])));

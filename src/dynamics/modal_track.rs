@@ -39,7 +39,10 @@ fn residual_to_rail(
     }
     let u = StaticSolver::new(&model.system.stiffness)?.solve(&e);
     let phi = &basis.real.vectors;
-    let scaled = Mat::<f64>::from_fn(n, phi.ncols(), |i, k| phi[(i, k)] / basis.real.values[k]);
+    let mut scaled = phi.clone();
+    for (k, &l) in basis.real.values.iter().enumerate() {
+        scaled.col_mut(k).iter_mut().for_each(|x| *x /= l);
+    }
     let rail_phi = Mat::<f64>::from_fn(eqs.len(), phi.ncols(), |i, k| phi[(eqs[i], k)]);
     let r = u - &scaled * rail_phi.transpose();
     Ok((r, eqs.iter().enumerate().map(|(i, &eq)| (eq, i)).collect()))

@@ -8,11 +8,6 @@ pub use crate::model::vehicle::Bogie;
 pub type Mat4 = [[f64; 4]; 4];
 
 impl Bogie {
-    /// Static wheel load on the one rail of the 2D model: axle load x g / 2 [N].
-    pub fn static_wheel_load(&self) -> f64 {
-        0.5 * self.axle_load * self.gravity
-    }
-
     /// Constant car-body force on the frame [N], chosen so that each wheel carries the static
     /// wheel load: 2 Q - g (2 m_w + m_f).
     pub fn body_force(&self) -> f64 {

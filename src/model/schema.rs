@@ -731,8 +731,7 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
         }
         // The modal track coupled to the Newmark bogie went unstable at omega_c dt = 0.85 and
         // stayed stable at 0.43 (omega_c of a wheelset on the linearised Hertz spring).
-        let wheel_load = 0.5 * c.vehicle.axle_load * c.vehicle.gravity;
-        let hertz = 1.5 * c.vehicle.hertz_constant.powf(2.0 / 3.0) * wheel_load.powf(1.0 / 3.0);
+        let hertz = super::vehicle::hertz_linear_stiffness(c.vehicle.hertz_constant, c.vehicle.static_wheel_load());
         let omega_c = (hertz / c.vehicle.wheelset_mass).sqrt();
         if run.method == super::analyses::ContactMethod::Modal && omega_c * run.dt > MODAL_STEP_LIMIT {
             out.push((

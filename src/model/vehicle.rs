@@ -38,6 +38,18 @@ impl Default for Bogie {
     }
 }
 
+impl Bogie {
+    /// Static wheel load on the one rail of the 2D model: axle load x g / 2 [N].
+    pub fn static_wheel_load(&self) -> f64 {
+        0.5 * self.axle_load * self.gravity
+    }
+}
+
+/// Linearised Hertz stiffness dF/ddelta = (3/2) C_H^(2/3) F^(1/3) [N/m] at the load F.
+pub fn hertz_linear_stiffness(hertz_constant: f64, load: f64) -> f64 {
+    1.5 * hertz_constant.powf(2.0 / 3.0) * load.max(0.0).powf(1.0 / 3.0)
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum IrregularityKind {
     None,

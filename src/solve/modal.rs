@@ -131,14 +131,15 @@ pub fn ritz_extension(
         let mv = m * &vectors;
         vectors -= phi * (phi.transpose() * &mv);
     }
-    let mv = m * &vectors;
+    let mut mv = m * &vectors;
     for j in 0..vectors.ncols() {
         let norm = vectors.col(j).transpose() * mv.col(j);
         if norm > 0.0 {
             vectors.col_mut(j).iter_mut().for_each(|x| *x /= norm.sqrt());
+            mv.col_mut(j).iter_mut().for_each(|x| *x /= norm.sqrt());
         }
     }
-    let gram = eigen(vectors.transpose() * (m * &vectors))?;
+    let gram = eigen(vectors.transpose() * &mv)?;
     let largest = (0..vectors.ncols()).map(|i| gram.S()[i]).fold(0.0, f64::max);
     let kept: Vec<usize> = (0..vectors.ncols()).filter(|&i| gram.S()[i] > 1e-12 * largest).collect();
     let scale = Mat::from_fn(vectors.ncols(), kept.len(), |i, j| gram.U()[(i, kept[j])] / gram.S()[kept[j]].sqrt());
