@@ -52,6 +52,17 @@ pub enum Error {
     #[error("zero pivot in the LDLt factorization (equation {equation}): the shift hits an eigenvalue")]
     ZeroPivot { equation: usize },
 
+    #[error(
+        "every shift tried near {shift:e} ({tries} of them) gives a zero pivot at equation {equation}: the pencil K - sigma M is singular there (a DOF with neither stiffness nor mass?)"
+    )]
+    SingularPencil { equation: usize, shift: f64, tries: usize },
+
+    #[error("{source} (equation {equation} is node {node}, {dof:?})")]
+    AtDof { equation: usize, node: usize, dof: crate::mesh::Dof, source: Box<Error> },
+
+    #[error("the contact run diverged: {reason}")]
+    Diverged { reason: String, t_s: f64 },
+
     #[error("eigen solver: {0}")]
     Eigen(String),
 

@@ -431,7 +431,9 @@ fn contact_force_tables_and_summaries() {
 }
 
 /// The low-pass filter of the output force: the cut-off is recorded, the filtered force is a
-/// column beside the raw one, and its spectrum has nothing above the cut-off.
+/// column beside the raw one, and their spectra keep the low band (ratio above 0.9 below 100 Hz)
+/// and reduce the high one as the filter's |H|^2 = 1 / (1 + (f / f_0)^2) does (0.15 at 1 kHz:
+/// RMS ratio over 1–2.5 kHz below 0.25).
 #[test]
 fn contact_force_lowpass_filter() {
     let dir = tempfile::tempdir().unwrap();
@@ -445,14 +447,29 @@ fn contact_force_lowpass_filter() {
     let cases = read(&dir.path().join("out/cases.parquet"));
     assert_eq!(cases.column("contact_lowpass_hz").unwrap().f64().unwrap().get(0), Some(300.0));
     let f = read(&dir.path().join("out/contact_force.parquet"));
-    assert!(f.column("force_filtered_n").is_ok() && f.column("force_n").is_ok());
-    let s = read(&dir.path().join("out/contact_spectrum.parquet"));
-    let (freq, amp) = (s.column("freq_hz").unwrap().f64().unwrap(), s.column("amplitude_n").unwrap().f64().unwrap());
-    let above =
-        (0..s.height()).filter(|&i| freq.get(i).unwrap() > 400.0).map(|i| amp.get(i).unwrap()).fold(0.0, f64::max);
-    let below =
-        (0..s.height()).filter(|&i| freq.get(i).unwrap() < 250.0).map(|i| amp.get(i).unwrap()).fold(0.0, f64::max);
-    assert!(above < 0.05 * below, "{above} above the cut-off vs {below} below");
+    let wheel = f.column("wheelset").unwrap().cast(&DataType::Int64).unwrap();
+    let wheel = wheel.i64().unwrap();
+    let column = |name: &str| -> Vec<f64> {
+        let c = f.column(name).unwrap().f64().unwrap();
+        (0..f.height()).filter(|&i| wheel.get(i) == Some(1)).map(|i| c.get(i).unwrap()).collect()
+    };
+    let (raw, filtered) = (column("force_n"), column("force_filtered_n"));
+    let spectrum = |v: &[f64]| {
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        slabtrack::dynamics::spectrum::dft(&v.iter().map(|x| x - mean).collect::<Vec<_>>())
+    };
+    let (a, b) = (spectrum(&raw), spectrum(&filtered));
+    let n = raw.len();
+    let df = 5000.0 / n as f64;
+    // RMS ratio of the spectra over a band (single bins leak: the record is not periodic).
+    let band = |lo: f64, hi: f64| {
+        let ks = (1..n / 2).filter(|&k| (lo..hi).contains(&(k as f64 * df)));
+        let (sa, sb) = ks.fold((0.0, 0.0), |(sa, sb), k| (sa + a[k].norm_sqr(), sb + b[k].norm_sqr()));
+        (sb / sa).sqrt()
+    };
+    let (low, high) = (band(0.0, 100.0), band(1000.0, 2500.0));
+    assert!(low > 0.9, "below 100 Hz: ratio {low}");
+    assert!(high < 0.25, "above 1 kHz: ratio {high}");
 }
 
 /// A measured profile read from CSV: sampled every 5 mm from the harmonic irregularity, it
@@ -683,20 +700,19 @@ fn hht_alpha_needs_the_direct_integrator() {
     assert!(msg.contains("[-0.333"), "{msg}");
 }
 
-/// The modal contact integrator is unstable for long steps (measured: at omega_c dt = 0.85, with
-/// omega_c of the wheelset on the Hertz spring); such a step is refused with the limit.
+/// Long steps are accepted by both integrators (the modal one is stable for every step).
 #[test]
-fn modal_integrator_refuses_unstable_steps() {
-    let msg = bad("study: s\nanalyses:\n  contact: {dt: 1e-3, output_rate: 500 Hz}\n");
-    assert!(msg.contains("too long for the modal integrator") && msg.contains("5.78e-4 s"), "{msg}");
+fn long_steps_are_accepted_by_both_integrators() {
     let ok = tempfile::tempdir().unwrap();
-    std::fs::write(
-        ok.path().join("d.yaml"),
-        "study: s\nanalyses:\n  contact: {dt: 1e-3, method: direct, output_rate: 500 Hz}\n",
-    )
-    .unwrap();
-    let o = study(&["check", "d.yaml"], ok.path());
-    assert!(o.status.success(), "{}", text(&o));
+    for method in ["modal", "direct"] {
+        std::fs::write(
+            ok.path().join("d.yaml"),
+            format!("study: s\nanalyses:\n  contact: {{dt: 1e-3, method: {method}, output_rate: 500 Hz}}\n"),
+        )
+        .unwrap();
+        let o = study(&["check", "d.yaml"], ok.path());
+        assert!(o.status.success(), "{}", text(&o));
+    }
 }
 
 /// Slab envelopes through the binary: `slab_moment` and `foundation_force` are written for both
@@ -757,4 +773,50 @@ fn compare_two_runs_of_a_study() {
     let line = msg.lines().find(|l| l.starts_with("stiffness_mean_n_per_m")).unwrap_or_else(|| panic!("{msg}"));
     let values: Vec<f64> = line.split_whitespace().filter_map(|w| w.parse().ok()).collect();
     assert!(values.len() >= 3 && values[2] > values[1], "stiffer pads raise the track stiffness: {line}");
+}
+
+/// Analysis defaults follow the track: on a 40-bay track the stiffness window is the middle
+/// seat ± 6 (15–27 of 41) and the receptance seat the middle one (21), where the 120-bay
+/// defaults 55–67 and 61 would lie off the track.
+#[test]
+fn analysis_defaults_follow_the_track() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        dir.path(),
+        "short.yaml",
+        "study: short\nbase:\n  geometry: {bays: 40}\nanalyses:\n  track_stiffness: {}\n  receptance: {f_max: 50 Hz}\n",
+    );
+    let o = study(&["run", spec.to_str().unwrap(), "--out", "out", "--quiet"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let cases = read(&dir.path().join("out/cases.parquet"));
+    let int = |name: &str| cases.column(name).unwrap().cast(&DataType::Int64).unwrap().i64().unwrap().get(0);
+    assert_eq!(int("analyses.track_stiffness.first_seat"), Some(15));
+    assert_eq!(int("analyses.track_stiffness.last_seat"), Some(27));
+    assert_eq!(int("analyses.receptance.seat"), Some(21));
+}
+
+/// Every problem at once: a problem of the file (an unknown key) and one the planner finds
+/// (a seat off the track) in one report; a problem shared by every case of a grid is reported
+/// once, naming its cases.
+#[test]
+fn file_and_plan_problems_are_reported_together() {
+    let msg = bad("study: b\nbase:\n  pads: {stifness: 1}\nanalyses:\n  track_stiffness: {last_seat: 500}\n");
+    assert!(msg.contains("stifness") && msg.contains("seat 500 is outside the track"), "{msg}");
+    let msg = bad(
+        "study: b\nanalyses:\n  track_stiffness: {last_seat: 500}\ngrid:\n  pads.stiffness: [20 MN/m, 40 MN/m, 60 MN/m]\n",
+    );
+    assert_eq!(msg.matches("seat 500 is outside").count(), 1, "{msg}");
+    assert!(msg.contains("(cases 0, 1, 2)"), "{msg}");
+}
+
+/// Output rates are compared with the step rate with a tolerance (100 kHz at dt = 10 us is
+/// the step rate itself) and must divide it (every k-th step is written).
+#[test]
+fn output_rate_must_divide_the_step_rate() {
+    let dir = tempfile::tempdir().unwrap();
+    write_spec(dir.path(), "r.yaml", "study: r\nanalyses:\n  contact: {dt: 1e-5 s, output_rate: 100000 Hz}\n");
+    let o = study(&["check", "r.yaml"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let msg = bad("study: r\nanalyses:\n  contact: {dt: 1e-5 s, output_rate: 30000 Hz}\n");
+    assert!(msg.contains("does not divide the time-step rate") && msg.contains("25000 Hz"), "{msg}");
 }

@@ -5,6 +5,8 @@
 mod common;
 #[path = "verification/contact_track2d.rs"]
 mod contact_track2d;
+#[path = "verification/coupled_integrator_stability.rs"]
+mod coupled_integrator_stability;
 #[path = "verification/hetenyi_beam_on_winkler.rs"]
 mod hetenyi_beam_on_winkler;
 #[path = "verification/low_speed_limits.rs"]

@@ -10,6 +10,10 @@ use crate::solve::lanczos::{self, EigenOptions};
 use crate::solve::modal::ModalBasis;
 
 pub fn modal_basis(model: &TrackModel2d, settings: &ModalSettings) -> Result<ModalBasis> {
+    basis(model, settings).map_err(|e| model.at_dof(e))
+}
+
+fn basis(model: &TrackModel2d, settings: &ModalSettings) -> Result<ModalBasis> {
     let s = &model.system;
     let lambda_max = (2.0 * std::f64::consts::PI * settings.f_max).powi(2);
     let real = lanczos::modes_below(&s.stiffness, &s.mass, lambda_max, &EigenOptions::default())?;

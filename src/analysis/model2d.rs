@@ -49,6 +49,15 @@ impl TrackModel2d {
     /// (thesis eq. 2.9). The transpose distributes a point force onto the nodes, so load and
     /// response at the same point are reciprocal by construction.
     pub fn point(&self, line: Line, x: f64) -> Result<PointOperator> {
+        self.interpolation(line, x, false)
+    }
+
+    /// Slope dw/dx at x on a line, the derivative of the element's shape functions.
+    pub fn slope(&self, line: Line, x: f64) -> Result<PointOperator> {
+        self.interpolation(line, x, true)
+    }
+
+    fn interpolation(&self, line: Line, x: f64, derivative: bool) -> Result<PointOperator> {
         let length = self.track.length();
         if !(0.0..=length).contains(&x) {
             return Err(Error::InvalidParameter {
@@ -61,12 +70,13 @@ impl TrackModel2d {
         let p = self.mesh.locate(x);
         let e = &elements[p.element];
         let beta = timoshenko2d::shear_parameter(section.bending_stiffness, section.shear_stiffness, e.length);
-        let n = timoshenko2d::shape(beta, e.length, p.local_x);
+        let shape = timoshenko2d::shape(beta, e.length, p.local_x);
+        let n = if derivative { shape.dw } else { shape.w };
         let dofs = [(e.nodes[0], Dof::Uz), (e.nodes[0], Dof::Ry), (e.nodes[1], Dof::Uz), (e.nodes[1], Dof::Ry)];
         let mut op = PointOperator::new();
         for (k, &(node, dof)) in dofs.iter().enumerate() {
-            if n.w[k] != 0.0 {
-                op.extend(self.mesh.dofs.terms(node, dof).iter().map(|&(eq, c)| (eq, c * n.w[k])));
+            if n[k] != 0.0 {
+                op.extend(self.mesh.dofs.terms(node, dof).iter().map(|&(eq, c)| (eq, c * n[k])));
             }
         }
         Ok(op)
@@ -74,6 +84,21 @@ impl TrackModel2d {
 }
 
 impl TrackModel2d {
+    /// Names the node and DOF of a solver error that reports an equation (a non-positive or
+    /// zero pivot, a singular pencil); other errors pass unchanged.
+    pub fn at_dof(&self, e: Error) -> Error {
+        let equation = match e {
+            Error::NotPositiveDefinite { equation }
+            | Error::ZeroPivot { equation }
+            | Error::SingularPencil { equation, .. } => equation,
+            other => return other,
+        };
+        match self.mesh.dofs.locate(equation) {
+            Some((node, dof)) => Error::AtDof { equation, node, dof, source: Box::new(e) },
+            None => e,
+        }
+    }
+
     /// Local compliance of the rail element under a load at x (the deflection the nodal
     /// interpolation misses, [`timoshenko2d::local_compliance`]).
     pub fn rail_local_compliance(&self, x: f64) -> f64 {

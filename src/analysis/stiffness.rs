@@ -23,7 +23,7 @@ pub fn track_stiffness(model: &TrackModel2d, window: &StiffnessWindow) -> Result
     let x: Vec<f64> = mesh.x[first..=last].to_vec();
     let ops = x.iter().map(|&x| model.point(Line::Rail, x)).collect::<Result<Vec<_>>>()?;
     let n = model.system.n();
-    let solver = StaticSolver::new(&model.system.stiffness)?;
+    let solver = StaticSolver::new(&model.system.stiffness).map_err(|e| model.at_dof(e))?;
     let mut stiffness = Vec::with_capacity(ops.len());
     // Right-hand sides in blocks, so a long window on a fine mesh needs little memory.
     for block in ops.chunks(RHS_BLOCK) {

@@ -17,14 +17,15 @@ pub struct FeTrack<'a> {
     /// Of the current step: force-free prediction, unit-force responses, contact operators.
     prediction: Mat<f64>,
     ops: [PointOperator; 2],
+    x: [f64; 2],
 }
 
 impl<'a> FeTrack<'a> {
     /// HHT-α with `alpha` in [-1/3, 0]; 0 is average acceleration.
     pub fn new(model: &'a TrackModel2d, dt: f64, alpha: f64) -> Result<Self> {
         let s = &model.system;
-        let stepper = LinearStepper::new(&s.stiffness, &s.damping, &s.mass, dt, alpha)?;
-        Ok(FeTrack { model, stepper, prediction: Mat::zeros(s.n(), 3), ops: [Vec::new(), Vec::new()] })
+        let stepper = LinearStepper::new(&s.stiffness, &s.damping, &s.mass, dt, alpha).map_err(|e| model.at_dof(e))?;
+        Ok(FeTrack { model, stepper, prediction: Mat::zeros(s.n(), 3), ops: [Vec::new(), Vec::new()], x: [0.0; 2] })
     }
 
     fn operators(&self, x: &[f64; 2]) -> Result<[PointOperator; 2]> {
@@ -46,6 +47,7 @@ impl<'a> FeTrack<'a> {
 impl TrackStep for FeTrack<'_> {
     fn equilibrium(&mut self, x: &[f64; 2], loads: &[f64; 2]) -> Result<[f64; 2]> {
         self.ops = self.operators(x)?;
+        self.x = *x;
         let load = self.load(loads);
         let n = load.len();
         let u = StaticSolver::new(&self.model.system.stiffness)?.solve(&Mat::from_fn(n, 1, |i, _| load[i]));
@@ -57,6 +59,7 @@ impl TrackStep for FeTrack<'_> {
 
     fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])> {
         self.ops = self.operators(x)?;
+        self.x = *x;
         self.prediction = self.stepper.predict(&unit_loads(self.model.system.n(), &self.ops));
         let p = &self.prediction;
         let w0 = [apply(&self.ops[0], |eq| p[(eq, 0)]), apply(&self.ops[1], |eq| p[(eq, 0)])];
@@ -76,6 +79,18 @@ impl TrackStep for FeTrack<'_> {
     fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>) {
         let (u, v) = (&self.stepper.u, &self.stepper.v);
         (ops.iter().map(|op| apply(op, |eq| u[eq])).collect(), ops.iter().map(|op| apply(op, |eq| v[eq])).collect())
+    }
+
+    fn energy(&self) -> f64 {
+        self.stepper.energy()
+    }
+
+    fn contact_slope(&self) -> [f64; 2] {
+        let u = &self.stepper.u;
+        std::array::from_fn(|i| {
+            let op = self.model.slope(Line::Rail, self.x[i]).expect("the contact point is on the track");
+            apply(&op, |eq| u[eq])
+        })
     }
 }
 

@@ -29,6 +29,16 @@ pub trait TrackStep {
     fn commit(&mut self, f: &[f64; 2]) -> [f64; 2];
     /// Displacement and velocity Σ c_i u_i of each operator in the committed state.
     fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>);
+    /// Kinetic plus strain energy of the track's inertial part in the committed state [J]
+    /// (massless parts, the residual flexibility and the local compliance, excluded).
+    fn energy(&self) -> f64;
+    /// Slope dw/dx of the rail under each wheel in the committed state, of the same part.
+    fn contact_slope(&self) -> [f64; 2];
+    /// The massless compliance between the contact points in the committed state (residual
+    /// flexibility, local deflection): their deflection is R F, their energy F R F / 2.
+    fn massless_compliance(&self) -> [[f64; 2]; 2] {
+        [[0.0; 2]; 2]
+    }
 }
 
 /// Adds the exact local deflection of the loaded rail element to another track model: the
@@ -61,12 +71,22 @@ impl<T: TrackStep + ?Sized> TrackStep for Box<T> {
     fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>) {
         (**self).state(ops)
     }
+    fn energy(&self) -> f64 {
+        (**self).energy()
+    }
+    fn contact_slope(&self) -> [f64; 2] {
+        (**self).contact_slope()
+    }
+    fn massless_compliance(&self) -> [[f64; 2]; 2] {
+        (**self).massless_compliance()
+    }
 }
 
 impl<T: TrackStep> TrackStep for LocalDeflection<'_, T> {
     fn equilibrium(&mut self, x: &[f64; 2], loads: &[f64; 2]) -> Result<[f64; 2]> {
         let w = self.inner.equilibrium(x, loads)?;
-        Ok(std::array::from_fn(|i| w[i] + (self.compliance)(x[i]) * loads[i]))
+        self.current = [(self.compliance)(x[0]), (self.compliance)(x[1])];
+        Ok(std::array::from_fn(|i| w[i] + self.current[i] * loads[i]))
     }
     fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])> {
         let (w0, mut g) = self.inner.predict(x)?;
@@ -83,6 +103,20 @@ impl<T: TrackStep> TrackStep for LocalDeflection<'_, T> {
     /// The local deflection stays inside the loaded rail element.
     fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>) {
         self.inner.state(ops)
+    }
+    /// The local compliance is massless.
+    fn energy(&self) -> f64 {
+        self.inner.energy()
+    }
+    fn contact_slope(&self) -> [f64; 2] {
+        self.inner.contact_slope()
+    }
+    fn massless_compliance(&self) -> [[f64; 2]; 2] {
+        let mut r = self.inner.massless_compliance();
+        for i in 0..2 {
+            r[i][i] += self.current[i];
+        }
+        r
     }
 }
 
@@ -101,6 +135,12 @@ impl TrackStep for RigidTrack {
     }
     fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>) {
         (vec![0.0; ops.len()], vec![0.0; ops.len()])
+    }
+    fn energy(&self) -> f64 {
+        0.0
+    }
+    fn contact_slope(&self) -> [f64; 2] {
+        [0.0; 2]
     }
 }
 
@@ -124,7 +164,57 @@ pub struct History {
     pub wheel: [Vec<f64>; 2],
     pub rail: [Vec<f64>; 2],
     pub irregularity: [Vec<f64>; 2],
+    /// The energy balance of the run ([`EnergyAudit`]).
+    pub energy: EnergyAudit,
 }
+
+/// The energy balance of a coupled run, the check that the discrete scheme creates no energy.
+///
+/// Let E be the vehicle's kinetic and suspension energy less the potential of its constant
+/// forces (gravity, car body), plus the energy of each contact, the Hertz spring's
+/// (2/5) F delta_H and the massless track compliance's F R F / 2 in series with it
+/// ([`TrackStep::massless_compliance`]), plus the energy of the track's inertial part
+/// ([`TrackStep::energy`]). With the compression z_i - w_i(x_i) + r_i of contact i along the
+/// wheel's path, the power entering the system is
+///
+/// P = Σ_i F_i v (r_i' - ∂w_i/∂x) - (1/2) Fᵀ (dR/dt) F,
+///
+/// the traction that keeps the speed lifting the wheel over the profile r less the slope of the
+/// deflected rail (w the inertial part's deflection, [`TrackStep::contact_slope`]), less the
+/// change of the compliance as the points move. Hence E(t) - E(0) - W(t) = -D(t) <= 0 with
+/// W = ∫ P dt and D >= 0 the energy the dampers dissipated. W is summed by the trapezoidal rule
+/// every step (the profile term as Σ F Δr along the path), E at every `AUDIT_EVERY`-th step and
+/// at the end. The balance uses the slope, not the scheme's own interface work, so energy that
+/// a partitioned scheme creates at the contact shows up as E(t) - E(0) - W(t) > 0: it stays
+/// in the vibration it excites.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct EnergyAudit {
+    /// Largest E(t) - E(0) - W(t) found [J] (0 or negative when nothing was created).
+    pub created_max_j: f64,
+    /// Its time [s].
+    pub created_max_t_s: f64,
+    /// -(E - E(0) - W) at the end: the energy dissipated [J].
+    pub dissipated_j: f64,
+    /// ∫ |P| dt [J], the work that passed through the contacts either way.
+    pub throughput_j: f64,
+    /// The static energy scale Σ_i Q (w_i + delta_0) at the start [J].
+    pub static_j: f64,
+}
+
+/// Steps between evaluations of the total energy.
+pub const AUDIT_EVERY: usize = 64;
+
+impl EnergyAudit {
+    /// Energy the discrete balance may create before the run counts as diverged:
+    /// `AUDIT_STATIC` of the static energy scale plus `AUDIT_THROUGHPUT` of the work that passed
+    /// through the contacts (the balance of the second-order schemes is exact to O(dt^2)).
+    pub fn tolerance_j(&self) -> f64 {
+        AUDIT_STATIC * self.static_j + AUDIT_THROUGHPUT * self.throughput_j
+    }
+}
+
+pub const AUDIT_STATIC: f64 = 1e-2;
+pub const AUDIT_THROUGHPUT: f64 = 5e-2;
 
 impl History {
     /// The larger over the wheelsets of the RMS difference of the contact force from a run at
@@ -270,6 +360,49 @@ pub fn run_with_wheels(
         }
     };
     record(&mut out, 0.0, x0, f, &z, w);
+    // The energy balance (EnergyAudit).
+    let vehicle_energy = |z: &[f64; 4], zv: &[f64; 4]| {
+        let (kz, mz) = (mul4(&kv, z), mul4(&mv, zv));
+        (0..4).map(|i| 0.5 * zv[i] * mz[i] + 0.5 * z[i] * kz[i] - fext[i] * z[i]).sum::<f64>()
+    };
+    let quadratic = |r: &[[f64; 2]; 2], f: &[f64; 2]| {
+        0.5 * (0..2).map(|i| (0..2).map(|j| f[i] * r[i][j] * f[j]).sum::<f64>()).sum::<f64>()
+    };
+    let contact_energy = |f: &[f64; 2], r: &[[f64; 2]; 2]| -> f64 {
+        let hertz: f64 =
+            f.iter().map(|&fi| if fi > 0.0 { 0.4 * fi * (fi / s.hertz_constant).powf(2.0 / 3.0) } else { 0.0 }).sum();
+        hertz + quadratic(r, f)
+    };
+    let total_energy = |z: &[f64; 4], zv: &[f64; 4], f: &[f64; 2], track: &dyn TrackStep| {
+        vehicle_energy(z, zv) + contact_energy(f, &track.massless_compliance()) + track.energy()
+    };
+    let e0 = total_energy(&z, &zv, &f, &*track);
+    out.energy.static_j = (0..2).map(|i| q * (w[i] + delta0)).sum();
+    let mut work = 0.0;
+    let mut prev_r: [f64; 2] = std::array::from_fn(|i| out.irregularity[i][0]);
+    let mut prev_slope = track.contact_slope();
+    let mut prev_compliance = track.massless_compliance();
+    let mut prev_f = f;
+    let audit = |out: &mut History, t: f64, e: f64, work: f64| -> Result<()> {
+        let created = e - e0 - work;
+        if created > out.energy.created_max_j {
+            out.energy.created_max_j = created;
+            out.energy.created_max_t_s = t;
+        }
+        out.energy.dissipated_j = -created;
+        let tolerance = out.energy.tolerance_j();
+        if created > tolerance {
+            return Err(Error::Diverged {
+                reason: format!(
+                    "the integration created {created:.3e} J of energy by t = {t:.4} s (energy balance tolerance {tolerance:.2e} J; {:.3e} J passed through the contacts); the largest contact force so far is {:.1} kN",
+                    out.energy.throughput_j,
+                    out.force.iter().flatten().cloned().fold(0.0, f64::max) / 1e3
+                ),
+                t_s: t,
+            });
+        }
+        Ok(())
+    };
     for n in 1..=steps {
         let t = n as f64 * s.dt;
         let x = xs(t);
@@ -284,7 +417,25 @@ pub fn run_with_wheels(
         let z_new: [f64; 4] = std::array::from_fn(|i| z0[i] - corr0[i]);
         nm.update(&z_new, &mut z, &mut zv, &mut za);
         let w = track.commit(&f);
+        if !(f.iter().chain(&w).chain(&z).all(|v| v.is_finite())) {
+            return Err(Error::NonFinite { what: format!("the contact run at t = {t:.6} s") });
+        }
         record(&mut out, t, x, f, &z, w);
+        let (slope, compliance) = (track.contact_slope(), track.massless_compliance());
+        let mean: [f64; 2] = std::array::from_fn(|i| 0.5 * (prev_f[i] + f[i]));
+        let mut dw = 0.0;
+        for i in 0..2 {
+            let r = out.irregularity[i][n];
+            dw += mean[i] * (r - prev_r[i]) - 0.5 * s.dt * s.speed * (prev_f[i] * prev_slope[i] + f[i] * slope[i]);
+            prev_r[i] = r;
+        }
+        dw -= quadratic(&compliance, &mean) - quadratic(&prev_compliance, &mean);
+        work += dw;
+        out.energy.throughput_j += dw.abs();
+        (prev_slope, prev_compliance, prev_f) = (slope, compliance, f);
+        if n % AUDIT_EVERY == 0 || n == steps {
+            audit(&mut out, t, total_energy(&z, &zv, &f, &*track), work)?;
+        }
         observe(t, &*track);
     }
     Ok(out)
@@ -301,9 +452,11 @@ mod tests {
     /// integration agrees within 1 % once the start-up has decayed.
     #[test]
     fn single_wheel_on_rigid_rail_harmonic_irregularity() {
+        // A frame of 1e10 kg is fixed for the wheel (at 1e12 kg its Newmark recurrence loses the
+        // energy balance to round-off).
         let mut b = Bogie {
-            frame_mass: 1e12,
-            frame_pitch_inertia: 1e12,
+            frame_mass: 1e10,
+            frame_pitch_inertia: 1e10,
             suspension_stiffness: 1e5,
             wheelset_spacing: 100.0,
             ..Bogie::default()

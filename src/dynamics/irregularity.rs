@@ -6,37 +6,91 @@ use rand_chacha::ChaCha8Rng;
 use rustfft::FftPlanner;
 use rustfft::num_complex::Complex64;
 
-/// ISO 3095:2013 rail roughness limit: (nominal band centre wavelength [m], level [dB re 1 um],
-/// part of the standard). Transcribed in shared/reference/iso3095-rail-roughness-limit.csv;
-/// the rows at 50 cm and longer continue the 40–20 cm slope and are not in the standard.
-pub const ISO3095_LIMIT: &[(f64, f64, bool)] = &[
-    (1.00, 25.1, false),
-    (0.80, 23.1, false),
-    (0.63, 21.1, false),
-    (0.50, 19.1, false),
-    (0.40, 17.1, true),
-    (0.315, 15.0, true),
-    (0.25, 13.0, true),
-    (0.20, 11.0, true),
-    (0.16, 9.0, true),
-    (0.125, 7.0, true),
-    (0.10, 4.9, true),
-    (0.08, 2.9, true),
-    (0.063, 0.9, true),
-    (0.05, -1.1, true),
-    (0.04, -3.2, true),
-    (0.0315, -5.0, true),
-    (0.025, -5.6, true),
-    (0.02, -6.2, true),
-    (0.016, -6.8, true),
-    (0.0125, -7.4, true),
-    (0.01, -8.0, true),
-    (0.008, -8.6, true),
-    (0.0063, -9.2, true),
-    (0.005, -9.8, true),
-    (0.004, -10.4, true),
-    (0.00315, -11.0, true),
+/// Where a band of the rail roughness limit comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// ISO 3095:2013 Figure 2 (40 cm to 0.315 cm; the same values as EN 15610:2009 Annex B.9.2).
+    Iso3095,
+    /// CNOSSOS-EU, Directive (EU) 2015/996, Annex II, Appendix G, Table G-1 as amended by
+    /// Commission Delegated Directive (EU) 2021/1226, rail roughness class E "EN ISO 3095:2013":
+    /// it agrees with ISO 3095 on every band of the standard and continues the limit flat at
+    /// 17.1 dB from 40 cm up to 2 m, and down to 0.08 cm.
+    Cnossos,
+}
+
+impl Source {
+    pub fn name(self) -> &'static str {
+        match self {
+            Source::Iso3095 => "ISO 3095:2013",
+            Source::Cnossos => "CNOSSOS-EU (EU) 2015/996 Table G-1, class E",
+        }
+    }
+}
+
+/// The rail roughness limit of ISO 3095:2013 with its published continuation: (nominal band
+/// centre wavelength [m], level [dB re 1 um], source), longest first. Transcribed in
+/// shared/reference/iso3095-rail-roughness-limit.csv; every band has a published source.
+pub const ISO3095_LIMIT: &[(f64, f64, Source)] = &[
+    (2.0, 17.1, Source::Cnossos),
+    (1.6, 17.1, Source::Cnossos),
+    (1.25, 17.1, Source::Cnossos),
+    (1.0, 17.1, Source::Cnossos),
+    (0.8, 17.1, Source::Cnossos),
+    (0.63, 17.1, Source::Cnossos),
+    (0.5, 17.1, Source::Cnossos),
+    (0.4, 17.1, Source::Iso3095),
+    (0.315, 15.0, Source::Iso3095),
+    (0.25, 13.0, Source::Iso3095),
+    (0.2, 11.0, Source::Iso3095),
+    (0.16, 9.0, Source::Iso3095),
+    (0.125, 7.0, Source::Iso3095),
+    (0.1, 4.9, Source::Iso3095),
+    (0.08, 2.9, Source::Iso3095),
+    (0.063, 0.9, Source::Iso3095),
+    (0.05, -1.1, Source::Iso3095),
+    (0.04, -3.2, Source::Iso3095),
+    (0.0315, -5.0, Source::Iso3095),
+    (0.025, -5.6, Source::Iso3095),
+    (0.02, -6.2, Source::Iso3095),
+    (0.016, -6.8, Source::Iso3095),
+    (0.0125, -7.4, Source::Iso3095),
+    (0.01, -8.0, Source::Iso3095),
+    (0.008, -8.6, Source::Iso3095),
+    (0.0063, -9.2, Source::Iso3095),
+    (0.005, -9.8, Source::Iso3095),
+    (0.004, -10.4, Source::Iso3095),
+    (0.00315, -11.0, Source::Iso3095),
+    (0.0025, -11.6, Source::Cnossos),
+    (0.002, -12.2, Source::Cnossos),
+    (0.0016, -12.8, Source::Cnossos),
+    (0.00125, -13.4, Source::Cnossos),
+    (0.001, -14.0, Source::Cnossos),
+    (0.0008, -14.0, Source::Cnossos),
 ];
+
+/// Longest and shortest band centre of [`ISO3095_LIMIT`] [m].
+pub const ISO3095_LAMBDA_MAX: f64 = 2.0;
+pub const ISO3095_LAMBDA_MIN: f64 = 0.0008;
+
+/// The bands of [`ISO3095_LIMIT`] with centres in [lambda_min, lambda_max], longest first.
+pub fn iso3095_bands(lambda_min: f64, lambda_max: f64) -> impl Iterator<Item = &'static (f64, f64, Source)> {
+    ISO3095_LIMIT.iter().filter(move |r| r.0 >= lambda_min * (1.0 - 1e-9) && r.0 <= lambda_max * (1.0 + 1e-9))
+}
+
+/// Which source each band in [lambda_min, lambda_max] comes from, as text: for each source in
+/// order of wavelength, its longest and shortest band, e.g.
+/// `CNOSSOS-EU ...: 100-50 cm; ISO 3095:2013: 40-2 cm`.
+pub fn iso3095_sources(lambda_min: f64, lambda_max: f64) -> String {
+    let mut runs: Vec<(Source, f64, f64)> = Vec::new();
+    for &(centre, _, source) in iso3095_bands(lambda_min, lambda_max) {
+        match runs.last_mut() {
+            Some(last) if last.0 == source => last.2 = centre,
+            _ => runs.push((source, centre, centre)),
+        }
+    }
+    let cm = |m: f64| format!("{}", (m * 1e5).round() / 1e3);
+    runs.iter().map(|(s, a, b)| format!("{}: {}-{} cm", s.name(), cm(*a), cm(*b))).collect::<Vec<_>>().join("; ")
+}
 
 /// A profile z(x) [m] sampled at x = i dx from 0, periodic over its length.
 #[derive(Debug, Clone, PartialEq)]
@@ -69,10 +123,8 @@ pub fn iso3095(length: f64, dx: f64, lambda_min: f64, lambda_max: f64, seed: u64
     let record = n as f64 * dx;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut spectrum = vec![Complex64::new(0.0, 0.0); n];
-    for &(centre, level, _) in ISO3095_LIMIT.iter().rev() {
-        if centre < lambda_min * (1.0 - 1e-9) || centre > lambda_max * (1.0 + 1e-9) {
-            continue;
-        }
+    let bands: Vec<_> = iso3095_bands(lambda_min, lambda_max).collect();
+    for &&(centre, level, _) in bands.iter().rev() {
         let (short, long) = third_octave_edges(centre);
         let bins: Vec<usize> = (1..n.div_ceil(2))
             .filter(|&k| {

@@ -1,8 +1,29 @@
 //! The track as a truncated complex modal model (DIFF's method, thesis section 2.3.2) for the
 //! coupled integrator: each complex modal coordinate obeys q_n' = lambda_n q_n + Σ_i b_n(x_i) F_i
-//! (eq. 2.23 with b_n = p_nᵀ Phiᵀ N(x)ᵀ / a_n) and is advanced exactly over a step for a force
-//! varying linearly in time (exponential integration: q(t+h) = e^{lambda h} q(t) +
-//! b (phi_0 F(t) + phi_1 F(t+h))); the rail deflection under wheel i is w_i = Re Σ_n c_n(x_i) q_n plus the
+//! (eq. 2.23 with b_n = p_nᵀ Phiᵀ N(x)ᵀ / a_n). Its free response is propagated exactly,
+//! e^{lambda h}, and the force enters as the mean of the step's end values held over the step:
+//!
+//! q(t+h) = e^{lambda h} q(t) + (e^{lambda h} - 1) / lambda · (b(t) F(t) + b(t+h) F(t+h)) / 2.
+//!
+//! Why not the exact response to a force linear in time (weights phi_0, phi_1 of first-order
+//! hold)? The contact force is not a given input: it is solved with the bogie at the step end,
+//! and through the stiff Hertz spring the first-order hold acts on the rail's modal mass under
+//! the wheel like Newmark's linear-acceleration rule (beta = 1/6), which is stable only for
+//! omega dt < 2 sqrt 3, omega the frequency of that mass on the contact spring (several kHz with
+//! a 1500 Hz basis): it blew up at 0.5 ms steps in long runs. The mean-force hold is the
+//! trapezoidal rule of the mode with lambda~ = (2/h) tanh(lambda h / 2) and input
+//! (lambda~ / lambda) b. For an undamped mode (lambda = ±i omega) that is the trapezoidal rule
+//! of a physical oscillator with the same stiffness and the modal mass scaled by
+//! (omega / omega~)^2 < 1, omega~ = (2/h) tan(omega h / 2): the coupled system (bogie by
+//! average acceleration, linearised contact) is then one passive linear system advanced by the
+//! trapezoidal rule, which conserves its energy: stable for every step, and for a free mass
+//! the scheme is average acceleration itself. With damping, the spectral radius of the coupled
+//! step stays below 1 for random two-mass tracks over 1 us..30 ms steps (checked in the
+//! design) and the tests sweep the step, speed and run length against the direct integrator.
+//! It is second-order accurate like the bogie's rule, and exact for a constant force, so the
+//! static state below is an equilibrium of the scheme.
+//!
+//! The rail deflection under wheel i is w_i = Re Σ_n c_n(x_i) q_n plus the
 //! residual flexibility of the discarded modes R_ij(x) F_j, R = N K⁻¹ Nᵀ - Σ_k phi_k phi_kᵀ / omega_k^2
 //! (quasi-static, exact for the static load). The contact point moves within a step; the force
 //! terms use the operators at the start and end of the step. The run starts in the static state
@@ -37,7 +58,7 @@ fn residual_to_rail(
     for (j, &eq) in eqs.iter().enumerate() {
         e[(eq, j)] = 1.0;
     }
-    let u = StaticSolver::new(&model.system.stiffness)?.solve(&e);
+    let u = StaticSolver::new(&model.system.stiffness).map_err(|e| model.at_dof(e))?.solve(&e);
     let phi = &basis.real.vectors;
     let mut scaled = phi.clone();
     for (k, &l) in basis.real.values.iter().enumerate() {
@@ -57,7 +78,7 @@ pub struct ModalTrack<'a> {
     rail_index: std::collections::HashMap<usize, usize>,
     /// Physical complex mode shapes Phi p_n (n x 2m).
     shapes: Mat<c64>,
-    /// e^{lambda h}, phi_0, phi_1 per mode.
+    /// e^{lambda h} and the weights of the start and end forces, per mode.
     propagator: Vec<(c64, c64, c64)>,
     q: Vec<c64>,
     /// Force terms of the previous step end: b_n(x_i(t)) and F_i(t).
@@ -71,13 +92,36 @@ pub struct ModalTrack<'a> {
     ops_prev: [PointOperator; 2],
     c_new: [Vec<c64>; 2],
     contact_residual: [[f64; 2]; 2],
+    /// The contact points of the current step.
+    x: [f64; 2],
     static_correction: bool,
     /// The operators last asked for by [`TrackStep::state`] and their modal rows c_n.
     state_rows: std::cell::RefCell<(Vec<PointOperator>, Vec<Vec<c64>>)>,
 }
 
+/// How the contact force enters over a step (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ForceHold {
+    /// The mean of the end forces held over the step: stable for every step (the default).
+    Mean,
+    /// The exact response to a force linear in time (first-order hold): stable only while the
+    /// rail's modal mass on the contact spring is resolved, omega dt < 2 sqrt 3. Kept to show
+    /// the instability and that the energy audit catches it.
+    Linear,
+}
+
 impl<'a> ModalTrack<'a> {
     pub fn new(model: &'a TrackModel2d, basis: &'a ModalBasis, dt: f64, static_correction: bool) -> Result<Self> {
+        Self::with_hold(model, basis, dt, static_correction, ForceHold::Mean)
+    }
+
+    pub fn with_hold(
+        model: &'a TrackModel2d,
+        basis: &'a ModalBasis,
+        dt: f64,
+        static_correction: bool,
+        hold: ForceHold,
+    ) -> Result<Self> {
         let phi = &basis.real.vectors;
         let cm = &basis.complex;
         let (n, m, nm) = (phi.nrows(), phi.ncols(), cm.lambda.len());
@@ -95,11 +139,16 @@ impl<'a> ModalTrack<'a> {
             .iter()
             .map(|&l| {
                 let e = (l * dt).exp();
-                // phi_0 = ∫ e^{l(h-s)} (1 - s/h) ds, phi_1 = ∫ e^{l(h-s)} s/h ds over [0, h].
-                let lh = l * dt;
-                let phi1 = (e - c64::new(1.0, 0.0) - lh) / (l * lh);
-                let phi0 = (e - c64::new(1.0, 0.0)) / l - phi1;
-                (e, phi0, phi1)
+                let one = c64::new(1.0, 0.0);
+                match hold {
+                    ForceHold::Mean => (e, (e - one) / (2.0 * l), (e - one) / (2.0 * l)),
+                    ForceHold::Linear => {
+                        // phi_1 = ∫ e^{l(h-s)} s/h ds, phi_0 = ∫ e^{l(h-s)} (1 - s/h) ds over [0, h].
+                        let lh = l * dt;
+                        let phi1 = (e - one - lh) / (l * lh);
+                        (e, (e - one) / l - phi1, phi1)
+                    }
+                }
             })
             .collect();
         let (residual, rail_index) =
@@ -120,6 +169,7 @@ impl<'a> ModalTrack<'a> {
             ops_prev: [Vec::new(), Vec::new()],
             c_new: [Vec::new(), Vec::new()],
             contact_residual: [[0.0; 2]; 2],
+            x: [0.0; 2],
             static_correction,
             state_rows: Default::default(),
         })
@@ -155,6 +205,14 @@ impl<'a> ModalTrack<'a> {
     fn deflection(c: &[c64], q: &[c64]) -> f64 {
         c.iter().zip(q).map(|(c, q)| (c * q).re).sum()
     }
+
+    /// q_n' = lambda_n q_n + Σ_i b_n(x_i) F_i in the committed state.
+    fn rate(&self) -> Vec<c64> {
+        let lambda = &self.basis.complex.lambda;
+        (0..self.q.len())
+            .map(|k| lambda[k] * self.q[k] + self.b_prev[0][k] * self.f_prev[0] + self.b_prev[1][k] * self.f_prev[1])
+            .collect()
+    }
 }
 
 impl TrackStep for ModalTrack<'_> {
@@ -165,6 +223,8 @@ impl TrackStep for ModalTrack<'_> {
         let lambda = &self.basis.complex.lambda;
         self.q = (0..lambda.len()).map(|k| -(b0[k] * loads[0] + b1[k] * loads[1]) / lambda[k]).collect();
         let r = self.residual(&ops);
+        self.contact_residual = r;
+        self.x = *x;
         let w = [
             Self::deflection(&c0, &self.q) + r[0][0] * loads[0] + r[0][1] * loads[1],
             Self::deflection(&c1, &self.q) + r[1][0] * loads[0] + r[1][1] * loads[1],
@@ -172,11 +232,13 @@ impl TrackStep for ModalTrack<'_> {
         self.b_prev = [b0, b1];
         self.f_prev = *loads;
         self.ops_prev = ops;
+        self.c_new = [c0, c1];
         Ok(w)
     }
 
     fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])> {
         self.ops = [self.model.point(Line::Rail, x[0])?, self.model.point(Line::Rail, x[1])?];
+        self.x = *x;
         let (c0, b0) = self.point(&self.ops[0]);
         let (c1, b1) = self.point(&self.ops[1]);
         self.q_free = (0..self.q.len())
@@ -216,10 +278,7 @@ impl TrackStep for ModalTrack<'_> {
     /// residual flexibility's response to the contact forces (its velocity, of the quasi-static
     /// remainder, is left out).
     fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>) {
-        let lambda = &self.basis.complex.lambda;
-        let rate: Vec<c64> = (0..self.q.len())
-            .map(|k| lambda[k] * self.q[k] + self.b_prev[0][k] * self.f_prev[0] + self.b_prev[1][k] * self.f_prev[1])
-            .collect();
+        let rate = self.rate();
         let mut rows = self.state_rows.borrow_mut();
         if rows.0 != ops {
             *rows = (ops.to_vec(), ops.iter().map(|op| self.point(op).0).collect());
@@ -241,6 +300,36 @@ impl TrackStep for ModalTrack<'_> {
             v.push(Self::deflection(c, &rate));
         }
         (u, v)
+    }
+
+    /// In the real basis (mass-normalised, K-diagonal): eta = Re P q, eta' = Re P q', and
+    /// E = (|eta'|^2 + Σ_j omega_j^2 eta_j^2) / 2; the residual flexibility is massless.
+    fn energy(&self) -> f64 {
+        let p = &self.basis.complex.p;
+        let rate = self.rate();
+        let values = &self.basis.real.values;
+        (0..p.nrows())
+            .map(|j| {
+                let (mut eta, mut deta) = (0.0, 0.0);
+                for k in 0..self.q.len() {
+                    let pjk = p[(j, k)];
+                    eta += (pjk * self.q[k]).re;
+                    deta += (pjk * rate[k]).re;
+                }
+                0.5 * (deta * deta + values[j] * eta * eta)
+            })
+            .sum()
+    }
+
+    fn contact_slope(&self) -> [f64; 2] {
+        std::array::from_fn(|i| {
+            let op = self.model.slope(Line::Rail, self.x[i]).expect("the contact point is on the track");
+            Self::deflection(&self.point(&op).0, &self.q)
+        })
+    }
+
+    fn massless_compliance(&self) -> [[f64; 2]; 2] {
+        self.contact_residual
     }
 }
 

@@ -8,7 +8,7 @@ use crate::analysis::stiffness::{self, TrackStiffness};
 use crate::assembly::track2d::bed_modulus_at_nodes;
 use crate::dynamics::fe_track::FeTrack;
 use crate::dynamics::interaction::{History, LocalDeflection, RunSettings, TrackStep, run_with_wheels};
-use crate::dynamics::irregularity::{harmonic, interpolate, iso3095, wheel_flat};
+use crate::dynamics::irregularity::{harmonic, interpolate, iso3095, iso3095_sources, wheel_flat};
 use crate::dynamics::modal_track::ModalTrack;
 use crate::dynamics::spectrum::{dft, lowpass};
 use crate::error::{Error, Result};
@@ -220,6 +220,10 @@ fn contact_analysis(
     let ir = &config.irregularity;
     let profile = (ir.kind == IrregularityKind::Iso3095)
         .then(|| iso3095(length, ir.lambda_min / 10.0, ir.lambda_min, ir.lambda_max, ir.seed));
+    if profile.is_some() {
+        // Which published source each band of the limit spectrum comes from.
+        out.summaries.push(("irregularity_sources".into(), Scalar::Str(iso3095_sources(ir.lambda_min, ir.lambda_max))));
+    }
     let irregularity = |x: f64| match ir.kind {
         IrregularityKind::None => 0.0,
         IrregularityKind::Harmonic => harmonic(x, ir.amplitude, ir.wavelength, ir.from, ir.to.min(length), ir.ramp),

@@ -155,6 +155,16 @@ impl DofMap {
         &self.terms[self.offsets[node] + i]
     }
 
+    /// The node and DOF whose own (free) equation is `equation`.
+    pub fn locate(&self, equation: usize) -> Option<(NodeId, Dof)> {
+        (0..self.n_nodes()).find_map(|node| {
+            self.node_dofs[node].iter().enumerate().find_map(|(k, &dof)| {
+                let t = &self.terms[self.offsets[node] + k];
+                (t.len() == 1 && t[0] == (equation, 1.0)).then_some((node, dof))
+            })
+        })
+    }
+
     /// u(node, dof) from a solution vector of the equations.
     pub fn value<T>(&self, u: &[T], node: NodeId, dof: Dof) -> T
     where
@@ -183,6 +193,9 @@ mod tests {
         assert_eq!(m.terms(s, Dof::Uz), &[(0, 1.0), (1, 0.5)]);
         let u = [2.0, 4.0, 8.0];
         assert_eq!(m.value(&u, s, Dof::Uz), 4.0);
+        assert_eq!(m.locate(0), Some((a, Dof::Uz)));
+        assert_eq!(m.locate(2), Some((s, Dof::Uy)));
+        assert_eq!(m.locate(3), None);
     }
 
     #[test]

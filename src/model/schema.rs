@@ -144,6 +144,29 @@ fn text(v: Value) -> String {
     }
 }
 
+/// The variant named `v` of a choice whose names and variants are listed in the same order
+/// (the names are the choice's allowed values, so `check` has refused any other text).
+fn pick<T: Copy>(v: Value, names: &[&str], variants: &[T]) -> T {
+    let t = text(v);
+    match names.iter().position(|n| *n == t) {
+        Some(i) => variants[i],
+        None => unreachable!("`{t}` is not one of {names:?}, which `check` allows"),
+    }
+}
+
+const IRREGULARITY_NAMES: &[&str] = &["none", "harmonic", "iso3095", "wheel_flat", "profile"];
+const IRREGULARITY_KINDS: &[IrregularityKind] = &[
+    IrregularityKind::None,
+    IrregularityKind::Harmonic,
+    IrregularityKind::Iso3095,
+    IrregularityKind::WheelFlat,
+    IrregularityKind::Profile,
+];
+const FORMULATION_NAMES: &[&str] = &["consistent", "lumped"];
+const FORMULATIONS: &[FoundationFormulation] = &[FoundationFormulation::Consistent, FoundationFormulation::Lumped];
+const VARIATION_NAMES: &[&str] = &["uniform", "zones", "random"];
+const VARIATIONS: &[VariationKind] = &[VariationKind::Uniform, VariationKind::Zones, VariationKind::Random];
+
 const fn pos(dim: Dimension) -> Kind {
     Kind::Real { dim, range: Range::POSITIVE }
 }
@@ -247,7 +270,7 @@ pub static PARAMS: &[ParamDef] = &[
     ),
     ParamDef {
         path: "irregularity.kind",
-        kind: Kind::Choice(&["none", "harmonic", "iso3095", "wheel_flat", "profile"]),
+        kind: Kind::Choice(IRREGULARITY_NAMES),
         doc: "irregularity: none, harmonic, ISO 3095 limit broadband roughness, a flat on the leading wheel, or a measured profile (CSV)",
         get: |c| {
             Value::Text(
@@ -261,15 +284,7 @@ pub static PARAMS: &[ParamDef] = &[
                 .into(),
             )
         },
-        set: |c, v| {
-            c.irregularity.kind = match text(v).as_str() {
-                "harmonic" => IrregularityKind::Harmonic,
-                "iso3095" => IrregularityKind::Iso3095,
-                "wheel_flat" => IrregularityKind::WheelFlat,
-                "profile" => IrregularityKind::Profile,
-                _ => IrregularityKind::None,
-            }
-        },
+        set: |c, v| c.irregularity.kind = pick(v, IRREGULARITY_NAMES, IRREGULARITY_KINDS),
     },
     real!("irregularity.amplitude", nonneg(Dimension::LENGTH), "harmonic: amplitude", irregularity.amplitude),
     real!("irregularity.wavelength", pos(Dimension::LENGTH), "harmonic: wavelength", irregularity.wavelength),
@@ -313,18 +328,18 @@ pub static PARAMS: &[ParamDef] = &[
         "irregularity.lambda_min",
         Kind::Real {
             dim: Dimension::LENGTH,
-            range: Range { min: Bound::Inclusive(0.003), max: Bound::Inclusive(1.0) },
+            range: Range { min: Bound::Inclusive(0.0008), max: Bound::Inclusive(2.0) },
         },
-        "iso3095: shortest band centre wavelength",
+        "iso3095: shortest band centre wavelength (ISO 3095:2013 gives 40 cm to 0.315 cm; the bands below, to 0.08 cm, are CNOSSOS-EU's continuation, Directive (EU) 2015/996 Table G-1)",
         irregularity.lambda_min
     ),
     real!(
         "irregularity.lambda_max",
         Kind::Real {
             dim: Dimension::LENGTH,
-            range: Range { min: Bound::Inclusive(0.003), max: Bound::Inclusive(1.0) },
+            range: Range { min: Bound::Inclusive(0.0008), max: Bound::Inclusive(2.0) },
         },
-        "iso3095: longest band centre wavelength (bands over 40 cm extrapolate the standard)",
+        "iso3095: longest band centre wavelength (bands over 40 cm, to 2 m, are CNOSSOS-EU's flat continuation at 17.1 dB, Directive (EU) 2015/996 Table G-1; the standard stops at 40 cm)",
         irregularity.lambda_max
     ),
     ParamDef {
@@ -466,7 +481,7 @@ pub static PARAMS: &[ParamDef] = &[
     ),
     ParamDef {
         path: "foundation.formulation",
-        kind: Kind::Choice(&["consistent", "lumped"]),
+        kind: Kind::Choice(FORMULATION_NAMES),
         doc: "consistent: integrated with the shape functions; lumped: one spring-dashpot per slab node",
         get: |c| {
             Value::Text(match c.track.foundation.formulation {
@@ -474,16 +489,11 @@ pub static PARAMS: &[ParamDef] = &[
                 FoundationFormulation::Lumped => "lumped".into(),
             })
         },
-        set: |c, v| {
-            c.track.foundation.formulation = match text(v).as_str() {
-                "lumped" => FoundationFormulation::Lumped,
-                _ => FoundationFormulation::Consistent,
-            }
-        },
+        set: |c, v| c.track.foundation.formulation = pick(v, FORMULATION_NAMES, FORMULATIONS),
     },
     ParamDef {
         path: "foundation.variation",
-        kind: Kind::Choice(&["uniform", "zones", "random"]),
+        kind: Kind::Choice(VARIATION_NAMES),
         doc: "variation of the bed modulus along the track",
         get: |c| {
             Value::Text(match c.track.foundation.variation {
@@ -492,13 +502,7 @@ pub static PARAMS: &[ParamDef] = &[
                 VariationKind::Random => "random".into(),
             })
         },
-        set: |c, v| {
-            c.track.foundation.variation = match text(v).as_str() {
-                "zones" => VariationKind::Zones,
-                "random" => VariationKind::Random,
-                _ => VariationKind::Uniform,
-            }
-        },
+        set: |c, v| c.track.foundation.variation = pick(v, VARIATION_NAMES, VARIATIONS),
     },
     ParamDef {
         path: "foundation.zones",
@@ -548,21 +552,21 @@ pub static PARAMS: &[ParamDef] = &[
     ParamDef {
         path: "analyses.track_stiffness.first_seat",
         kind: SEAT,
-        doc: "first rail seat of the stiffness window",
+        doc: "first rail seat of the stiffness window (default: the middle seat less 6, 55 of 121)",
         get: |c| Value::Int(c.analyses.track_stiffness.clone().unwrap_or_default().first_seat as i64),
         set: |c, v| stiffness_window(c).first_seat = int(v),
     },
     ParamDef {
         path: "analyses.track_stiffness.last_seat",
         kind: SEAT,
-        doc: "last rail seat of the stiffness window",
+        doc: "last rail seat of the stiffness window (default: the middle seat plus 6, 67 of 121)",
         get: |c| Value::Int(c.analyses.track_stiffness.clone().unwrap_or_default().last_seat as i64),
         set: |c, v| stiffness_window(c).last_seat = int(v),
     },
     ParamDef {
         path: "analyses.receptance.seat",
         kind: SEAT,
-        doc: "excitation seat (midspan: between it and the next)",
+        doc: "excitation seat (midspan: between it and the next; default: the middle seat, 61 of 121)",
         get: |c| Value::Int(c.analyses.receptance.clone().unwrap_or_default().seat as i64),
         set: |c, v| receptance(c).seat = int(v),
     },
@@ -629,9 +633,6 @@ pub fn enable_analysis(c: &mut CaseConfig, name: &str) {
     }
 }
 
-/// Largest omega_c dt of the modal contact integrator (see `cross_check`).
-const MODAL_STEP_LIMIT: f64 = 0.5;
-
 /// Checks a value against a parameter's kind; the message names the allowed range.
 pub fn check(def: &ParamDef, value: &Value) -> Result<(), String> {
     match (&def.kind, value) {
@@ -680,6 +681,52 @@ pub fn check(def: &ParamDef, value: &Value) -> Result<(), String> {
 }
 
 /// Checks that need several parameters at once. Returns (path, message) pairs.
+/// Whether any analysis the case requests reads the parameter at `path` (the track and mesh are
+/// read by every analysis; vehicle, irregularity and contact settings only by `contact`; the
+/// modal settings by `modes` and by the modal methods).
+pub fn used_by_analyses(c: &CaseConfig, path: &str) -> bool {
+    use super::analyses::ContactMethod;
+    let a = &c.analyses;
+    let modal = a.modes
+        || a.receptance.as_ref().is_some_and(|r| r.method == super::analyses::ReceptanceMethod::Modal)
+        || a.contact.as_ref().is_some_and(|r| r.method == ContactMethod::Modal);
+    if path.starts_with("vehicle.") || path.starts_with("irregularity.") || path.starts_with("analyses.contact.") {
+        a.contact.is_some()
+    } else if path.starts_with("modes.") {
+        modal
+    } else if path.starts_with("analyses.receptance.") {
+        a.receptance.is_some()
+    } else if path.starts_with("analyses.track_stiffness.") {
+        a.track_stiffness.is_some()
+    } else {
+        true
+    }
+}
+
+/// Seats either side of the middle seat in the default stiffness window.
+pub const STIFFNESS_WINDOW_HALF: usize = 6;
+
+/// Settings whose defaults follow the track, unless `given` (the study sets them): the
+/// stiffness window is the middle seat ± 6 (55–67 of the 121 seats of the default track,
+/// clipped to the track) and the receptance seat is the middle seat (61), the thesis's choice.
+pub fn centre_on_track(c: &mut CaseConfig, given: &dyn Fn(&str) -> bool) {
+    let seats = c.track.seats();
+    let middle = c.track.geometry.bays / 2 + 1;
+    if let Some(w) = c.analyses.track_stiffness.as_mut() {
+        if !given("analyses.track_stiffness.first_seat") {
+            w.first_seat = middle.saturating_sub(STIFFNESS_WINDOW_HALF).max(1);
+        }
+        if !given("analyses.track_stiffness.last_seat") {
+            w.last_seat = (middle + STIFFNESS_WINDOW_HALF).min(seats);
+        }
+    }
+    if let Some(r) = c.analyses.receptance.as_mut() {
+        if !given("analyses.receptance.seat") {
+            r.seat = middle.min(seats - 1).max(1);
+        }
+    }
+}
+
 pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
     let mut out = Vec::new();
     let seats = c.track.seats();
@@ -729,31 +776,34 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
                 format!("{} applies to method direct only (the modal integrator is exact per mode)", run.hht_alpha),
             ));
         }
-        // The modal track coupled to the Newmark bogie went unstable at omega_c dt = 0.85 and
-        // stayed stable at 0.43 (omega_c of a wheelset on the linearised Hertz spring).
-        let hertz = super::vehicle::hertz_linear_stiffness(c.vehicle.hertz_constant, c.vehicle.static_wheel_load());
-        let omega_c = (hertz / c.vehicle.wheelset_mass).sqrt();
-        if run.method == super::analyses::ContactMethod::Modal && omega_c * run.dt > MODAL_STEP_LIMIT {
-            out.push((
-                "analyses.contact.dt",
-                format!(
-                    "{} s is too long for the modal integrator: needs dt <= {MODAL_STEP_LIMIT} / omega_c = {:.2e} s (omega_c = {omega_c:.0} rad/s, wheelset on the Hertz spring); use method direct for longer steps",
-                    run.dt,
-                    MODAL_STEP_LIMIT / omega_c
-                ),
-            ));
-        }
-        if run.slab_response && run.slab_rate > 1.0 / run.dt {
+        // Rates are compared with a relative tolerance: 1 / 1e-5 s is 99999.99999999999 Hz.
+        let step_rate = 1.0 / run.dt;
+        if run.slab_response && run.slab_rate > step_rate * (1.0 + 1e-9) {
             out.push((
                 "analyses.contact.slab_rate",
-                format!("{} Hz exceeds the time-step rate {} Hz", run.slab_rate, 1.0 / run.dt),
+                format!("{} Hz exceeds the time-step rate {} Hz", run.slab_rate, step_rate),
             ));
         }
-        if run.output_rate > 1.0 / run.dt {
+        if run.output_rate > step_rate * (1.0 + 1e-9) {
             out.push((
                 "analyses.contact.output_rate",
-                format!("{} Hz exceeds the time-step rate {} Hz", run.output_rate, 1.0 / run.dt),
+                format!("{} Hz exceeds the time-step rate {} Hz", run.output_rate, step_rate),
             ));
+        } else {
+            // The output keeps every k-th step: the rate must divide the step rate.
+            let k = step_rate / run.output_rate;
+            if (k - k.round()).abs() > 1e-6 * k {
+                let below = (k.ceil() as usize).max(1);
+                out.push((
+                    "analyses.contact.output_rate",
+                    format!(
+                        "{} Hz does not divide the time-step rate {step_rate} Hz (every k-th step is written): e.g. {} Hz or {} Hz",
+                        run.output_rate,
+                        step_rate / (below.max(2) - 1) as f64,
+                        step_rate / below as f64
+                    ),
+                ));
+            }
         }
         if run.distance / (c.vehicle.speed * run.dt) > 5e6 {
             out.push(("analyses.contact.dt", "more than 5 million time steps".to_string()));
@@ -835,6 +885,22 @@ mod tests {
         paths.sort();
         paths.dedup();
         assert_eq!(paths.len(), PARAMS.len(), "duplicate path in the registry");
+    }
+
+    /// Every allowed value of every choice sets a value that reads back as itself (so no two
+    /// names share a variant and no variant is left without its name).
+    #[test]
+    fn every_choice_round_trips() {
+        for def in PARAMS {
+            if let Kind::Choice(names) = def.kind {
+                for name in names {
+                    let mut c = CaseConfig::default();
+                    let v = Value::Text((*name).into());
+                    (def.set)(&mut c, v.clone());
+                    assert_eq!((def.get)(&c), v, "{}", def.path);
+                }
+            }
+        }
     }
 
     #[test]

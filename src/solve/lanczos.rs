@@ -89,19 +89,33 @@ impl<'a> Pencil<'a> {
         self.symbolic.factor(SparseColMatRef::new(self.k.symbolic(), &values))
     }
 
-    /// Number of eigenvalues below `s` (nudging `s` off an eigenvalue if it hits one).
-    fn count(&self, s: f64) -> Result<(f64, usize)> {
-        let mut s = s;
-        for _ in 0..8 {
+    /// LDLᵀ of K - sigma M, nudging sigma upwards by the relative `nudge` off an eigenvalue if
+    /// a pivot vanishes, at most `SHIFT_TRIES` times: a pencil singular at every shift (a DOF
+    /// with neither stiffness nor mass) ends in the zero pivot's equation, not a hang.
+    fn shifted_near(&self, sigma: f64, nudge: f64) -> Result<(f64, Ldlt<'_>)> {
+        let mut s = sigma;
+        let mut last = 0;
+        for _ in 0..SHIFT_TRIES {
             match self.shifted(s) {
-                Ok(f) => return Ok((s, f.negative)),
-                Err(Error::ZeroPivot { .. }) => s *= 1.0 + 1e-9,
+                Ok(f) => return Ok((s, f)),
+                Err(Error::ZeroPivot { equation }) => {
+                    last = equation;
+                    s = if s == 0.0 { nudge } else { s * (1.0 + nudge) };
+                }
                 Err(e) => return Err(e),
             }
         }
-        Err(Error::Eigen(format!("every shift near {s} hits an eigenvalue")))
+        Err(Error::SingularPencil { equation: last, shift: sigma, tries: SHIFT_TRIES })
+    }
+
+    /// Number of eigenvalues below `s` (nudging `s` off an eigenvalue if it hits one).
+    fn count(&self, s: f64) -> Result<(f64, usize)> {
+        self.shifted_near(s, 1e-9).map(|(s, f)| (s, f.negative))
     }
 }
+
+/// Shifts tried before a zero pivot is taken for a singular pencil.
+const SHIFT_TRIES: usize = 8;
 
 /// All eigenpairs with lambda < lambda_max.
 pub fn modes_below(
@@ -258,14 +272,7 @@ fn refine_inaccurate(pencil: &Pencil, values: &mut [f64], vectors: &mut Mat<f64>
     let refined: Vec<(usize, f64, Vec<f64>)> = inaccurate
         .par_iter()
         .map(|&j| {
-            let mut shift = values[j] * (1.0 + 1e-9);
-            let ldlt = loop {
-                match pencil.shifted(shift) {
-                    Ok(f) => break f,
-                    Err(Error::ZeroPivot { .. }) => shift *= 1.0 + 1e-9,
-                    Err(e) => return Err(e),
-                }
-            };
+            let (_, ldlt) = pencil.shifted_near(values[j] * (1.0 + 1e-9), 1e-9)?;
             let mut x: Vec<f64> = (0..n).map(|i| vectors[(i, j)]).collect();
             let (mut y, mut w) = (vec![0.0; n], Mat::<f64>::zeros(n, 1));
             for _ in 0..2 {
@@ -372,14 +379,7 @@ type Pairs = Vec<(f64, Vec<f64>)>;
 
 fn slice(pencil: &Pencil, a: f64, b: f64, want: usize, seed: u64) -> Result<(Pairs, usize)> {
     let n = pencil.k.nrows();
-    let mut sigma = (0.5 * (a.max(0.0).sqrt() + b.sqrt())).powi(2);
-    let ldlt = loop {
-        match pencil.shifted(sigma) {
-            Ok(f) => break f,
-            Err(Error::ZeroPivot { .. }) => sigma *= 1.0 + 1e-7,
-            Err(e) => return Err(e),
-        }
-    };
+    let (sigma, ldlt) = pencil.shifted_near((0.5 * (a.max(0.0).sqrt() + b.sqrt())).powi(2), 1e-7)?;
     let m = pencil.m.as_ref();
     let max_steps = n.min(4 * want + 80);
     let mut rng = ChaCha8Rng::seed_from_u64(0x5eed ^ seed);

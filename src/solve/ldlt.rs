@@ -28,6 +28,20 @@ pub struct Ldlt<'a> {
     pub negative: usize,
 }
 
+/// The equation (row of the matrix as given) of column `permuted` of the fill-reducing
+/// ordering the factor works in: faer reports pivots in the permuted order.
+fn original_index(symbolic: &SymbolicCholesky<usize>, permuted: usize) -> usize {
+    symbolic.perm().map_or(permuted, |p| p.arrays().0[permuted])
+}
+
+/// The equation of a pivot `permuted` reported by faer's Cholesky of `a` with its default
+/// symbolic analysis (as [`faer::sparse::SparseColMat::sp_cholesky`] does): the analysis is
+/// repeated (it is deterministic) to read its ordering. Only for error reports.
+pub fn cholesky_pivot_equation(a: SparseColMatRef<'_, usize, f64>, permuted: usize) -> usize {
+    factorize_symbolic_cholesky(a.symbolic(), Side::Lower, Default::default(), Default::default())
+        .map_or(permuted, |s| original_index(&s, permuted))
+}
+
 impl LdltSymbolic {
     pub fn new(a: SparseColMatRef<'_, usize, f64>) -> Result<Self> {
         Self::with_threshold(a, SupernodalThreshold::AUTO)
@@ -54,7 +68,9 @@ impl LdltSymbolic {
                 MemStack::new(&mut mem),
                 Default::default(),
             )
-            .map_err(|LdltError::ZeroPivot { index }| Error::ZeroPivot { equation: index })?;
+            .map_err(|LdltError::ZeroPivot { index }| Error::ZeroPivot {
+                equation: original_index(&self.symbolic, index),
+            })?;
         let negative = match self.symbolic.raw() {
             // Column j of the simplicial factor starts with its diagonal, which holds D_j.
             SymbolicCholeskyRaw::Simplicial(s) => s.col_ptr()[..s.ncols()].iter().filter(|&&p| values[p] < 0.0).count(),

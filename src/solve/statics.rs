@@ -15,7 +15,7 @@ impl StaticSolver {
     pub fn new(stiffness: &SparseColMat<usize, f64>) -> Result<Self> {
         let llt = stiffness.sp_cholesky(Side::Lower).map_err(|e| match e {
             faer::sparse::linalg::LltError::Numeric(faer::linalg::solvers::LltError::NonPositivePivot { index }) => {
-                Error::NotPositiveDefinite { equation: index }
+                Error::NotPositiveDefinite { equation: super::ldlt::cholesky_pivot_equation(stiffness.as_ref(), index) }
             }
             other => Error::Assembly(format!("Cholesky factorization failed: {other:?}")),
         })?;

@@ -21,7 +21,7 @@ pub fn load_str(
     read: &dyn Fn(&Path) -> std::result::Result<MeasuredProfile, String>,
 ) -> Result<Plan> {
     let doc = yaml::parse(text).map_err(|message| Error::Yaml { file: file.to_path_buf(), message })?;
-    let spec = spec::read(&doc).map_err(|issues| Error::Spec { file: file.to_path_buf(), issues })?;
+    let (spec, mut issues) = spec::read_partial(&doc);
     let dir = file.parent().unwrap_or(Path::new(""));
     let seen: RefCell<HashMap<String, std::result::Result<Arc<MeasuredProfile>, String>>> = RefCell::default();
     let files = |name: &str| {
@@ -33,5 +33,17 @@ pub fn load_str(
             })
             .clone()
     };
-    plan::plan(&spec, &files).map_err(|issues| Error::Spec { file: file.to_path_buf(), issues })
+    // With problems in the file, the planner's checks still run on what could be read, so that
+    // every problem is reported at once (but not duplicate cases: a dropped value can make two
+    // cases alike).
+    let read_cleanly = issues.is_empty();
+    match plan::plan(&spec, &files) {
+        Ok(plan) if read_cleanly => Ok(plan),
+        Ok(_) => Err(Error::Spec { file: file.to_path_buf(), issues }),
+        Err(more) => {
+            issues.extend(more.into_iter().filter(|i| read_cleanly || !i.message.starts_with("duplicate of case")));
+            issues.sort_by_key(|i| (i.span.line, i.span.column));
+            Err(Error::Spec { file: file.to_path_buf(), issues })
+        }
+    }
 }

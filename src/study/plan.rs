@@ -26,6 +26,8 @@ pub struct Plan {
     pub cases: Vec<Case>,
     /// Paths that vary across the study, in axis order.
     pub varied_paths: Vec<&'static str>,
+    /// Things worth saying that do not stop the study (e.g. a varied parameter no analysis uses).
+    pub warnings: Vec<String>,
 }
 
 /// Canonical text of a case: every parameter (SI, shortest round-trip form) and the analyses.
@@ -86,6 +88,7 @@ pub fn plan(spec: &StudySpec, files: &FileReader) -> Result<Plan, Vec<SpecIssue>
     }
     let total: usize = spec.axes.iter().map(|a| a.alternatives.len()).product();
     let mut cases: Vec<Case> = Vec::with_capacity(total);
+    let mut repeated: Vec<(SpecIssue, Vec<usize>)> = Vec::new();
     let mut choice = vec![0usize; spec.axes.len()];
     for index in 0..total {
         // Mixed-radix counter, last axis fastest.
@@ -99,6 +102,8 @@ pub fn plan(spec: &StudySpec, files: &FileReader) -> Result<Plan, Vec<SpecIssue>
             spec.axes.iter().zip(&choice).flat_map(|(axis, &c)| axis.alternatives[c].iter()).collect();
         let mut config = base.clone();
         apply(&mut config, &settings);
+        let given = |path: &str| settings.iter().any(|s| s.path == path) || spec.base.iter().any(|s| s.path == path);
+        schema::centre_on_track(&mut config, &given);
         let span_of = |path: &str| {
             settings
                 .iter()
@@ -107,19 +112,26 @@ pub fn plan(spec: &StudySpec, files: &FileReader) -> Result<Plan, Vec<SpecIssue>
                 .find(|s| s.path == path)
                 .map_or(spec.span, |s| s.span)
         };
-        let shown = |path: &str| if total > 1 { format!("{path} (case {index})") } else { path.to_string() };
+        let mut per_case: Vec<SpecIssue> = Vec::new();
         let ir = &mut config.irregularity;
         if ir.kind == IrregularityKind::Profile && !ir.profile_file.is_empty() {
             match files(&ir.profile_file) {
                 Ok(p) => ir.profile = Some(p),
                 Err(message) => {
                     let path = "irregularity.profile_file";
-                    issues.push(SpecIssue { span: span_of(path), path: shown(path), message });
+                    per_case.push(SpecIssue { span: span_of(path), path: path.to_string(), message });
                 }
             }
         }
         for (path, message) in schema::cross_check(&config) {
-            issues.push(SpecIssue { span: span_of(path), path: shown(path), message });
+            per_case.push(SpecIssue { span: span_of(path), path: path.to_string(), message });
+        }
+        // The same problem in many cases is one problem: merged, listing its cases.
+        for issue in per_case {
+            match repeated.iter_mut().find(|(i, _): &&mut (SpecIssue, Vec<usize>)| *i == issue) {
+                Some((_, cases)) => cases.push(index),
+                None => repeated.push((issue, vec![index])),
+            }
         }
         let varied =
             varied_paths.iter().map(|&p| (p, (schema::find(p).expect("registry path").get)(&config))).collect();
@@ -134,5 +146,23 @@ pub fn plan(spec: &StudySpec, files: &FileReader) -> Result<Plan, Vec<SpecIssue>
         }
         cases.push(Case { index, id, config, varied });
     }
-    if issues.is_empty() { Ok(Plan { name: spec.name.clone(), cases, varied_paths }) } else { Err(issues) }
+    for (mut issue, which) in repeated {
+        if total > 1 {
+            let list: Vec<String> = which.iter().take(6).map(|i| i.to_string()).collect();
+            let more = if which.len() > 6 { format!(" and {} more", which.len() - 6) } else { String::new() };
+            let word = if which.len() == 1 { "case" } else { "cases" };
+            issue.path = format!("{} ({word} {}{more})", issue.path, list.join(", "));
+        }
+        issues.push(issue);
+    }
+    issues.sort_by_key(|i| (i.span.line, i.span.column));
+    let mut warnings = Vec::new();
+    for &path in &varied_paths {
+        if !cases.iter().any(|c| schema::used_by_analyses(&c.config, path)) {
+            warnings.push(format!(
+                "`{path}` is varied, but no requested analysis uses it: its cases compute the same results under different ids"
+            ));
+        }
+    }
+    if issues.is_empty() { Ok(Plan { name: spec.name.clone(), cases, varied_paths, warnings }) } else { Err(issues) }
 }

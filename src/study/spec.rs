@@ -450,6 +450,13 @@ pub fn convert(kind: Kind, node: &Node) -> Result<Value, String> {
 
 /// Reads a study document. `Err` holds every problem found.
 pub fn read(doc: &Node) -> Result<StudySpec, Vec<SpecIssue>> {
+    let (spec, issues) = read_partial(doc);
+    if issues.is_empty() { Ok(spec) } else { Err(issues) }
+}
+
+/// The study as far as it could be read, and every problem found: the readable settings are
+/// kept so that the planner's checks can run too and report their problems at the same time.
+pub fn read_partial(doc: &Node) -> (StudySpec, Vec<SpecIssue>) {
     let mut r = Reader { issues: Vec::new() };
     let mut spec = StudySpec {
         name: String::new(),
@@ -520,5 +527,5 @@ pub fn read(doc: &Node) -> Result<StudySpec, Vec<SpecIssue>> {
     if spec.analyses.is_empty() && !spec.base.iter().any(|s| s.path.starts_with("analyses.")) {
         r.issue(doc.span, "analyses", format!("no analysis requested; choose from {}", schema::ANALYSES.join(", ")));
     }
-    if r.issues.is_empty() { Ok(spec) } else { Err(r.issues) }
+    (spec, r.issues)
 }
