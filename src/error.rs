@@ -66,11 +66,62 @@ pub enum Error {
     #[error("non-finite result in {what}")]
     NonFinite { what: String },
 
-    #[error("{}: {source}", path.display())]
-    Io { path: PathBuf, source: std::io::Error },
+    /// A file or folder could not be read or written; `action` says what was being done
+    /// (e.g. `create results folder`, `write`, `read`).
+    #[error("cannot {action} {}: {source}", path.display())]
+    Io { action: &'static str, path: PathBuf, source: std::io::Error },
 
-    #[error("{}: cannot write table: {reason}", path.display())]
-    Table { path: PathBuf, reason: String },
+    /// A table could not be encoded or decoded (`action`: `write` or `read`).
+    #[error("cannot {action} table {}: {reason}", path.display())]
+    Table { action: &'static str, path: PathBuf, reason: String },
+
+    /// Another process holds the lock of a results folder.
+    #[error("results folder {} is in use by {holder}; {advice}", dir.display())]
+    Locked { dir: PathBuf, holder: String, advice: &'static str },
+
+    /// The results folder holds the tables of another study.
+    #[error(
+        "results folder {} holds the tables of study `{found}` (its manifest.json), not of `{study}`: choose another --out, or pass --overwrite to replace them",
+        dir.display()
+    )]
+    ForeignStudy { dir: PathBuf, found: String, study: String },
+
+    #[error("cannot start the worker threads: {0}")]
+    ThreadPool(String),
+}
+
+/// What kind of failure an error is, for the caller's exit status.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ErrorKind {
+    /// The study file (or a file it names) cannot be read, or is invalid.
+    Input,
+    /// A computation failed (recorded per case; a whole command does not fail for it).
+    Computation,
+    /// A file or folder of the results (tables, cache) cannot be read or written, or another
+    /// failure of the system.
+    Storage,
+    /// The results folder is locked by another process, or belongs to another study.
+    Conflict,
+}
+
+impl Error {
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            Error::Read { .. } | Error::Yaml { .. } | Error::Spec { .. } | Error::InvalidParameter { .. } => {
+                ErrorKind::Input
+            }
+            Error::TooLarge { .. }
+            | Error::Assembly(_)
+            | Error::NotPositiveDefinite { .. }
+            | Error::ZeroPivot { .. }
+            | Error::Eigen(_)
+            | Error::HarmonicSolve { .. }
+            | Error::StepControl { .. }
+            | Error::NonFinite { .. } => ErrorKind::Computation,
+            Error::Io { .. } | Error::Table { .. } | Error::ThreadPool(_) => ErrorKind::Storage,
+            Error::Locked { .. } | Error::ForeignStudy { .. } => ErrorKind::Conflict,
+        }
+    }
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;

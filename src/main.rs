@@ -1,17 +1,97 @@
 //! The `study` command: thin glue between the command line and the library.
+//!
+//! Exit codes (README, "Commands"): 0 done; 1 a case failed or was not run, or `compare` found
+//! changes; 2 the command line or the study file is invalid (2 is also clap's code for usage
+//! errors); 3 a file or folder of the results (tables, cache) cannot be read or written;
+//! 4 the results folder is locked by another process or belongs to another study.
 
-use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use sha2::{Digest, Sha256};
-use slabtrack::exec::{Event, RunOptions, Shard, StudyReport, collect, explain, run_study};
+use slabtrack::error::ErrorKind;
+use slabtrack::exec::{Event, RunOptions, Shard, StudyReport, collect, run_study};
 use slabtrack::model::{CaseConfig, schema};
 use slabtrack::study::Plan;
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
+
+/// Exit codes.
+const CASES_FAILED: u8 = 1;
+const INVALID_INPUT: u8 = 2;
+const STORAGE: u8 = 3;
+const CONFLICT: u8 = 4;
+
+/// Why a command failed.
+#[derive(Debug)]
+enum Failure {
+    Lib(slabtrack::Error),
+    /// A wrong argument (`--shard`, `--shards`).
+    Usage(String),
+}
+
+impl From<slabtrack::Error> for Failure {
+    fn from(e: slabtrack::Error) -> Self {
+        Failure::Lib(e)
+    }
+}
+
+impl Failure {
+    fn exit_code(&self) -> u8 {
+        match self {
+            Failure::Usage(_) => INVALID_INPUT,
+            Failure::Lib(e) => match e.kind() {
+                ErrorKind::Input => INVALID_INPUT,
+                ErrorKind::Storage | ErrorKind::Computation => STORAGE,
+                ErrorKind::Conflict => CONFLICT,
+            },
+        }
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::Lib(e) => write!(f, "{e}"),
+            Failure::Usage(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+type Result<T, E = Failure> = std::result::Result<T, E>;
+
+/// A line on stdout, for the commands whose work is not the printing (`run`, `collect`): a
+/// closed or full stdout does not stop them.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+/// A line on stderr; a closed stderr is ignored.
+macro_rules! tell {
+    ($($arg:tt)*) => {{
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
+/// Prints what `print` writes to stdout. A reader that went away (`study plan ... | head -1`:
+/// EPIPE) ends the printing quietly; any other failure to write is an error.
+fn emit(print: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<()> {
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    match print(&mut out).and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+            // Drop what is still buffered: writing it would only fail again.
+            let _ = out.into_parts();
+            Ok(())
+        }
+        Err(source) => {
+            Err(slabtrack::Error::Io { action: "write to", path: PathBuf::from("standard output"), source }.into())
+        }
+        Ok(()) => Ok(()),
+    }
+}
 
 #[derive(Parser)]
 #[command(name = "study", version, about = "Parameter studies of slab-track dynamics")]
@@ -47,6 +127,10 @@ enum Command {
         /// tables; `slurm` takes I and N from the Slurm job array. Then `study collect`.
         #[arg(long, value_name = "I/N|slurm")]
         shard: Option<String>,
+        /// Write into a results folder that holds the tables of another study (they are
+        /// replaced).
+        #[arg(long)]
+        overwrite: bool,
     },
     /// Write the tables of a study run in shards, from its cache; cases no shard finished are
     /// marked `not_run` (exit code 1).
@@ -55,6 +139,10 @@ enum Command {
         /// Output folder the shards ran into (default: results/<study name>).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Write into a results folder that holds the tables of another study (they are
+        /// replaced).
+        #[arg(long)]
+        overwrite: bool,
     },
     /// Print a Slurm job-array script that runs the study in shards (submit it with sbatch,
     /// then `study collect`, e.g. as a dependent job: the script's header shows how).
@@ -99,8 +187,7 @@ enum Command {
 }
 
 fn load(spec: &Path) -> Result<(Plan, String)> {
-    let text = std::fs::read_to_string(spec).with_context(|| format!("{}: cannot read", spec.display()))?;
-    let hash: String = Sha256::digest(text.as_bytes()).iter().map(|b| format!("{b:02x}")).collect();
+    let (text, hash) = slabtrack::output::files::read_spec(spec)?;
     Ok((slabtrack::study::load_str(&text, spec, &slabtrack::output::profile::read_profile_csv)?, hash))
 }
 
@@ -109,8 +196,9 @@ fn shell_quote(word: &str) -> String {
     format!("'{}'", word.replace('\'', r"'\''"))
 }
 
-fn options(plan: &Plan, spec: &Path, spec_hash: String, out: Option<PathBuf>) -> RunOptions {
+fn options(plan: &Plan, spec: &Path, spec_hash: String, out: Option<PathBuf>, overwrite: bool) -> RunOptions {
     RunOptions {
+        overwrite,
         out_dir: out.unwrap_or_else(|| Path::new("results").join(&plan.name)),
         provenance: vec![
             ("git_commit".to_string(), slabtrack::GIT_COMMIT.to_string()),
@@ -129,7 +217,7 @@ fn finish(plan: &Plan, report: &StudyReport, quiet: bool) -> ExitCode {
         } else {
             format!("results cached in {} (tables: `study collect`)", report.out_dir.display())
         };
-        println!(
+        say!(
             "{}: {} case(s) ok ({} from cache), {} failed or not run; {tables}",
             plan.name,
             report.ok,
@@ -137,87 +225,113 @@ fn finish(plan: &Plan, report: &StudyReport, quiet: bool) -> ExitCode {
             report.failed.len(),
         );
         if report.modal_bases > 0 {
-            println!(
+            say!(
                 "{}: {} modal basis(es) computed, shared by the cases on the same track",
-                plan.name, report.modal_bases
+                plan.name,
+                report.modal_bases
             );
         }
     }
     if report.failed.is_empty() {
         return ExitCode::SUCCESS;
     }
-    eprintln!("{} case(s) failed:", report.failed.len());
+    tell!("{} case(s) failed:", report.failed.len());
     for (index, id, error) in &report.failed {
-        eprintln!("  case {index} ({id}): {error}");
+        tell!("  case {index} ({id}): {error}");
     }
-    ExitCode::from(1)
+    ExitCode::from(CASES_FAILED)
 }
 
-fn print_comparison(c: &slabtrack::output::compare::Comparison, tolerance: f64) {
-    println!(
+fn print_comparison(
+    o: &mut dyn Write,
+    c: &slabtrack::output::compare::Comparison,
+    tolerance: f64,
+) -> std::io::Result<()> {
+    writeln!(
+        o,
         "{} case(s) matched on the varied parameters; {} only in the old run, {} only in the new",
         c.matched,
         c.only_old.len(),
         c.only_new.len()
-    );
+    )?;
     for k in &c.only_old {
-        println!("  only old: {k}");
+        writeln!(o, "  only old: {k}")?;
     }
     for k in &c.only_new {
-        println!("  only new: {k}");
+        writeln!(o, "  only new: {k}")?;
     }
     for (path, a, b) in &c.parameters {
-        println!("parameter {path}: {a} -> {b}");
+        writeln!(o, "parameter {path}: {a} -> {b}")?;
     }
     for (k, a, b) in &c.status {
-        println!("status {k}: {a} -> {b}");
+        writeln!(o, "status {k}: {a} -> {b}")?;
     }
     if c.changes.is_empty() {
-        println!("no summary changed by more than {tolerance:e} (relative)");
-        return;
+        return writeln!(o, "no summary changed by more than {tolerance:e} (relative)");
     }
-    println!("{:<36} {:>12}  {:>14} {:>14}  case", "summary", "max change", "old", "new");
+    writeln!(o, "{:<36} {:>12}  {:>14} {:>14}  case", "summary", "max change", "old", "new")?;
     let show = |v: Option<f64>| v.map_or("null".to_string(), |x| format!("{x:.6e}"));
     for ch in &c.changes {
-        println!("{:<36} {:>12.3e}  {:>14} {:>14}  {}", ch.column, ch.relative, show(ch.old), show(ch.new), ch.case);
+        writeln!(
+            o,
+            "{:<36} {:>12.3e}  {:>14} {:>14}  {}",
+            ch.column,
+            ch.relative,
+            show(ch.old),
+            show(ch.new),
+            ch.case
+        )?;
     }
+    Ok(())
 }
 
-fn print_params() {
+fn print_params(o: &mut dyn Write) -> std::io::Result<()> {
     let defaults = CaseConfig::default();
-    println!("{:<40} {:<10} {:<16} {:<30} meaning", "path", "unit", "default", "allowed");
+    writeln!(o, "{:<40} {:<10} {:<16} {:<30} meaning", "path", "unit", "default", "allowed")?;
     for def in schema::PARAMS {
         let (unit, range) = def.kind.describe();
-        println!("{:<40} {:<10} {:<16} {:<30} {}", def.path, unit, (def.get)(&defaults).to_string(), range, def.doc);
+        writeln!(
+            o,
+            "{:<40} {:<10} {:<16} {:<30} {}",
+            def.path,
+            unit,
+            (def.get)(&defaults).to_string(),
+            range,
+            def.doc
+        )?;
     }
+    Ok(())
 }
 
-fn print_plan(plan: &Plan) {
-    print!("{:>5}  {:<16}", "case", "case_id");
+fn print_plan(o: &mut dyn Write, plan: &Plan) -> std::io::Result<()> {
+    write!(o, "{:>5}  {:<16}", "case", "case_id")?;
     for p in &plan.varied_paths {
-        print!("  {p}");
+        write!(o, "  {p}")?;
     }
-    println!();
+    writeln!(o)?;
     for c in &plan.cases {
-        print!("{:>5}  {:<16}", c.index, c.id);
+        write!(o, "{:>5}  {:<16}", c.index, c.id)?;
         for (_, v) in &c.varied {
-            print!("  {v}");
+            write!(o, "  {v}")?;
         }
-        println!();
+        writeln!(o)?;
     }
+    Ok(())
 }
 
-/// Progress: a bar on a terminal, a log line every few seconds otherwise, nothing with --quiet.
+/// Progress: a bar on a terminal, a log line every few seconds otherwise, nothing with --quiet
+/// (but for warnings); with --explain, why each case runs.
 struct Progress {
     bar: Option<ProgressBar>,
     log: bool,
+    explain: bool,
     state: Mutex<(usize, usize, usize, usize, Instant)>,
 }
 
 impl Progress {
-    fn new(quiet: bool) -> Self {
+    fn new(quiet: bool, explain: bool) -> Self {
         let tty = std::io::stderr().is_terminal();
-        Progress { bar: None, log: !quiet && !tty, state: Mutex::new((0, 0, 0, 0, Instant::now())) }
+        Progress { bar: None, log: !quiet && !tty, explain, state: Mutex::new((0, 0, 0, 0, Instant::now())) }
             .with_bar(!quiet && tty)
     }
     fn with_bar(mut self, on: bool) -> Self {
@@ -231,10 +345,31 @@ impl Progress {
         }
         self
     }
+    /// A line on stderr, above the bar if there is one.
+    fn line(&self, line: String) {
+        match &self.bar {
+            Some(b) => b.println(line),
+            None => tell!("{line}"),
+        }
+    }
     fn event(&self, e: Event) {
         let mut s = self.state.lock().expect("progress lock");
         let (done, total, cached, failed, last_log) = &mut *s;
         match e {
+            Event::Planned { case, reason } => {
+                if self.explain {
+                    let line = format!("case {:>4} {}: {}", case.index, case.id, reason.describe());
+                    match &self.bar {
+                        Some(b) => b.suspend(|| say!("{line}")),
+                        None => say!("{line}"),
+                    }
+                }
+                return;
+            }
+            Event::Warning(w) => {
+                self.line(format!("warning: {w}"));
+                return;
+            }
             Event::Start { total: t, cached: c } => {
                 (*total, *cached, *done) = (t, c, c);
                 if let Some(b) = &self.bar {
@@ -242,18 +377,15 @@ impl Progress {
                     b.set_position(c as u64);
                 }
                 if self.log {
-                    eprintln!("study: {t} case(s), {c} cached, {} to run", t - c);
+                    tell!("study: {t} case(s), {c} cached, {} to run", t - c);
                 }
             }
             Event::Finished { case, error, .. } => {
                 *done += 1;
                 if let Some(err) = error {
                     *failed += 1;
-                    let line = format!("case {} ({}) failed: {err}", case.index, case.id);
-                    match &self.bar {
-                        Some(b) => b.println(line),
-                        None if self.log => eprintln!("{line}"),
-                        None => {}
+                    if self.bar.is_some() || self.log {
+                        self.line(format!("case {} ({}) failed: {err}", case.index, case.id));
                     }
                 }
             }
@@ -264,7 +396,7 @@ impl Progress {
             b.set_message(msg);
         } else if self.log && (last_log.elapsed() > Duration::from_secs(10) || *done == *total) {
             *last_log = Instant::now();
-            eprintln!("study: {done}/{total} done, {msg}");
+            tell!("study: {done}/{total} done, {msg}");
         }
     }
     fn finish(&self) {
@@ -274,14 +406,83 @@ impl Progress {
     }
 }
 
+/// An I/O error of the command itself (not of the library), with what it was doing.
+fn io_error<'a>(action: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -> Failure + 'a {
+    move |source| slabtrack::Error::Io { action, path: path.to_path_buf(), source }.into()
+}
+
+fn slurm_script(
+    spec: &Path,
+    shards: usize,
+    out: Option<PathBuf>,
+    cpus_per_task: usize,
+    time: &str,
+    mem: &str,
+    partition: Option<String>,
+) -> Result<String> {
+    let (plan, _) = load(spec)?;
+    if !(1..=plan.cases.len()).contains(&shards) {
+        return Err(Failure::Usage(format!(
+            "--shards {shards}: needs 1 to {} (the number of cases)",
+            plan.cases.len()
+        )));
+    }
+    let out = out.unwrap_or_else(|| Path::new("results").join(&plan.name));
+    let out = std::path::absolute(&out).map_err(io_error("resolve", &out))?;
+    let logs = out.join("slurm");
+    slabtrack::output::files::create_dir(&logs, "create log folder")?;
+    let exe = std::env::current_exe().map_err(io_error("locate", Path::new("the study executable")))?;
+    let spec = std::path::absolute(spec).map_err(io_error("resolve", spec))?;
+    let q = |p: &Path| shell_quote(&p.display().to_string());
+    let run = format!("{} run {} --out {}", q(&exe), q(&spec), q(&out));
+    let collect = format!("{} collect {} --out {}", q(&exe), q(&spec), q(&out));
+    Ok(format!(
+        concat!(
+            "#!/bin/bash\n",
+            "# slabtrack study `{name}`: {cases} case(s) in {shards} shard(s) (case i runs in task i mod {shards}).\n",
+            "# Submit, then collect the tables once every task has ended:\n",
+            "#   jid=$(sbatch --parsable this_script.sh)\n",
+            "#   sbatch --dependency=afterany:$jid --wrap \"{collect}\"\n",
+            "# A task cut off by its time limit leaves its finished cases in the cache: resubmit, and\n",
+            "# only what is missing runs.\n",
+            "#SBATCH --job-name=slabtrack-{name}\n",
+            "#SBATCH --array=0-{last}\n",
+            "#SBATCH --cpus-per-task={cpus}\n",
+            "#SBATCH --time={time}\n",
+            "#SBATCH --mem={mem}\n",
+            "{partition}",
+            "#SBATCH --output={log}\n",
+            "srun {run} --shard slurm -j \"$SLURM_CPUS_PER_TASK\" --quiet\n",
+        ),
+        name = plan.name,
+        cases = plan.cases.len(),
+        shards = shards,
+        collect = collect,
+        last = shards - 1,
+        cpus = cpus_per_task,
+        time = time,
+        mem = mem,
+        partition = partition.map(|p| format!("#SBATCH --partition={p}\n")).unwrap_or_default(),
+        // #SBATCH lines are split like a command line: quote a path with spaces.
+        log = {
+            let log = format!("{}/%A_%a.log", logs.display());
+            if log.contains(char::is_whitespace) { format!("\"{log}\"") } else { log }
+        },
+        run = run,
+    ))
+}
+
 fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
-        Command::Params => print_params(),
+        Command::Params => emit(print_params)?,
         Command::Check { spec } => {
             let (plan, _) = load(&spec)?;
-            println!("{}: ok, {} case(s)", spec.display(), plan.cases.len());
+            emit(|o| writeln!(o, "{}: ok, {} case(s)", spec.display(), plan.cases.len()))?;
         }
-        Command::Plan { spec } => print_plan(&load(&spec)?.0),
+        Command::Plan { spec } => {
+            let plan = load(&spec)?.0;
+            emit(|o| print_plan(o, &plan))?;
+        }
         Command::Summary { results } => {
             // SAFETY: no other thread exists yet; polars reads these when it formats the table.
             unsafe {
@@ -296,84 +497,36 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     }
                 }
             }
-            println!("{}", slabtrack::output::summary::cases(&results)?);
+            let table = slabtrack::output::summary::cases(&results)?;
+            emit(|o| writeln!(o, "{table}"))?;
         }
         Command::Compare { old, new, tolerance } => {
             let c = slabtrack::output::compare::compare(&old, &new, tolerance)?;
-            print_comparison(&c, tolerance);
-            return Ok(if c.identical() { ExitCode::SUCCESS } else { ExitCode::from(1) });
+            emit(|o| print_comparison(o, &c, tolerance))?;
+            return Ok(if c.identical() { ExitCode::SUCCESS } else { ExitCode::from(CASES_FAILED) });
         }
-        Command::Collect { spec, out } => {
+        Command::Collect { spec, out, overwrite } => {
             let (plan, spec_hash) = load(&spec)?;
-            let opts = options(&plan, &spec, spec_hash, out);
-            return Ok(finish(&plan, &collect(&plan, &opts)?, false));
+            let opts = options(&plan, &spec, spec_hash, out, overwrite);
+            let progress = Progress::new(true, false);
+            return Ok(finish(&plan, &collect(&plan, &opts, &|e| progress.event(e))?, false));
         }
         Command::Slurm { spec, shards, out, cpus_per_task, time, mem, partition } => {
-            let (plan, _) = load(&spec)?;
-            anyhow::ensure!(
-                (1..=plan.cases.len()).contains(&shards),
-                "--shards {shards}: needs 1 to {} (the number of cases)",
-                plan.cases.len()
-            );
-            let out = std::path::absolute(out.unwrap_or_else(|| Path::new("results").join(&plan.name)))?;
-            let logs = out.join("slurm");
-            std::fs::create_dir_all(&logs).with_context(|| format!("{}: cannot create", logs.display()))?;
-            let (exe, spec) = (std::env::current_exe()?, std::path::absolute(&spec)?);
-            let q = |p: &Path| shell_quote(&p.display().to_string());
-            let run = format!("{} run {} --out {}", q(&exe), q(&spec), q(&out));
-            let collect = format!("{} collect {} --out {}", q(&exe), q(&spec), q(&out));
-            print!(
-                concat!(
-                    "#!/bin/bash\n",
-                    "# slabtrack study `{name}`: {cases} case(s) in {shards} shard(s) (case i runs in task i mod {shards}).\n",
-                    "# Submit, then collect the tables once every task has ended:\n",
-                    "#   jid=$(sbatch --parsable this_script.sh)\n",
-                    "#   sbatch --dependency=afterany:$jid --wrap \"{collect}\"\n",
-                    "# A task cut off by its time limit leaves its finished cases in the cache: resubmit, and\n",
-                    "# only what is missing runs.\n",
-                    "#SBATCH --job-name=slabtrack-{name}\n",
-                    "#SBATCH --array=0-{last}\n",
-                    "#SBATCH --cpus-per-task={cpus}\n",
-                    "#SBATCH --time={time}\n",
-                    "#SBATCH --mem={mem}\n",
-                    "{partition}",
-                    "#SBATCH --output={log}\n",
-                    "srun {run} --shard slurm -j \"$SLURM_CPUS_PER_TASK\" --quiet\n",
-                ),
-                name = plan.name,
-                cases = plan.cases.len(),
-                shards = shards,
-                collect = collect,
-                last = shards - 1,
-                cpus = cpus_per_task,
-                time = time,
-                mem = mem,
-                partition = partition.map(|p| format!("#SBATCH --partition={p}\n")).unwrap_or_default(),
-                // #SBATCH lines are split like a command line: quote a path with spaces.
-                log = {
-                    let log = format!("{}/%A_%a.log", logs.display());
-                    if log.contains(char::is_whitespace) { format!("\"{log}\"") } else { log }
-                },
-                run = run,
-            );
+            let script = slurm_script(&spec, shards, out, cpus_per_task, &time, &mem, partition)?;
+            emit(|o| o.write_all(script.as_bytes()))?;
         }
-        Command::Run { spec, out, jobs, force, fail_fast, explain: why, quiet, shard } => {
+        Command::Run { spec, out, jobs, force, fail_fast, explain, quiet, shard, overwrite } => {
             let (plan, spec_hash) = load(&spec)?;
-            let mut opts = options(&plan, &spec, spec_hash, out);
+            let mut opts = options(&plan, &spec, spec_hash, out, overwrite);
             opts.threads = jobs;
             opts.force = force;
             opts.fail_fast = fail_fast;
             opts.shard =
-                shard.map(|s| Shard::parse(&s, |k| std::env::var(k).ok())).transpose().map_err(anyhow::Error::msg)?;
-            if why {
-                for (case, reason) in plan.cases.iter().zip(explain(&plan, &opts)?) {
-                    println!("case {:>4} {}: {}", case.index, case.id, reason.describe());
-                }
-            }
-            let progress = Progress::new(quiet);
-            let report = run_study(&plan, &opts, &|e| progress.event(e))?;
+                shard.map(|s| Shard::parse(&s, |k| std::env::var(k).ok())).transpose().map_err(Failure::Usage)?;
+            let progress = Progress::new(quiet, explain);
+            let report = run_study(&plan, &opts, &|e| progress.event(e));
             progress.finish();
-            return Ok(finish(&plan, &report, quiet));
+            return Ok(finish(&plan, &report?, quiet));
         }
     }
     Ok(ExitCode::SUCCESS)
@@ -383,8 +536,8 @@ fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::from(2)
+            tell!("error: {e}");
+            ExitCode::from(e.exit_code())
         }
     }
 }

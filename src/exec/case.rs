@@ -337,6 +337,19 @@ fn contact_analysis(
     Ok(())
 }
 
+/// Every long table a case can produce, in the order of the analyses (with `cases`, the
+/// tables a results folder can hold; a rerun removes those it did not write).
+pub const TABLES: &[&str] = &[
+    "foundation",
+    "modes",
+    "track_stiffness",
+    "receptance",
+    "contact_force",
+    "contact_spectrum",
+    "slab_moment",
+    "foundation_force",
+];
+
 /// Runs one case. Pure: the same configuration gives the same output (the store only shares
 /// work between cases with the same track).
 pub fn run_case(config: &CaseConfig, store: &ModalStore) -> Result<CaseOutput> {
@@ -420,5 +433,30 @@ mod tests {
         }
         assert_eq!(store.computed(), 2);
         assert!(store.entries.lock().unwrap().is_empty());
+    }
+
+    /// With every analysis on, a case writes only tables of [`TABLES`] (so a rerun that drops
+    /// an analysis knows which files to remove).
+    #[test]
+    fn every_table_is_known() {
+        let mut c = CaseConfig::default();
+        c.track.geometry.bays = 20;
+        c.modes.f_max = 300.0;
+        c.analyses.modes = true;
+        c.analyses.track_stiffness = Some(crate::model::analyses::StiffnessWindow { first_seat: 5, last_seat: 6 });
+        c.analyses.receptance = Some(ReceptanceSettings { seat: 10, f_max: 50.0, f_step: 25.0, ..Default::default() });
+        c.analyses.contact = Some(ContactSettings {
+            distance: 1.0,
+            dt: 1e-4,
+            output_rate: 1000.0,
+            margin: 0.1,
+            method: ContactMethod::Direct,
+            slab_response: true,
+            ..Default::default()
+        });
+        let out = run_case(&c, &ModalStore::for_cases([&c])).unwrap();
+        let names: Vec<&str> = out.tables.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(names.len(), TABLES.len(), "{names:?}");
+        assert!(names.iter().all(|n| TABLES.contains(n)), "{names:?}");
     }
 }

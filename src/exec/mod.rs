@@ -5,4 +5,4 @@ pub mod case;
 pub mod runner;
 
 pub use case::{CaseOutput, ModalStore, run_case};
-pub use runner::{Event, Reason, RunOptions, Shard, StudyReport, collect, explain, run_study};
+pub use runner::{Event, Reason, RunOptions, Shard, StudyReport, Warning, collect, explain, run_study};

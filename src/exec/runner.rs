@@ -6,15 +6,21 @@
 //! A study too big for one machine runs as a Slurm job array: each task runs one shard (the
 //! cases with index = I mod N) into the shared cache and writes no tables; [`collect`] then
 //! assembles the tables from the cache, marking the cases no shard finished.
+//!
+//! The results folder is locked while a command works in it: exclusively by a run that writes
+//! tables and by [`collect`], shared by the shards (which run at the same time, writing only
+//! into the cache). Cached results are verified against their checksums before they are
+//! used; a damaged one is recomputed (by a run) or reported `not_run` (by [`collect`]).
 
-use super::case::{ModalStore, run_case};
+use super::case::{ModalStore, TABLES, run_case};
 use crate::error::{Error, Result};
 use crate::model::schema::{self, Value};
-use crate::output::cache::{Cache, Cleanup};
+use crate::output::cache::{Cache, Cleanup, Damage, Entry};
+use crate::output::folder::{self, Access, FolderLock, Owner};
 use crate::output::{self, CaseOutput, Scalar, Table};
 use crate::study::{Case, Plan};
 use rayon::prelude::*;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
@@ -31,6 +37,8 @@ pub struct RunOptions {
     pub provenance: Vec<(String, String)>,
     /// Run only this shard of the cases, into the cache, without writing tables.
     pub shard: Option<Shard>,
+    /// Write into a results folder that holds the tables of another study.
+    pub overwrite: bool,
 }
 
 /// Shard `index` of `count`: the cases whose index is `index` modulo `count` (round robin, so
@@ -70,19 +78,52 @@ impl Shard {
 }
 
 /// Why a case runs or not.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Reason {
     Cached,
     NotCached,
     Forced,
+    /// Its cache entry is damaged (a file truncated, changed or missing, or an entry of an
+    /// older version without checksums): it runs again.
+    Damaged(Damage),
 }
 
 impl Reason {
-    pub fn describe(self) -> &'static str {
+    pub fn describe(&self) -> String {
         match self {
-            Reason::Cached => "cached: a result for exactly these parameters exists, not run",
-            Reason::NotCached => "runs: no cached result for these parameters (new or changed case)",
-            Reason::Forced => "runs: --force",
+            Reason::Cached => "cached: a result for exactly these parameters exists and verifies, not run".to_string(),
+            Reason::NotCached => "runs: no cached result for these parameters (new or changed case)".to_string(),
+            Reason::Forced => "runs: --force".to_string(),
+            Reason::Damaged(d) => format!("runs: the cached result is damaged ({d}), so it is recomputed"),
+        }
+    }
+}
+
+/// Something the user should know that does not stop the command.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Warning {
+    /// A cached result failed its verification; `action` says what becomes of the case.
+    DamagedEntry { index: usize, id: String, damage: Damage, action: &'static str },
+    /// The file system of the results folder has no locks.
+    NoLock { dir: PathBuf, reason: String },
+    /// The folder's `manifest.json` cannot be read (the study it belongs to is unknown).
+    UnreadableManifest { path: PathBuf, reason: String },
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Warning::DamagedEntry { index, id, damage, action } => {
+                write!(f, "case {index} ({id}): the cached result is damaged: {damage}; {action}")
+            }
+            Warning::NoLock { dir, reason } => write!(
+                f,
+                "cannot lock results folder {} ({reason}); going on without the lock: run no other command on it meanwhile",
+                dir.display()
+            ),
+            Warning::UnreadableManifest { path, reason } => {
+                write!(f, "{}: cannot be read ({reason}); it is rewritten", path.display())
+            }
         }
     }
 }
@@ -90,8 +131,21 @@ impl Reason {
 /// What the runner reports while it works.
 #[derive(Debug, Clone)]
 pub enum Event<'a> {
-    Start { total: usize, cached: usize },
-    Finished { case: &'a Case, elapsed_s: f64, error: Option<&'a str> },
+    /// Why a case of the run will run or be taken from the cache (once per case, first).
+    Planned {
+        case: &'a Case,
+        reason: &'a Reason,
+    },
+    Warning(Warning),
+    Start {
+        total: usize,
+        cached: usize,
+    },
+    Finished {
+        case: &'a Case,
+        elapsed_s: f64,
+        error: Option<&'a str>,
+    },
 }
 
 /// What became of a case.
@@ -144,18 +198,21 @@ pub struct StudyReport {
     pub tables_written: bool,
 }
 
-/// Why each case of the plan would run, given the cache in `opts.out_dir`.
+fn reason(cache: &Cache, case: &Case, force: bool) -> Reason {
+    if force {
+        return Reason::Forced;
+    }
+    match cache.check(&case.id) {
+        Entry::Valid(()) => Reason::Cached,
+        Entry::Missing => Reason::NotCached,
+        Entry::Damaged(d) => Reason::Damaged(d),
+    }
+}
+
+/// Why each case of the plan would run, given the cache in `opts.out_dir` (verified).
 pub fn explain(plan: &Plan, opts: &RunOptions) -> Result<Vec<Reason>> {
     let cache = Cache::open(&opts.out_dir, Cleanup::Nothing)?;
-    Ok(plan
-        .cases
-        .iter()
-        .map(|c| match (opts.force, cache.contains(&c.id)) {
-            (true, _) => Reason::Forced,
-            (false, true) => Reason::Cached,
-            (false, false) => Reason::NotCached,
-        })
-        .collect())
+    Ok(plan.cases.par_iter().map(|c| reason(&cache, c, opts.force)).collect())
 }
 
 fn compute(case: &Case, store: &ModalStore) -> (std::result::Result<CaseOutput, String>, f64) {
@@ -168,41 +225,93 @@ fn compute(case: &Case, store: &ModalStore) -> (std::result::Result<CaseOutput, 
     (outcome.map_err(|e| e.to_string()), start.elapsed().as_secs_f64())
 }
 
+/// Creates the results folder, takes its lock and checks that it is this study's (or free).
+fn open_folder(
+    plan: &Plan,
+    opts: &RunOptions,
+    access: Access,
+    command: &str,
+    on_event: &(dyn Fn(Event) + Sync),
+) -> Result<FolderLock> {
+    let dir = &opts.out_dir;
+    output::files::create_dir(dir, "create results folder")?;
+    let lock = folder::lock(dir, access, &format!("{command} of study `{}`", plan.name))?;
+    if let Some(reason) = &lock.unsupported {
+        on_event(Event::Warning(Warning::NoLock { dir: dir.clone(), reason: reason.clone() }));
+    }
+    match folder::owner(dir) {
+        Owner::Study(found) if found != plan.name && !opts.overwrite => {
+            return Err(Error::ForeignStudy { dir: dir.clone(), found, study: plan.name.clone() });
+        }
+        Owner::Unreadable { path, reason } => on_event(Event::Warning(Warning::UnreadableManifest { path, reason })),
+        _ => {}
+    }
+    Ok(lock)
+}
+
+fn damaged(case: &Case, damage: Damage, action: &'static str) -> Event<'static> {
+    Event::Warning(Warning::DamagedEntry { index: case.index, id: case.id.clone(), damage, action })
+}
+
 /// Runs the study (or `opts.shard` of it) and, unless sharded, writes the tables.
 pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Sync)) -> Result<StudyReport> {
     crate::solve::sequential_kernels();
-    output::files::create_dir(&opts.out_dir)?;
+    let (access, command) = match opts.shard {
+        Some(_) => (Access::Shared, "`study run --shard`"),
+        None => (Access::Exclusive, "`study run`"),
+    };
+    let _lock = open_folder(plan, opts, access, command, on_event)?;
     let cleanup = if opts.shard.is_some() { Cleanup::Nothing } else { Cleanup::Leftovers };
     if cleanup == Cleanup::Leftovers {
         output::files::remove_partial_files(&opts.out_dir)?;
     }
     let cache = Cache::open(&opts.out_dir, cleanup)?;
-    let selected: Vec<(&Case, Reason)> = plan
-        .cases
-        .iter()
-        .zip(explain(plan, opts)?)
-        .filter(|(c, _)| opts.shard.is_none_or(|s| s.selects(c.index)))
-        .collect();
-    let cached = selected.iter().filter(|(_, r)| *r == Reason::Cached).count();
-    on_event(Event::Start { total: selected.len(), cached });
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(n) = opts.threads {
         builder = builder.num_threads(n);
     }
-    let pool = builder.build().map_err(|e| Error::Assembly(format!("thread pool: {e}")))?;
+    let pool = builder.build().map_err(|e| Error::ThreadPool(e.to_string()))?;
+    let chosen: Vec<&Case> = plan.cases.iter().filter(|c| opts.shard.is_none_or(|s| s.selects(c.index))).collect();
+    let reasons: Vec<Reason> = pool.install(|| chosen.par_iter().map(|c| reason(&cache, c, opts.force)).collect());
+    let selected: Vec<(&Case, Reason)> = chosen.into_iter().zip(reasons).collect();
+    for (case, reason) in &selected {
+        on_event(Event::Planned { case, reason });
+        if let Reason::Damaged(d) = reason {
+            on_event(damaged(case, d.clone(), "recomputing it"));
+        }
+    }
+    let cached = selected.iter().filter(|(_, r)| *r == Reason::Cached).count();
+    on_event(Event::Start { total: selected.len(), cached });
     let stop = AtomicBool::new(false);
     let store = ModalStore::for_cases(selected.iter().filter(|(_, r)| *r != Reason::Cached).map(|(c, _)| &c.config));
-    let run_one = |&(case, reason): &(&Case, Reason)| -> Result<CaseResult> {
-        let (outcome, elapsed_s, was_cached) = if reason == Reason::Cached {
-            let (out, elapsed) = cache.load(&case.id)?;
-            (Outcome::Done(out), elapsed, true)
-        } else if stop.load(Ordering::SeqCst) {
-            (Outcome::NotRun("not run: --fail-fast stopped the study after a failure".to_string()), 0.0, false)
+    let run_one = |(case, reason): &(&Case, Reason)| -> Result<CaseResult> {
+        let case: &Case = case;
+        if *reason == Reason::Cached {
+            match cache.load(&case.id) {
+                Entry::Valid((out, elapsed)) => {
+                    let outcome = Outcome::Done(out);
+                    return Ok(CaseResult {
+                        index: case.index,
+                        id: case.id.clone(),
+                        elapsed_s: elapsed,
+                        cached: true,
+                        outcome,
+                    });
+                }
+                // Changed since it was verified (by another process, or on the disk).
+                Entry::Damaged(d) => on_event(damaged(case, d, "recomputing it")),
+                Entry::Missing => {
+                    on_event(damaged(case, Damage { file: ".".into(), problem: "vanished".into() }, "recomputing it"))
+                }
+            }
+        }
+        let (outcome, elapsed_s) = if stop.load(Ordering::SeqCst) {
+            (Outcome::NotRun("not run: --fail-fast stopped the study after a failure".to_string()), 0.0)
         } else {
             let (outcome, elapsed) = compute(case, &store);
             let outcome = match outcome {
                 Ok(out) => {
-                    cache.store(&case.id, &out, elapsed)?;
+                    cache.store(&case.id, &out, elapsed, opts.force)?;
                     Outcome::Done(out)
                 }
                 Err(e) => {
@@ -214,9 +323,9 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
                 }
             };
             on_event(Event::Finished { case, elapsed_s: elapsed, error: outcome.error() });
-            (outcome, elapsed, false)
+            (outcome, elapsed)
         };
-        Ok(CaseResult { index: case.index, id: case.id.clone(), elapsed_s, cached: was_cached, outcome })
+        Ok(CaseResult { index: case.index, id: case.id.clone(), elapsed_s, cached: false, outcome })
     };
     let results: Vec<CaseResult> = pool.install(|| selected.par_iter().map(run_one).collect::<Result<_>>())?;
     if opts.shard.is_none() {
@@ -226,25 +335,31 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
 }
 
 /// Writes the tables of a study from its cache (after the shards of a job array have run):
-/// cases with a result are `ok`, those whose last run failed `failed`, the others `not_run`.
-pub fn collect(plan: &Plan, opts: &RunOptions) -> Result<StudyReport> {
-    let cache = Cache::open(&opts.out_dir, Cleanup::Leftovers)?;
+/// cases with a result that verifies are `ok`, those whose last run failed `failed`, the others
+/// `not_run` (a damaged result too, with a warning: the next run recomputes it).
+pub fn collect(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Sync)) -> Result<StudyReport> {
+    let _lock = open_folder(plan, opts, Access::Exclusive, "`study collect`", on_event)?;
     output::files::remove_partial_files(&opts.out_dir)?;
-    let results = plan
+    let cache = Cache::open(&opts.out_dir, Cleanup::Leftovers)?;
+    let results: Vec<CaseResult> = plan
         .cases
-        .iter()
+        .par_iter()
         .map(|case| {
-            let (outcome, elapsed_s) = if cache.contains(&case.id) {
-                let (out, elapsed) = cache.load(&case.id)?;
-                (Outcome::Done(out), elapsed)
-            } else if let Some((error, elapsed)) = cache.failure(&case.id)? {
-                (Outcome::Failed(error), elapsed)
-            } else {
-                (Outcome::NotRun("not run: no shard has finished this case".to_string()), 0.0)
+            let (outcome, elapsed_s) = match cache.load(&case.id) {
+                Entry::Valid((out, elapsed)) => (Outcome::Done(out), elapsed),
+                Entry::Damaged(d) => {
+                    let error = format!("not run: the cached result is damaged ({d}); `study run` recomputes it");
+                    on_event(damaged(case, d, "not collected (`not_run`; `study run` recomputes it)"));
+                    (Outcome::NotRun(error), 0.0)
+                }
+                Entry::Missing => match cache.failure(&case.id) {
+                    Some((error, elapsed)) => (Outcome::Failed(error), elapsed),
+                    None => (Outcome::NotRun("not run: no shard has finished this case".to_string()), 0.0),
+                },
             };
-            Ok(CaseResult { index: case.index, id: case.id.clone(), elapsed_s, cached: true, outcome })
+            CaseResult { index: case.index, id: case.id.clone(), elapsed_s, cached: true, outcome }
         })
-        .collect::<Result<Vec<_>>>()?;
+        .collect();
     write_tables(plan, &results, opts)?;
     let cached = results.iter().filter(|r| matches!(r.outcome, Outcome::Done(_))).count();
     Ok(report(&results, cached, 0, opts, true))
@@ -296,8 +411,9 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
         ("study".to_string(), plan.name.clone()),
     ];
     meta.extend(opts.provenance.iter().cloned());
+    let dir: &Path = &opts.out_dir;
     let records: Vec<_> = plan.cases.iter().zip(results).map(|(c, r)| case_record(c, r)).collect();
-    output::parquet::write(&opts.out_dir.join("cases.parquet"), &Table::from_records(&records), &meta)?;
+    output::parquet::write(&dir.join("cases.parquet"), &Table::from_records(&records), &meta)?;
     let mut long: Vec<(&str, Table)> = Vec::new();
     for r in results {
         let Outcome::Done(out) = &r.outcome else { continue };
@@ -310,8 +426,11 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
         }
     }
     for (name, table) in &long {
-        output::parquet::write(&opts.out_dir.join(format!("{name}.parquet")), table, &meta)?;
+        output::parquet::write(&dir.join(format!("{name}.parquet")), table, &meta)?;
     }
+    let written: Vec<String> = std::iter::once("cases").chain(long.iter().map(|(n, _)| *n)).map(String::from).collect();
+    let known: Vec<&str> = std::iter::once("cases").chain(TABLES.iter().copied()).collect();
+    folder::remove_stale_tables(dir, &written, &known)?;
     let cases: Vec<serde_json::Value> = plan
         .cases
         .iter()
@@ -332,7 +451,8 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
     let provenance: serde_json::Map<String, serde_json::Value> =
         meta.iter().map(|(k, v)| (k.clone(), serde_json::Value::String(v.clone()))).collect();
     let manifest = serde_json::json!({
-        "tool": "slabtrack", "provenance": provenance, "varied": plan.varied_paths, "cases": cases,
+        "tool": "slabtrack", "study": plan.name, "provenance": provenance, "varied": plan.varied_paths,
+        "tables": written, "cases": cases,
     });
-    output::files::write_json(&opts.out_dir.join("manifest.json"), &manifest)
+    output::files::write_json(&dir.join("manifest.json"), &manifest)
 }

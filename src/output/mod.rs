@@ -1,8 +1,10 @@
-//! The only layer that touches files: Parquet tables, written atomically.
+//! The only layer that touches files: Parquet tables, written atomically; the case cache; the
+//! results folder's lock and manifest.
 
 pub mod cache;
 pub mod compare;
 pub mod files;
+pub mod folder;
 pub mod parquet;
 pub mod profile;
 pub mod summary;

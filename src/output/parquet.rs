@@ -1,5 +1,6 @@
-//! Writes a [`Table`] as a Parquet file: to a temporary file in the same folder, then renamed,
-//! so a reader never sees a half-written table (a crash leaves only a `.tmp` file behind).
+//! Writes a [`Table`] as a Parquet file: to a temporary file of a unique name in the same
+//! folder, then renamed, so a reader never sees a half-written table (a crash leaves only a
+//! `.tmp` file behind), and concurrent writers never share a temporary file.
 
 use super::table::{Column, Table};
 use crate::error::{Error, Result};
@@ -30,32 +31,38 @@ fn to_arrow(table: &Table) -> Result<RecordBatch, arrow::error::ArrowError> {
     RecordBatch::try_new(Arc::new(Schema::new(fields)), arrays)
 }
 
-/// Writes `table` to `path` atomically, with `metadata` as Parquet key–value metadata.
-pub fn write(path: &Path, table: &Table, metadata: &[(String, String)]) -> Result<()> {
-    let fail = |reason: String| Error::Table { path: path.to_path_buf(), reason };
+/// Encodes `table` as Parquet (zstd), with `metadata` as key–value metadata; `path` names it
+/// in errors.
+pub fn encode(path: &Path, table: &Table, metadata: &[(String, String)]) -> Result<Vec<u8>> {
+    let fail = |reason: String| Error::Table { action: "write", path: path.to_path_buf(), reason };
     let batch = to_arrow(table).map_err(|e| fail(e.to_string()))?;
     let props = WriterProperties::builder()
         .set_compression(Compression::ZSTD(ZstdLevel::try_new(3).map_err(|e| fail(e.to_string()))?))
         .set_key_value_metadata(Some(metadata.iter().map(|(k, v)| KeyValue::new(k.clone(), v.clone())).collect()))
         .build();
-    let tmp = path.with_extension("parquet.tmp");
-    let io = |source| Error::Io { path: tmp.clone(), source };
-    let file = std::fs::File::create(&tmp).map_err(io)?;
-    let mut writer = ArrowWriter::try_new(file, batch.schema(), Some(props)).map_err(|e| fail(e.to_string()))?;
+    let mut writer = ArrowWriter::try_new(Vec::new(), batch.schema(), Some(props)).map_err(|e| fail(e.to_string()))?;
     writer.write(&batch).map_err(|e| fail(e.to_string()))?;
-    let file = writer.into_inner().map_err(|e| fail(e.to_string()))?;
-    file.sync_all().map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(|source| Error::Io { path: path.to_path_buf(), source })
+    writer.into_inner().map_err(|e| fail(e.to_string()))
+}
+
+/// Writes `table` to `path` atomically, with `metadata` as Parquet key–value metadata.
+pub fn write(path: &Path, table: &Table, metadata: &[(String, String)]) -> Result<()> {
+    super::files::write_atomic(path, &encode(path, table, metadata)?)
 }
 
 /// Reads a table written by [`write`] (Float64, Int64 and Utf8 columns).
 pub fn read(path: &Path) -> Result<Table> {
+    decode(path, std::fs::read(path).map_err(super::files::io("read", path))?)
+}
+
+/// Decodes the bytes of a Parquet file read from `path` (which names it in errors).
+pub fn decode(path: &Path, bytes: Vec<u8>) -> Result<Table> {
     use arrow::array::Array;
     use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-    let fail = |reason: String| Error::Table { path: path.to_path_buf(), reason };
-    let file = std::fs::File::open(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
-    let reader =
-        ParquetRecordBatchReaderBuilder::try_new(file).and_then(|b| b.build()).map_err(|e| fail(e.to_string()))?;
+    let fail = |reason: String| Error::Table { action: "read", path: path.to_path_buf(), reason };
+    let reader = ParquetRecordBatchReaderBuilder::try_new(bytes::Bytes::from(bytes))
+        .and_then(|b| b.build())
+        .map_err(|e| fail(e.to_string()))?;
     let mut table = Table::default();
     for batch in reader {
         let batch = batch.map_err(|e| fail(e.to_string()))?;

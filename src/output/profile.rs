@@ -3,7 +3,6 @@
 //! starting with `#` are comments.
 
 use crate::model::vehicle::MeasuredProfile;
-use sha2::{Digest, Sha256};
 use std::path::Path;
 
 /// Reads and checks a profile; the error names the line and what is wrong.
@@ -44,7 +43,7 @@ fn parse(bytes: &[u8]) -> Result<MeasuredProfile, String> {
     if x.len() < 2 {
         return Err(format!("needs at least two samples, found {}", x.len()));
     }
-    let sha256 = Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect();
+    let sha256 = super::files::sha256_hex(bytes);
     Ok(MeasuredProfile { x, z, sha256 })
 }
 

@@ -9,8 +9,8 @@ use std::path::Path;
 /// summaries (every parameter that did not vary is left out).
 pub fn cases(dir: &Path) -> Result<pl::DataFrame> {
     let path = dir.join("cases.parquet");
-    let fail = |reason: String| Error::Table { path: path.clone(), reason };
-    let file = std::fs::File::open(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
+    let fail = |reason: String| Error::Table { action: "read", path: path.clone(), reason };
+    let file = std::fs::File::open(&path).map_err(super::files::io("read", &path))?;
     let df = pl::ParquetReader::new(file).finish().map_err(|e| fail(e.to_string()))?;
     let varied = varied_paths(dir)?;
     let keep: Vec<String> = df
@@ -26,8 +26,11 @@ pub fn cases(dir: &Path) -> Result<pl::DataFrame> {
 /// The parameter paths a study varies, from its `manifest.json`.
 pub(crate) fn varied_paths(dir: &Path) -> Result<Vec<String>> {
     let path = dir.join("manifest.json");
-    let text = std::fs::read_to_string(&path).map_err(|source| Error::Io { path: path.clone(), source })?;
-    let json: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| Error::Table { path: path.clone(), reason: e.to_string() })?;
+    let text = std::fs::read_to_string(&path).map_err(super::files::io("read", &path))?;
+    let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Table {
+        action: "read",
+        path: path.clone(),
+        reason: e.to_string(),
+    })?;
     Ok(json["varied"].as_array().into_iter().flatten().filter_map(|v| v.as_str().map(String::from)).collect())
 }

@@ -1,0 +1,218 @@
+//! The results folder as a whole: its lock, the study it belongs to, and which tables in it
+//! are the tool's.
+//!
+//! The lock is an advisory lock (`flock(2)`, through `std::fs::File::try_lock`) on the file
+//! `.slabtrack.lock` in the folder: a command that writes tables takes it exclusively, a shard
+//! of a sharded run shares it with the other shards. It is released when the process ends,
+//! however it ends. Linux NFS clients carry such locks to the server, so they hold across the
+//! hosts of a cluster (Lustre only when mounted with `flock`; `localflock` keeps them per
+//! node). A file system that has no locks makes [`lock`] report it, and the caller goes on
+//! without.
+
+use super::files::{self, io};
+use crate::error::{Error, Result};
+use std::io::{Read, Seek, Write};
+use std::path::{Path, PathBuf};
+
+pub const LOCK_FILE: &str = ".slabtrack.lock";
+const MANIFEST: &str = "manifest.json";
+
+/// How a command holds the folder.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Access {
+    /// Writes tables (`study run`, `study collect`): alone.
+    Exclusive,
+    /// Writes only into the cache (a shard of `study run --shard`): with other shards.
+    Shared,
+}
+
+/// A held lock of a results folder, released when dropped.
+#[derive(Debug)]
+pub struct FolderLock {
+    file: std::fs::File,
+    exclusive: bool,
+    /// Why the lock could not be taken, if the file system does not support locks.
+    pub unsupported: Option<String>,
+}
+
+impl Drop for FolderLock {
+    fn drop(&mut self) {
+        if self.exclusive && self.unsupported.is_none() {
+            // Forget the holder before the lock goes (with the file, when it is closed).
+            let _ = self.file.set_len(0);
+        }
+    }
+}
+
+fn holder_of(path: &Path) -> Option<String> {
+    let mut text = String::new();
+    std::fs::File::open(path).ok()?.read_to_string(&mut text).ok()?;
+    let text = text.trim();
+    (!text.is_empty()).then(|| text.to_string())
+}
+
+/// Takes the lock of the results folder `dir` (which must exist); `what` describes the
+/// command for whoever finds the folder locked (e.g. "`study run` of study `smoke`"). Refused
+/// with [`Error::Locked`] while another process holds it in a way that excludes `access`.
+pub fn lock(dir: &Path, access: Access, what: &str) -> Result<FolderLock> {
+    let path = dir.join(LOCK_FILE);
+    let file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(&path)
+        .map_err(io("open the lock file", &path))?;
+    let attempt = match access {
+        Access::Exclusive => file.try_lock(),
+        Access::Shared => file.try_lock_shared(),
+    };
+    let exclusive = access == Access::Exclusive;
+    match attempt {
+        Ok(()) => {
+            let mut lock = FolderLock { file, exclusive, unsupported: None };
+            if exclusive {
+                let record = format!("pid {} on host {} ({what})\n", std::process::id(), files::host_name());
+                let f = &mut lock.file;
+                f.set_len(0)
+                    .and_then(|()| f.rewind())
+                    .and_then(|()| f.write_all(record.as_bytes()))
+                    .map_err(io("write the lock file", &path))?;
+            }
+            Ok(lock)
+        }
+        Err(std::fs::TryLockError::WouldBlock) => {
+            let shards_hold_it = exclusive && file.try_lock_shared().is_ok();
+            let _ = file.unlock();
+            let (holder, advice) = if shards_hold_it {
+                (
+                    "sharded runs (`study run --shard`, which share the lock)".to_string(),
+                    "collect or run it unsharded once they have finished",
+                )
+            } else {
+                let holder = holder_of(&path).unwrap_or_else(|| "another process".to_string());
+                let advice = if exclusive {
+                    "wait until it has finished, or use another --out"
+                } else {
+                    "start the shards once it has finished"
+                };
+                (holder, advice)
+            };
+            Err(Error::Locked { dir: dir.to_path_buf(), holder, advice })
+        }
+        Err(std::fs::TryLockError::Error(e)) => Ok(FolderLock { file, exclusive, unsupported: Some(e.to_string()) }),
+    }
+}
+
+/// Which study a results folder belongs to, by its `manifest.json`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Owner {
+    /// No manifest: a new folder, or only shards have run into it.
+    Nobody,
+    Study(String),
+    /// A manifest that cannot be read (it is rewritten by the next run).
+    Unreadable {
+        path: PathBuf,
+        reason: String,
+    },
+}
+
+fn read_manifest(dir: &Path) -> std::result::Result<Option<serde_json::Value>, (PathBuf, String)> {
+    let path = dir.join(MANIFEST);
+    match std::fs::read(&path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err((path, e.to_string())),
+        Ok(bytes) => serde_json::from_slice(&bytes).map(Some).map_err(|e| (path, e.to_string())),
+    }
+}
+
+pub fn owner(dir: &Path) -> Owner {
+    match read_manifest(dir) {
+        Ok(None) => Owner::Nobody,
+        Ok(Some(json)) => {
+            // `study` at the top; manifests of older versions have it only in `provenance`.
+            match json["study"].as_str().or_else(|| json["provenance"]["study"].as_str()) {
+                Some(s) => Owner::Study(s.to_string()),
+                None => Owner::Unreadable { path: dir.join(MANIFEST), reason: "no study name".to_string() },
+            }
+        }
+        Err((path, reason)) => Owner::Unreadable { path, reason },
+    }
+}
+
+/// Removes the tables of an earlier run that this run did not write: `<name>.parquet` for
+/// every `name` in `known` (the tables the tool writes) or in the table list of the folder's
+/// current `manifest.json` (an earlier version's), but not in `written`. Nothing else is ever
+/// removed. Call it after writing the tables and before writing the new manifest. Returns the
+/// names removed.
+pub fn remove_stale_tables(dir: &Path, written: &[String], known: &[&str]) -> Result<Vec<String>> {
+    let mut candidates: Vec<String> = known.iter().map(|s| s.to_string()).collect();
+    if let Ok(Some(json)) = read_manifest(dir) {
+        for name in json["tables"].as_array().into_iter().flatten().filter_map(|v| v.as_str()) {
+            let plain = !name.is_empty() && !name.starts_with('.') && !name.contains(['/', '\\']);
+            if plain && !candidates.iter().any(|c| c == name) {
+                candidates.push(name.to_string());
+            }
+        }
+    }
+    let mut removed = Vec::new();
+    for name in candidates.into_iter().filter(|c| !written.contains(c)) {
+        let path = dir.join(format!("{name}.parquet"));
+        match std::fs::remove_file(&path) {
+            Ok(()) => removed.push(name),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(io("remove the stale table", &path)(e)),
+        }
+    }
+    Ok(removed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Exclusive excludes everything, shared admits shared; the refusal names the holder, and
+    /// the lock goes with its holder.
+    #[test]
+    fn exclusive_and_shared_locks() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let run = lock(d, Access::Exclusive, "`study run` of study `a`").unwrap();
+        let e = lock(d, Access::Exclusive, "x").unwrap_err().to_string();
+        assert!(e.contains(&format!("pid {} on host", std::process::id())) && e.contains("study `a`"), "{e}");
+        let e = lock(d, Access::Shared, "x").unwrap_err().to_string();
+        assert!(e.contains("study `a`") && e.contains("start the shards"), "{e}");
+        drop(run);
+        let (s1, s2) = (lock(d, Access::Shared, "s").unwrap(), lock(d, Access::Shared, "s").unwrap());
+        let e = lock(d, Access::Exclusive, "x").unwrap_err().to_string();
+        assert!(e.contains("sharded runs"), "{e}");
+        drop((s1, s2));
+        let again = lock(d, Access::Exclusive, "y").unwrap();
+        assert!(again.unsupported.is_none());
+    }
+
+    /// Only the tool's tables go: known ones and those an earlier manifest lists.
+    #[test]
+    fn stale_tables_and_owner() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        assert_eq!(owner(d), Owner::Nobody);
+        for f in ["cases.parquet", "receptance.parquet", "slab_moment.parquet", "old.parquet", "mine.parquet", "x.txt"]
+        {
+            std::fs::write(d.join(f), "x").unwrap();
+        }
+        std::fs::write(d.join(MANIFEST), r#"{"provenance": {"study": "s"}, "tables": ["old", "../x", "cases"]}"#)
+            .unwrap();
+        assert_eq!(owner(d), Owner::Study("s".into()));
+        let written = vec!["cases".to_string(), "receptance".to_string()];
+        let mut removed = remove_stale_tables(d, &written, &["cases", "receptance", "slab_moment"]).unwrap();
+        removed.sort();
+        assert_eq!(removed, ["old", "slab_moment"]);
+        let mut left: Vec<String> =
+            std::fs::read_dir(d).unwrap().flatten().map(|e| e.file_name().to_string_lossy().to_string()).collect();
+        left.sort();
+        assert_eq!(left, ["cases.parquet", "manifest.json", "mine.parquet", "receptance.parquet", "x.txt"]);
+        std::fs::write(d.join(MANIFEST), "{").unwrap();
+        assert!(matches!(owner(d), Owner::Unreadable { .. }));
+    }
+}
