@@ -20,6 +20,7 @@ if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
 fi
 
 dir=$(mktemp -d /tmp/slurm-ci.XXXXXX)
+chmod 755 "$dir"
 pids=()
 cleanup() {
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
@@ -34,7 +35,8 @@ mkdir -p /etc/munge /run/munge "$dir/munge"
 chown -R munge:munge /etc/munge /run/munge "$dir/munge"
 chmod 700 /etc/munge; chmod 400 /etc/munge/munge.key; chmod 755 /run/munge
 runuser -u munge -- munged --foreground --socket=/run/munge/munge.socket.2 \
-  --pid-file="$dir/munge/munged.pid" --log-file="$dir/munge/munged.log" --seed-file="$dir/munge/seed" &
+  --pid-file="$dir/munge/munged.pid" --log-file="$dir/munge/munged.log" --seed-file="$dir/munge/seed" \
+  > "$dir/munge/munged.out" 2>&1 &
 pids+=($!)
 
 mem=$(awk '/MemTotal/ { printf "%d", $2 / 1024 * 0.8 }' /proc/meminfo)
@@ -75,7 +77,7 @@ for _ in $(seq 60); do
 done
 if ! sinfo -h -o %t | grep -qE '^(idle|mix|alloc)'; then
   echo "slurm test: the cluster did not come up"; sinfo || true
-  tail -20 "$dir/slurmctld.log" "$dir/slurmd.log" || true
+  tail -n 20 "$dir/slurmctld.log" "$dir/slurmd.log" || true
   exit 1
 fi
 echo "slurm test: single-node cluster up ($(sinfo -h -o '%N %c CPUs %m MB'))"
@@ -133,7 +135,7 @@ set +e
 code=$?
 set -e
 cat collect1.txt
-if [ "$code" -ne 1 ] || ! grep -q "not_run" collect1.txt; then
+if [ "$code" -ne 1 ] || ! grep -q "not run" collect1.txt; then
   echo "slurm test: collect after a cancelled task should list its cases not_run and exit 1 (exit $code)"
   exit 1
 fi

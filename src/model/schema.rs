@@ -703,6 +703,11 @@ pub fn used_by_analyses(c: &CaseConfig, path: &str) -> bool {
     }
 }
 
+/// A rate for a message: to a thousandth of a hertz (1 / 1e-5 s prints as 100000).
+fn rounded(hz: f64) -> f64 {
+    (hz * 1e3).round() / 1e3
+}
+
 /// Seats either side of the middle seat in the default stiffness window.
 pub const STIFFNESS_WINDOW_HALF: usize = 6;
 
@@ -781,13 +786,13 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
         if run.slab_response && run.slab_rate > step_rate * (1.0 + 1e-9) {
             out.push((
                 "analyses.contact.slab_rate",
-                format!("{} Hz exceeds the time-step rate {} Hz", run.slab_rate, step_rate),
+                format!("{} Hz exceeds the time-step rate {} Hz", run.slab_rate, rounded(step_rate)),
             ));
         }
         if run.output_rate > step_rate * (1.0 + 1e-9) {
             out.push((
                 "analyses.contact.output_rate",
-                format!("{} Hz exceeds the time-step rate {} Hz", run.output_rate, step_rate),
+                format!("{} Hz exceeds the time-step rate {} Hz", run.output_rate, rounded(step_rate)),
             ));
         } else {
             // The output keeps every k-th step: the rate must divide the step rate.
@@ -797,10 +802,11 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
                 out.push((
                     "analyses.contact.output_rate",
                     format!(
-                        "{} Hz does not divide the time-step rate {step_rate} Hz (every k-th step is written): e.g. {} Hz or {} Hz",
+                        "{} Hz does not divide the time-step rate {} Hz (every k-th step is written): e.g. {} Hz or {} Hz",
                         run.output_rate,
-                        step_rate / (below.max(2) - 1) as f64,
-                        step_rate / below as f64
+                        rounded(step_rate),
+                        rounded(step_rate / (below.max(2) - 1) as f64),
+                        rounded(step_rate / below as f64)
                     ),
                 ));
             }
