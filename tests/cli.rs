@@ -342,8 +342,10 @@ fn odd_documents_never_panic() {
 }
 
 /// The modal analyses through the binary: `modes` writes the real and complex modes, the modal
-/// receptance agrees with the direct one within 0.2 % on rail and slab up to 200 Hz, and the
-/// summaries report the basis.
+/// receptance agrees with the direct one within 0.2 % on rail and slab up to 200 Hz, the
+/// summaries report the basis, and the in-phase and out-of-phase resonances (refined with the
+/// modal receptance itself from a 10 Hz sweep) agree with the direct ones within 0.2 %; the
+/// pinned–pinned summaries, which need the midspan excitation, are `not_computed`.
 #[test]
 fn modes_table_and_modal_receptance() {
     let dir = tempfile::tempdir().unwrap();
@@ -375,6 +377,16 @@ fn modes_table_and_modal_receptance() {
         let (d, m) = (abs.get(i).unwrap(), abs.get(2 * n + i).unwrap());
         assert!((d - m).abs() < 0.002 * d, "row {i}: direct {d} vs modal {m}");
     }
+    for peak in ["receptance_peak1", "receptance_peak2"] {
+        let hz = cases.column(&format!("{peak}_hz")).unwrap().f64().unwrap();
+        let (d, m) = (hz.get(0).unwrap(), hz.get(1).unwrap());
+        assert!((d - m).abs() < 0.002 * d, "{peak}: direct {d} Hz vs modal {m} Hz");
+        let status = cases.column(&format!("{peak}_status")).unwrap().str().unwrap();
+        assert_eq!((status.get(0), status.get(1)), (Some("found"), Some("found")));
+    }
+    let pp = cases.column("pinned_pinned_status").unwrap().str().unwrap();
+    assert_eq!(pp.get(0), Some("not_computed"));
+    assert!(cases.column("pinned_pinned_hz").unwrap().f64().unwrap().get(0).is_none());
 }
 
 /// The bogie's run through the binary: contact-force histories and spectra are written, the

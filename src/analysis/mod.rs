@@ -4,6 +4,7 @@
 pub mod modal;
 pub mod model2d;
 pub mod receptance;
+pub mod resonance;
 pub mod slab;
 pub mod stiffness;
 

@@ -1,7 +1,8 @@
 //! Receptance H(f) = u / F of the track (thesis eqs. 3.2–3.3, section 4.1.1): a unit harmonic
 //! force on the rail over a seat or at midspan; the direct receptance on the rail at that point
 //! and the cross receptance on the slab at the same x. One LU per frequency serves every
-//! excitation; frequencies run in parallel.
+//! excitation; frequencies run in parallel. The scalar summaries (resonances) are in
+//! [`super::resonance`].
 
 use super::model2d::{Line, PointOperator, TrackModel2d, apply, unit_loads};
 use crate::error::Result;
@@ -87,101 +88,103 @@ pub fn augmented_basis(model: &TrackModel2d, basis: &ModalBasis, points: &[&Poin
     basis.augmented(&s.stiffness, &s.mass, &s.damping, &unit_loads(s.n(), points.iter().copied()))
 }
 
+/// How the receptances of a [`Receptance`] are computed.
+enum Method<'a> {
+    Direct,
+    Modal(&'a ModalBasis),
+    /// The basis extended for the receptance's points (the static correction).
+    Augmented(Box<ModalBasis>),
+}
+
+/// The receptance analysis of one case: the load and observation points of its excitations and
+/// the method, so that the same transfer functions can be evaluated on the sweep and, for the
+/// summaries, at any other frequency.
+pub struct Receptance<'a> {
+    pub model: &'a TrackModel2d,
+    pub settings: &'a ReceptanceSettings,
+    /// x of each excitation of `settings.excitations`.
+    pub x: Vec<f64>,
+    rail: Vec<PointOperator>,
+    slab: Vec<PointOperator>,
+    method: Method<'a>,
+}
+
+impl<'a> Receptance<'a> {
+    /// `basis` (and whether to apply the static correction) is used with the modal method.
+    pub fn new(
+        model: &'a TrackModel2d,
+        settings: &'a ReceptanceSettings,
+        basis: Option<(&'a ModalBasis, bool)>,
+    ) -> Result<Self> {
+        let x: Vec<f64> = settings.excitations.iter().map(|&e| excitation_x(model, settings.seat, e)).collect();
+        let rail = x.iter().map(|&x| model.point(Line::Rail, x)).collect::<Result<Vec<_>>>()?;
+        let slab = x.iter().map(|&x| model.point(Line::Slab, x)).collect::<Result<Vec<_>>>()?;
+        let method = match (settings.method, basis) {
+            (ReceptanceMethod::Modal, Some((b, false))) => Method::Modal(b),
+            (ReceptanceMethod::Modal, Some((b, true))) => {
+                let points: Vec<&PointOperator> = rail.iter().chain(slab.iter()).collect();
+                Method::Augmented(Box::new(augmented_basis(model, b, &points)?))
+            }
+            _ => Method::Direct,
+        };
+        Ok(Receptance { model, settings, x, rail, slab, method })
+    }
+
+    /// result[f][input][output] for unit forces at `inputs` and responses at `outputs`.
+    fn transfer(
+        &self,
+        inputs: &[PointOperator],
+        outputs: &[PointOperator],
+        frequencies: &[f64],
+    ) -> Result<Vec<Vec<Vec<c64>>>> {
+        match &self.method {
+            Method::Direct => transfer(self.model, inputs, outputs, frequencies),
+            Method::Modal(b) => Ok(transfer_modal(b, inputs, outputs, frequencies)),
+            Method::Augmented(b) => Ok(transfer_modal(b, inputs, outputs, frequencies)),
+        }
+    }
+
+    /// The direct and cross receptances of every excitation over the settings' frequencies.
+    pub fn curves(&self) -> Result<Vec<ReceptanceCurve>> {
+        let frequencies = self.settings.frequencies();
+        let outputs: Vec<PointOperator> = self.rail.iter().chain(self.slab.iter()).cloned().collect();
+        let h = self.transfer(&self.rail, &outputs, &frequencies)?;
+        let m = self.x.len();
+        let mut curves = Vec::new();
+        for (j, &excitation) in self.settings.excitations.iter().enumerate() {
+            for (response, out) in [(Response::RailDirect, j), (Response::SlabCross, m + j)] {
+                let value = h.iter().map(|hf| hf[j][out]).collect();
+                curves.push(ReceptanceCurve { response, excitation, frequency: frequencies.clone(), value });
+            }
+        }
+        Ok(curves)
+    }
+
+    /// Index of an excitation in the settings, if computed.
+    pub fn excitation_index(&self, excitation: Excitation) -> Option<usize> {
+        self.settings.excitations.iter().position(|&e| e == excitation)
+    }
+
+    /// The direct rail receptance of excitation `index` (into the settings' excitations) at
+    /// `frequencies`, by the same method as the curves.
+    pub fn direct(&self, index: usize, frequencies: &[f64]) -> Result<Vec<c64>> {
+        let op = std::slice::from_ref(&self.rail[index]);
+        Ok(self.transfer(op, op, frequencies)?.into_iter().map(|hf| hf[0][0]).collect())
+    }
+}
+
 /// Receptance curves; `basis` (and `static_correction`) are used with the modal method.
 pub fn receptance(
     model: &TrackModel2d,
     settings: &ReceptanceSettings,
     basis: Option<(&ModalBasis, bool)>,
 ) -> Result<Vec<ReceptanceCurve>> {
-    let frequencies = settings.frequencies();
-    let xs: Vec<f64> = settings.excitations.iter().map(|&e| excitation_x(model, settings.seat, e)).collect();
-    let rail = xs.iter().map(|&x| model.point(Line::Rail, x)).collect::<Result<Vec<_>>>()?;
-    let slab = xs.iter().map(|&x| model.point(Line::Slab, x)).collect::<Result<Vec<_>>>()?;
-    let outputs: Vec<PointOperator> = rail.iter().chain(slab.iter()).cloned().collect();
-    let h = match (settings.method, basis) {
-        (ReceptanceMethod::Modal, Some((b, false))) => transfer_modal(b, &rail, &outputs, &frequencies),
-        (ReceptanceMethod::Modal, Some((b, true))) => {
-            let augmented = augmented_basis(model, b, &outputs.iter().collect::<Vec<_>>())?;
-            transfer_modal(&augmented, &rail, &outputs, &frequencies)
-        }
-        _ => transfer(model, &rail, &outputs, &frequencies)?,
-    };
-    let m = xs.len();
-    let mut curves = Vec::new();
-    for (j, &excitation) in settings.excitations.iter().enumerate() {
-        for (response, out) in [(Response::RailDirect, j), (Response::SlabCross, m + j)] {
-            let value = h.iter().map(|hf| hf[j][out]).collect();
-            curves.push(ReceptanceCurve { response, excitation, frequency: frequencies.clone(), value });
-        }
-    }
-    Ok(curves)
-}
-
-/// A local extremum of |H|, refined by a parabola through the three samples around it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Extremum {
-    pub frequency: f64,
-    pub magnitude: f64,
-}
-
-fn refine(f: &[f64], a: &[f64], i: usize) -> Extremum {
-    let (y0, y1, y2) = (a[i - 1], a[i], a[i + 1]);
-    let denom = y0 - 2.0 * y1 + y2;
-    let d = if denom != 0.0 { 0.5 * (y0 - y2) / denom } else { 0.0 };
-    Extremum { frequency: f[i] + d * (f[i + 1] - f[i]), magnitude: y1 - 0.25 * (y0 - y2) * d }
+    Receptance::new(model, settings, basis)?.curves()
 }
 
 impl ReceptanceCurve {
-    fn magnitude(&self) -> Vec<f64> {
-        self.value.iter().map(|z| z.norm()).collect()
+    /// ln |H| at every frequency.
+    pub fn log_magnitude(&self) -> Vec<f64> {
+        self.value.iter().map(|z| z.norm().ln()).collect()
     }
-
-    /// Local maxima of |H|, lowest frequency first.
-    pub fn peaks(&self) -> Vec<Extremum> {
-        let a = self.magnitude();
-        (1..a.len().saturating_sub(1))
-            .filter(|&i| a[i] > a[i - 1] && a[i] >= a[i + 1])
-            .map(|i| refine(&self.frequency, &a, i))
-            .collect()
-    }
-
-    /// Local minima of |H|, lowest frequency first.
-    pub fn dips(&self) -> Vec<Extremum> {
-        let a = self.magnitude();
-        (1..a.len().saturating_sub(1))
-            .filter(|&i| a[i] < a[i - 1] && a[i] <= a[i + 1])
-            .map(|i| refine(&self.frequency, &a, i))
-            .collect()
-    }
-}
-
-/// Lower edge of the band searched for the pinned–pinned mode: far above the track's
-/// rail-on-pad resonances, far below the second pinned–pinned mode.
-pub const PINNED_PINNED_SEARCH_FROM_HZ: f64 = 400.0;
-
-/// Scalar summaries of a receptance analysis.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct ReceptanceSummary {
-    /// The two lowest peaks of the direct receptance over the seat (or midspan if no seat).
-    pub peaks: [Option<Extremum>; 2],
-    /// Peak of the midspan direct receptance above 400 Hz.
-    pub pinned_pinned_peak: Option<Extremum>,
-    /// Deepest dip of the over-seat direct receptance above 400 Hz.
-    pub pinned_pinned_dip: Option<Extremum>,
-}
-
-pub fn summarize(curves: &[ReceptanceCurve]) -> ReceptanceSummary {
-    let direct = |e: Excitation| curves.iter().find(|c| c.response == Response::RailDirect && c.excitation == e);
-    let main = direct(Excitation::Seat).or_else(|| direct(Excitation::Midspan));
-    let mut s = ReceptanceSummary::default();
-    if let Some(c) = main {
-        let p = c.peaks();
-        s.peaks = [p.first().copied(), p.get(1).copied()];
-    }
-    let above = |v: Vec<Extremum>| v.into_iter().filter(|e| e.frequency >= PINNED_PINNED_SEARCH_FROM_HZ);
-    s.pinned_pinned_peak =
-        direct(Excitation::Midspan).and_then(|c| above(c.peaks()).max_by(|a, b| a.magnitude.total_cmp(&b.magnitude)));
-    s.pinned_pinned_dip =
-        direct(Excitation::Seat).and_then(|c| above(c.dips()).min_by(|a, b| a.magnitude.total_cmp(&b.magnitude)));
-    s
 }

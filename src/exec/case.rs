@@ -3,6 +3,7 @@
 use crate::analysis::TrackModel2d;
 use crate::analysis::modal::modal_basis;
 use crate::analysis::receptance::{self, ReceptanceCurve};
+use crate::analysis::resonance;
 use crate::analysis::slab::{Envelope, SlabProbe};
 use crate::analysis::stiffness::{self, TrackStiffness};
 use crate::assembly::track2d::bed_modulus_at_nodes;
@@ -375,15 +376,19 @@ pub fn run_case(config: &CaseConfig, store: &ModalStore) -> Result<CaseOutput> {
     }
     if let Some(settings) = &config.analyses.receptance {
         let modal = basis.as_deref().map(|b| (b, config.modes.static_correction));
-        let curves = receptance::receptance(&model, settings, modal)?;
-        let s = receptance::summarize(&curves);
-        for (i, p) in s.peaks.iter().enumerate() {
-            put(&mut out, &format!("receptance_peak{}_hz", i + 1), p.map(|p| p.frequency));
-            put(&mut out, &format!("receptance_peak{}_m_per_n", i + 1), p.map(|p| p.magnitude));
+        let r = receptance::Receptance::new(&model, settings, modal)?;
+        let curves = r.curves()?;
+        let s = resonance::summarize(&r, &curves)?;
+        for (name, found) in [
+            ("receptance_peak1", &s.in_phase),
+            ("receptance_peak2", &s.out_of_phase),
+            ("pinned_pinned", &s.pinned_pinned_peak),
+            ("pinned_pinned_dip", &s.pinned_pinned_dip),
+        ] {
+            put(&mut out, &format!("{name}_hz"), found.ok().map(|p| p.frequency));
+            put(&mut out, &format!("{name}_m_per_n"), found.ok().map(|p| p.magnitude));
+            out.summaries.push((format!("{name}_status"), Scalar::Str(resonance::status(found).to_string())));
         }
-        put(&mut out, "pinned_pinned_hz", s.pinned_pinned_peak.map(|p| p.frequency));
-        put(&mut out, "pinned_pinned_m_per_n", s.pinned_pinned_peak.map(|p| p.magnitude));
-        put(&mut out, "pinned_pinned_dip_hz", s.pinned_pinned_dip.map(|p| p.frequency));
         out.tables.push(("receptance".into(), receptance_table(&curves)));
     }
     if let Some(c) = &config.analyses.contact {

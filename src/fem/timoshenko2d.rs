@@ -111,6 +111,32 @@ pub fn mass(
     weighted_nn(beta, length, [mass_per_length; 4], rotary_inertia)
 }
 
+/// Lowest natural frequency [Hz] of a simply supported Rayleigh–Timoshenko beam of length l
+/// (Timoshenko 1921; Han, Benaroya & Wei, J. Sound Vib. 225 (1999) 935): with k = pi / l, the
+/// lower root omega^2 of
+///
+/// (k'GA k^2 - rho A omega^2)(EI k^2 + k'GA - rho I omega^2) = (k'GA k)^2,
+///
+/// i.e. rho A rho I omega^4 - (rho A (EI k^2 + k'GA) + rho I k'GA k^2) omega^2 + EI k'GA k^4 = 0,
+/// taken as 2c / (b + sqrt(b^2 - 4ac)) (no cancellation; rho I = 0 gives the Euler–Bernoulli
+/// beam with shear, EI k^4 / (rho A (1 + EI k^2 / k'GA))). The rail between two seats is this
+/// span in the pinned–pinned mode (thesis section 4.1.1).
+pub fn simply_supported_frequency(
+    bending_stiffness: f64,
+    shear_stiffness: f64,
+    mass_per_length: f64,
+    rotary_inertia: f64,
+    length: f64,
+) -> f64 {
+    let k2 = (std::f64::consts::PI / length).powi(2);
+    let (ei, kga) = (bending_stiffness, shear_stiffness);
+    let a = mass_per_length * rotary_inertia;
+    let b = mass_per_length * (ei * k2 + kga) + rotary_inertia * kga * k2;
+    let c = ei * kga * k2 * k2;
+    let omega2 = 2.0 * c / (b + (b * b - 4.0 * a * c).max(0.0).sqrt());
+    omega2.sqrt() / (2.0 * std::f64::consts::PI)
+}
+
 /// Deflection at distance `a` from the left end of a clamped–clamped Timoshenko element of
 /// length `l` under a unit load there: the part of the deflection under a load inside an
 /// element that the nodal interpolation leaves out. Computed exactly by splitting the element

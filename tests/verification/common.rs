@@ -1,5 +1,8 @@
 //! Shared helpers of the verification tests.
 
+use slabtrack::analysis::TrackModel2d;
+use slabtrack::analysis::receptance::{Receptance, ReceptanceCurve};
+use slabtrack::analysis::resonance::{self, ReceptanceSummary};
 use slabtrack::model::CaseConfig;
 use slabtrack::model::analyses::{ReceptanceSettings, StiffnessWindow};
 
@@ -13,6 +16,17 @@ pub fn default_case() -> CaseConfig {
     c.analyses.track_stiffness = Some(StiffnessWindow::default());
     c.analyses.receptance = Some(ReceptanceSettings::default());
     c
+}
+
+/// The receptance curves of `model` and their summaries (direct method).
+pub fn receptance_summary(
+    model: &TrackModel2d,
+    settings: &ReceptanceSettings,
+) -> (Vec<ReceptanceCurve>, ReceptanceSummary) {
+    let r = Receptance::new(model, settings, None).unwrap();
+    let curves = r.curves().unwrap();
+    let s = resonance::summarize(&r, &curves).unwrap();
+    (curves, s)
 }
 
 /// Closed-form natural frequencies [Hz] of a simply supported Timoshenko beam (bending branch):

@@ -2,7 +2,7 @@
 //! mesh convergence, symmetry, reciprocity, the static limit of the receptance, and the
 //! resonances the thesis describes.
 
-use super::common::{default_case, rel, timoshenko_ss_frequency};
+use super::common::{default_case, receptance_summary, rel, timoshenko_ss_frequency};
 use slabtrack::analysis::TrackModel2d;
 use slabtrack::analysis::model2d::Line;
 use slabtrack::analysis::receptance::{self, Response, excitation_x, transfer};
@@ -23,7 +23,7 @@ fn mesh_convergence_8_to_16_elements_per_bay() {
         t.mesh.elements_per_bay = n;
         let m = TrackModel2d::new(&t).unwrap();
         let s = track_stiffness(&m, &StiffnessWindow::default()).unwrap().summary();
-        let r = receptance::summarize(&receptance::receptance(&m, &low_band(), None).unwrap());
+        let (_, r) = receptance_summary(&m, &low_band());
         (s, r)
     };
     let (s8, r8) = run(8);
@@ -31,8 +31,8 @@ fn mesh_convergence_8_to_16_elements_per_bay() {
     for (a, b, what) in [(s8.min, s16.min, "min"), (s8.max, s16.max, "max"), (s8.mean, s16.mean, "mean")] {
         assert!(rel(a, b) < 0.005, "stiffness {what}: {a} vs {b}");
     }
-    for i in 0..2 {
-        let (a, b) = (r8.peaks[i].unwrap(), r16.peaks[i].unwrap());
+    for (i, (a, b)) in [(r8.in_phase, r16.in_phase), (r8.out_of_phase, r16.out_of_phase)].into_iter().enumerate() {
+        let (a, b) = (a.unwrap(), b.unwrap());
         assert!(rel(a.frequency, b.frequency) < 0.005, "peak {i}: {a:?} vs {b:?}");
         assert!(rel(a.magnitude, b.magnitude) < 0.005, "peak {i}: {a:?} vs {b:?}");
     }
@@ -96,9 +96,8 @@ fn zero_hz_receptance_equals_static_compliance() {
 fn default_track_resonances() {
     let case = default_case();
     let m = TrackModel2d::new(&case.track).unwrap();
-    let curves = receptance::receptance(&m, case.analyses.receptance.as_ref().unwrap(), None).unwrap();
-    let s = receptance::summarize(&curves);
-    let (p1, p2) = (s.peaks[0].unwrap(), s.peaks[1].unwrap());
+    let (curves, s) = receptance_summary(&m, case.analyses.receptance.as_ref().unwrap());
+    let (p1, p2) = (s.in_phase.unwrap(), s.out_of_phase.unwrap());
     assert!(p1.frequency > 30.0 && p1.frequency < p2.frequency && p2.frequency < 400.0, "{p1:?} {p2:?}");
     let seat = |r: Response| curves.iter().find(|c| c.excitation == Excitation::Seat && c.response == r).unwrap();
     let (rail, slab) = (seat(Response::RailDirect), seat(Response::SlabCross));
