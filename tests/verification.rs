@@ -11,6 +11,8 @@ mod hetenyi_beam_on_winkler;
 mod low_speed_limits;
 #[path = "verification/modal_track2d.rs"]
 mod modal_track2d;
+#[path = "verification/receptance_resonances.rs"]
+mod receptance_resonances;
 #[path = "verification/slab_fields.rs"]
 mod slab_fields;
 #[path = "verification/solid_cantilever.rs"]
