@@ -29,7 +29,7 @@ pub enum Error {
     #[error("{}: cannot read: {source}", file.display())]
     Read { file: PathBuf, source: std::io::Error },
 
-    #[error("{}: {message}", file.display())]
+    #[error("{}:{message}", file.display())]
     Yaml { file: PathBuf, message: String },
 
     #[error("{}: {} problem(s):\n{}", file.display(), issues.len(), issues.iter().map(|i| format!("  {}:{i}", file.display())).collect::<Vec<_>>().join("\n"))]

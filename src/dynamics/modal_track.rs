@@ -383,7 +383,7 @@ mod tests {
         assert!(compare(&model, &basis, &bogie, &s, &|x| rough.at(x), "iso3095, 1500 Hz + seats") < 0.007 * q);
     }
 
-    /// Runs both integrators and asserts the bounds; returns the larger RMS difference.
+    /// Runs both integrators and asserts the bounds (RMS below 1 % of Q, extremes within 2 %); returns the larger RMS difference.
     fn compare(
         model: &TrackModel2d,
         basis: &crate::solve::modal::ModalBasis,

@@ -66,7 +66,7 @@ mod tests {
 
     /// Static equilibrium of the bogie on rigid supports (wheelsets held, z1 = z2 = 0): the
     /// suspension carries frame weight plus body force equally, no pitch; then each wheel
-    /// carries Q = axle load g / 2 = 83.39 kN, as the issue states.
+    /// carries Q = axle load g / 2 = 83.39 kN (thesis Table 3.2).
     #[test]
     fn static_loads_and_equilibrium() {
         let b = Bogie::default();

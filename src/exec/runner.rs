@@ -486,10 +486,10 @@ mod tests {
         };
         let only_two =
             env(&[("SLURM_ARRAY_TASK_ID", "2"), ("SLURM_ARRAY_TASK_MIN", "2"), ("SLURM_ARRAY_TASK_COUNT", "1")]);
-        assert_eq!(Shard::parse("slurm/3", &only_two), Ok(Shard { index: 2, count: 3 }));
-        assert_eq!(Shard::parse("slurm", &only_two), Ok(Shard { index: 0, count: 1 }));
-        assert!(Shard::parse("slurm/2", &only_two).unwrap_err().contains("0 <= I < N"));
-        assert!(Shard::parse("slurm/x", &only_two).is_err());
+        assert_eq!(Shard::parse("slurm/3", only_two), Ok(Shard { index: 2, count: 3 }));
+        assert_eq!(Shard::parse("slurm", only_two), Ok(Shard { index: 0, count: 1 }));
+        assert!(Shard::parse("slurm/2", only_two).unwrap_err().contains("0 <= I < N"));
+        assert!(Shard::parse("slurm/x", only_two).is_err());
         assert!(Shard::parse("slurm/3", env(&[])).unwrap_err().contains("SLURM_ARRAY_TASK_ID is not set"));
     }
 }

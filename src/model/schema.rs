@@ -725,10 +725,10 @@ pub fn centre_on_track(c: &mut CaseConfig, given: &dyn Fn(&str) -> bool) {
             w.last_seat = (middle + STIFFNESS_WINDOW_HALF).min(seats);
         }
     }
-    if let Some(r) = c.analyses.receptance.as_mut() {
-        if !given("analyses.receptance.seat") {
-            r.seat = middle.min(seats - 1).max(1);
-        }
+    if let Some(r) = c.analyses.receptance.as_mut()
+        && !given("analyses.receptance.seat")
+    {
+        r.seat = middle.min(seats - 1).max(1);
     }
 }
 

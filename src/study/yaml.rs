@@ -110,12 +110,42 @@ impl<'de> Visitor<'de> for KindVisitor {
 
 /// Parses a YAML document; the error message carries line, column and a source snippet.
 pub fn parse(text: &str) -> Result<Node, String> {
-    serde_saphyr::from_str::<Node>(text).map_err(|e| e.to_string())
+    serde_saphyr::from_str::<Node>(text).map_err(|e| tidy(&e.to_string()))
+}
+
+/// The parser's message as the study reader's: `line L, column C: YAML syntax: ...` and the
+/// snippet, without the parser's own `error:` prefix, its `<input>` pointer line and its hint
+/// about options of the parser (duplicate keys are simply not allowed in a study).
+fn tidy(message: &str) -> String {
+    const HINT: &str = ", set DuplicateKeyPolicy in Options if acceptable";
+    let mut lines = message.lines();
+    let first = lines.next().unwrap_or("").trim_start_matches("error: ").replace(HINT, "");
+    let first = match first.strip_prefix("line ").and_then(|rest| rest.split_once(" column ")) {
+        Some((line, rest)) => match rest.split_once(": ") {
+            Some((column, what)) => format!("line {line}, column {column}: YAML syntax: {what}"),
+            None => first.clone(),
+        },
+        None => first.clone(),
+    };
+    let snippet: Vec<String> =
+        lines.filter(|l| !l.trim_start().starts_with("--> <input>")).map(|l| l.replace(HINT, "")).collect();
+    if snippet.iter().all(|l| l.trim().is_empty()) { first } else { format!("{first}\n{}", snippet.join("\n")) }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Syntax errors read like the study reader's own: located, once, without parser hints.
+    #[test]
+    fn syntax_errors_are_located_once() {
+        let e = parse("study: a\nbase:\n  pads: {stiffness: [1, }\n").unwrap_err();
+        assert!(e.starts_with("line 3, column 21: YAML syntax: mismatched bracket"), "{e}");
+        assert!(!e.contains("error:") && !e.contains("<input>"), "{e}");
+        let e = parse("study: a\nstudy: b\n").unwrap_err();
+        assert!(e.starts_with("line 2, column 1: YAML syntax: duplicate mapping key: study"), "{e}");
+        assert!(!e.contains("DuplicateKeyPolicy"), "{e}");
+    }
 
     #[test]
     fn nodes_and_keys_carry_their_location() {

@@ -1,7 +1,7 @@
-//! Low-speed limits of the vehicle–track integrators (issue 5, static checks): a force moving
+//! Low-speed limits of the vehicle–track integrators: a force moving
 //! slowly along a long beam on a Winkler bed deflects it as Hetényi's static solution says, and
 //! a wheel rolling slowly over the default track carries the static wheel load and deflects the
-//! rail by load / static track stiffness at its position (the stiffness analysis of issue 2).
+//! rail by load / static track stiffness at its position (the static stiffness analysis).
 
 use super::common::rel;
 use slabtrack::analysis::modal::modal_basis;

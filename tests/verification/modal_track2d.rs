@@ -100,7 +100,7 @@ fn reduced_complex_modes_converge_to_full_system() {
 }
 
 /// Modal receptance against the direct solution, default track, rail and slab, over the seat and
-/// at midspan, 0–1000 Hz (the issue's check of the modal basis). The static correction extends
+/// at midspan, 0–1000 Hz (the check of the modal basis). The static correction extends
 /// the basis by the static responses to the load and observation points (modal truncation
 /// augmentation); the issue asks for a median error below 1 % with a 1500 Hz cut-off and 0.3 %
 /// with 2500 Hz. Measured: 0.06 % and 0.02 %; uncorrected 7.8 %. (An additive residual
