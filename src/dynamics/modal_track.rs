@@ -76,8 +76,11 @@ pub struct ModalTrack<'a> {
     /// (computed once: every contact operator lives on the rail), and the rail equations' columns.
     residual: Mat<f64>,
     rail_index: std::collections::HashMap<usize, usize>,
-    /// Physical complex mode shapes Phi p_n (n x 2m).
-    shapes: Mat<c64>,
+    /// Physical complex mode shapes Phi p_n, row by row: the 2m values of equation i at
+    /// [i 2m, (i + 1) 2m) (a point operator reads whole rows).
+    shapes: Vec<c64>,
+    /// 1 / a_n.
+    inv_a: Vec<c64>,
     /// e^{lambda h} and the weights of the start and end forces, per mode.
     propagator: Vec<(c64, c64, c64)>,
     q: Vec<c64>,
@@ -125,15 +128,11 @@ impl<'a> ModalTrack<'a> {
         let phi = &basis.real.vectors;
         let cm = &basis.complex;
         let (n, m, nm) = (phi.nrows(), phi.ncols(), cm.lambda.len());
-        let mut shapes = Mat::<c64>::zeros(n, nm);
-        for k in 0..nm {
-            for j in 0..m {
-                let p = cm.p[(j, k)];
-                for i in 0..n {
-                    shapes[(i, k)] += p * phi[(i, j)];
-                }
-            }
-        }
+        let phi_c = Mat::<c64>::from_fn(n, m, |i, j| c64::new(phi[(i, j)], 0.0));
+        let product = &phi_c * &cm.p;
+        let shapes: Vec<c64> =
+            (0..n).flat_map(|i| (0..nm).map(move |k| (i, k))).map(|(i, k)| product[(i, k)]).collect();
+        let inv_a = cm.a.iter().map(|a| c64::new(1.0, 0.0) / *a).collect();
         let propagator = cm
             .lambda
             .iter()
@@ -159,6 +158,7 @@ impl<'a> ModalTrack<'a> {
             residual,
             rail_index,
             shapes,
+            inv_a,
             propagator,
             q: vec![c64::new(0.0, 0.0); nm],
             b_prev: [Vec::new(), Vec::new()],
@@ -177,11 +177,21 @@ impl<'a> ModalTrack<'a> {
 
     /// c_n(x) = N(x) Phi p_n, the rail deflection per unit q_n; b_n = c_n / a_n.
     fn point(&self, op: &PointOperator) -> (Vec<c64>, Vec<c64>) {
-        let cm = &self.basis.complex;
-        let c: Vec<c64> =
-            (0..cm.lambda.len()).map(|k| op.iter().map(|&(eq, w)| self.shapes[(eq, k)] * w).sum()).collect();
-        let b = c.iter().zip(&cm.a).map(|(c, a)| *c / *a).collect();
+        let c = self.row(op);
+        let b = c.iter().zip(&self.inv_a).map(|(c, a)| *c * *a).collect();
         (c, b)
+    }
+
+    /// c_n(x) alone.
+    fn row(&self, op: &PointOperator) -> Vec<c64> {
+        let nm = self.inv_a.len();
+        let mut c = vec![c64::new(0.0, 0.0); nm];
+        for &(eq, w) in op {
+            for (ck, s) in c.iter_mut().zip(&self.shapes[eq * nm..(eq + 1) * nm]) {
+                *ck += *s * w;
+            }
+        }
+        c
     }
 
     /// Residual flexibility between the two contact points.
@@ -281,7 +291,7 @@ impl TrackStep for ModalTrack<'_> {
         let rate = self.rate();
         let mut rows = self.state_rows.borrow_mut();
         if rows.0 != ops {
-            *rows = (ops.to_vec(), ops.iter().map(|op| self.point(op).0).collect());
+            *rows = (ops.to_vec(), ops.iter().map(|op| self.row(op)).collect());
         }
         let mut u = Vec::with_capacity(ops.len());
         let mut v = Vec::with_capacity(ops.len());
@@ -324,7 +334,7 @@ impl TrackStep for ModalTrack<'_> {
     fn contact_slope(&self) -> [f64; 2] {
         std::array::from_fn(|i| {
             let op = self.model.slope(Line::Rail, self.x[i]).expect("the contact point is on the track");
-            Self::deflection(&self.point(&op).0, &self.q)
+            Self::deflection(&self.row(&op), &self.q)
         })
     }
 
