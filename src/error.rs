@@ -1,104 +1,46 @@
-//! Typed errors of the library. Every variant carries the values that explain it.
+//! The library's top-level error: each layer's own error ([`crate::solve::Error`],
+//! [`crate::assembly::Error`], [`crate::analysis::Error`], [`crate::dynamics::Error`],
+//! [`crate::study::Error`], [`crate::output::Error`]) wrapped as it is, and the failures of
+//! running cases ([`crate::exec`]). [`Error::kind`] sorts them for the caller's exit status.
 
-use std::path::PathBuf;
-
-/// A location in a study file (1-based line and column).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct Span {
-    pub line: u64,
-    pub column: u64,
-}
-
-/// One problem found while reading a study file.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SpecIssue {
-    pub span: Span,
-    /// Full parameter path, e.g. `base.pads.stiffness`.
-    pub path: String,
-    pub message: String,
-}
-
-impl std::fmt::Display for SpecIssue {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "line {}, column {}: `{}`: {}", self.span.line, self.span.column, self.path, self.message)
-    }
-}
+use crate::{analysis, assembly, dynamics, output, solve, study};
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    #[error("{}: cannot read: {source}", file.display())]
-    Read { file: PathBuf, source: std::io::Error },
+    #[error(transparent)]
+    Study(#[from] study::Error),
 
-    #[error("{}:{message}", file.display())]
-    Yaml { file: PathBuf, message: String },
+    #[error(transparent)]
+    Assembly(#[from] assembly::Error),
 
-    #[error("{}: {} problem(s):\n{}", file.display(), issues.len(), issues.iter().map(|i| format!("  {}:{i}", file.display())).collect::<Vec<_>>().join("\n"))]
-    Spec { file: PathBuf, issues: Vec<SpecIssue> },
+    #[error(transparent)]
+    Solve(#[from] solve::Error),
 
-    #[error("invalid parameter `{path}` = {value}: {reason}")]
-    InvalidParameter { path: String, value: String, reason: String },
+    #[error(transparent)]
+    Analysis(#[from] analysis::Error),
 
-    #[error(
-        "the model would have {equations} equations, more than the limit of {limit}: reduce geometry.bays or mesh.elements_per_bay"
-    )]
-    TooLarge { equations: usize, limit: usize },
+    #[error(transparent)]
+    Dynamics(#[from] dynamics::Error),
 
-    #[error("matrix assembly failed: {0}")]
-    Assembly(String),
+    #[error(transparent)]
+    Output(#[from] output::Error),
 
-    #[error("the stiffness matrix is not positive definite (pivot of equation {equation}); is the track supported?")]
-    NotPositiveDefinite { equation: usize },
-
-    #[error("zero pivot in the LDLt factorization (equation {equation}): the shift hits an eigenvalue")]
-    ZeroPivot { equation: usize },
-
-    #[error(
-        "every shift tried near {shift:e} ({tries} of them) gives a zero pivot at equation {equation}: the pencil K - sigma M is singular there (a DOF with neither stiffness nor mass?)"
-    )]
-    SingularPencil { equation: usize, shift: f64, tries: usize },
-
-    #[error("{source} (equation {equation} is node {node}, {dof:?})")]
-    AtDof { equation: usize, node: usize, dof: crate::mesh::Dof, source: Box<Error> },
-
-    #[error("the contact run diverged: {reason}")]
-    Diverged { reason: String, t_s: f64 },
-
+    /// The modal basis of a case's track could not be computed (it is shared by every case on
+    /// the same track, so each of them reports it).
     #[error("eigen solver: {0}")]
-    Eigen(String),
-
-    #[error("linear solve failed at {frequency_hz} Hz: {reason}")]
-    HarmonicSolve { frequency_hz: f64, reason: String },
+    ModalBasis(analysis::Error),
 
     #[error(
         "time-step control: the contact force still changes by {estimate_n:.1} N RMS (tolerance {tolerance_n:.1} N) between dt = {dt_s:e} s and dt / 2 after {halvings} halvings; lower analyses.contact.dt or raise step_tolerance"
     )]
     StepControl { estimate_n: f64, tolerance_n: f64, dt_s: f64, halvings: usize },
 
-    #[error("non-finite result in {what}")]
-    NonFinite { what: String },
-
-    /// A file or folder could not be read or written; `action` says what was being done
-    /// (e.g. `create results folder`, `write`, `read`).
-    #[error("cannot {action} {}: {source}", path.display())]
-    Io { action: &'static str, path: PathBuf, source: std::io::Error },
-
-    /// A table could not be encoded or decoded (`action`: `write` or `read`).
-    #[error("cannot {action} table {}: {reason}", path.display())]
-    Table { action: &'static str, path: PathBuf, reason: String },
-
-    /// Another process holds the lock of a results folder.
-    #[error("results folder {} is in use by {holder}; {advice}", dir.display())]
-    Locked { dir: PathBuf, holder: String, advice: &'static str },
-
-    /// The results folder holds the tables of another study.
-    #[error(
-        "results folder {} holds the tables of study `{found}` (its manifest.json), not of `{study}`: choose another --out, or pass --overwrite to replace them",
-        dir.display()
-    )]
-    ForeignStudy { dir: PathBuf, found: String, study: String },
-
     #[error("cannot start the worker threads: {0}")]
-    ThreadPool(String),
+    ThreadPool(#[source] rayon::ThreadPoolBuildError),
+
+    /// A case panicked (a bug); `message` is the panic's payload.
+    #[error("internal error (panic): {message}")]
+    Panic { message: String },
 }
 
 /// What kind of failure an error is, for the caller's exit status.
@@ -115,27 +57,77 @@ pub enum ErrorKind {
     Conflict,
 }
 
+fn solve_kind(e: &solve::Error) -> ErrorKind {
+    match e {
+        solve::Error::InvalidHhtAlpha { .. } => ErrorKind::Input,
+        _ => ErrorKind::Computation,
+    }
+}
+
+fn analysis_kind(e: &analysis::Error) -> ErrorKind {
+    match e {
+        analysis::Error::OutsideTrack { .. } => ErrorKind::Input,
+        analysis::Error::Solve(e) => solve_kind(e),
+        analysis::Error::TooLarge { .. }
+        | analysis::Error::AtDof { .. }
+        | analysis::Error::NonFiniteStiffness { .. }
+        | analysis::Error::Assembly(_) => ErrorKind::Computation,
+    }
+}
+
 impl Error {
     pub fn kind(&self) -> ErrorKind {
         match self {
-            Error::Read { .. } | Error::Yaml { .. } | Error::Spec { .. } | Error::InvalidParameter { .. } => {
-                ErrorKind::Input
-            }
-            Error::TooLarge { .. }
-            | Error::Assembly(_)
-            | Error::NotPositiveDefinite { .. }
-            | Error::ZeroPivot { .. }
-            | Error::Eigen(_)
-            | Error::HarmonicSolve { .. }
+            Error::Study(_) => ErrorKind::Input,
+            Error::Solve(e) => solve_kind(e),
+            Error::Analysis(e) => analysis_kind(e),
+            Error::Dynamics(dynamics::Error::Analysis(e)) => analysis_kind(e),
+            Error::Dynamics(dynamics::Error::Solve(e)) => solve_kind(e),
+            Error::Assembly(_)
+            | Error::Dynamics(_)
+            | Error::ModalBasis(_)
             | Error::StepControl { .. }
-            | Error::NonFinite { .. }
-            | Error::SingularPencil { .. }
-            | Error::AtDof { .. }
-            | Error::Diverged { .. } => ErrorKind::Computation,
-            Error::Io { .. } | Error::Table { .. } | Error::ThreadPool(_) => ErrorKind::Storage,
-            Error::Locked { .. } | Error::ForeignStudy { .. } => ErrorKind::Conflict,
+            | Error::Panic { .. } => ErrorKind::Computation,
+            Error::Output(output::Error::Io { .. } | output::Error::Table { .. }) | Error::ThreadPool(_) => {
+                ErrorKind::Storage
+            }
+            Error::Output(output::Error::Locked { .. } | output::Error::ForeignStudy { .. }) => ErrorKind::Conflict,
         }
     }
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each layer's failure keeps its kind when it is wrapped, also inside another layer's.
+    #[test]
+    fn kinds_follow_the_wrapped_error() {
+        let alpha = || solve::Error::InvalidHhtAlpha { alpha: 0.5 };
+        let outside =
+            || analysis::Error::OutsideTrack { line: analysis::model2d::Line::Rail, x_m: 50.0, length_m: 40.0 };
+        let pivot = solve::Error::ZeroPivot { equation: 3 };
+        assert_eq!(Error::from(alpha()).kind(), ErrorKind::Input);
+        assert_eq!(Error::from(analysis::Error::from(alpha())).kind(), ErrorKind::Input);
+        assert_eq!(Error::from(dynamics::Error::from(alpha())).kind(), ErrorKind::Input);
+        assert_eq!(Error::from(dynamics::Error::from(outside())).kind(), ErrorKind::Input);
+        assert_eq!(Error::from(pivot.clone()).kind(), ErrorKind::Computation);
+        assert_eq!(Error::ModalBasis(analysis::Error::from(pivot)).kind(), ErrorKind::Computation);
+        let diverged = dynamics::Error::Diverged {
+            t_s: 1.5,
+            created_j: 2.0,
+            tolerance_j: 1.0,
+            static_j: 50.0,
+            throughput_j: 10.0,
+            max_force_n: 250e3,
+        };
+        let text = diverged.to_string();
+        assert!(text.starts_with("the contact run diverged: the integration created 2.000e0 J"), "{text}");
+        assert!(text.contains("t = 1.5000 s") && text.contains("250.0 kN"), "{text}");
+        assert_eq!(Error::from(diverged).kind(), ErrorKind::Computation);
+        let locked = output::Error::Locked { dir: "r".into(), holder: "pid 1".into(), advice: "wait" };
+        assert_eq!(Error::from(locked).kind(), ErrorKind::Conflict);
+    }
+}

@@ -2,13 +2,19 @@
 //!
 //! Layers, each importing only from those above it in this list:
 //!
-//! 1. [`model`]: parameters, defaults, units, validation; [`error`].
+//! 1. [`model`]: parameters, defaults, units, validation.
 //! 2. [`mesh`] (geometry, DOF map) and [`fem`] (element matrices).
 //! 3. [`assembly`] (sparse K, C, M on one pattern) and [`solve`] (static, harmonic, LDLᵀ with
 //!    inertia, Lanczos, complex modes; no railway notions).
 //! 4. [`analysis`] (track analyses), [`dynamics`] (vehicle–track interaction, which uses the
-//!    track model of `analysis`), [`study`] (study files, planner), [`output`] (files).
+//!    track model of `analysis`), [`study`] (study files, planner), [`output`] (files; it
+//!    reads study files, so it reports their failures as [`study::Error`]).
 //! 5. [`exec`] (one case as a function, the parallel runner).
+//!
+//! Each layer has its own typed `Error` carrying the values that explain a failure
+//! (`solve::Error`, `assembly::Error`, `analysis::Error`, `dynamics::Error`, `study::Error`,
+//! `output::Error`); [`Error`] wraps them with what fails in running cases, and
+//! [`Error::kind`] sorts every failure for the exit status.
 //!
 //! Units are SI everywhere inside; the study reader converts values with units.
 

@@ -37,6 +37,18 @@ impl From<slabtrack::Error> for Failure {
     }
 }
 
+impl From<slabtrack::study::Error> for Failure {
+    fn from(e: slabtrack::study::Error) -> Self {
+        Failure::Lib(e.into())
+    }
+}
+
+impl From<slabtrack::output::Error> for Failure {
+    fn from(e: slabtrack::output::Error) -> Self {
+        Failure::Lib(e.into())
+    }
+}
+
 impl Failure {
     fn exit_code(&self) -> u8 {
         match self {
@@ -87,7 +99,8 @@ fn emit(print: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<()>
             Ok(())
         }
         Err(source) => {
-            Err(slabtrack::Error::Io { action: "write to", path: PathBuf::from("standard output"), source }.into())
+            Err(slabtrack::output::Error::Io { action: "write to", path: PathBuf::from("standard output"), source }
+                .into())
         }
         Ok(()) => Ok(()),
     }
@@ -412,7 +425,7 @@ impl Progress {
 
 /// An I/O error of the command itself (not of the library), with what it was doing.
 fn io_error<'a>(action: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -> Failure + 'a {
-    move |source| slabtrack::Error::Io { action, path: path.to_path_buf(), source }.into()
+    move |source| slabtrack::output::Error::Io { action, path: path.to_path_buf(), source }.into()
 }
 
 fn slurm_script(

@@ -2,8 +2,8 @@
 //! `modes.f_max` by shift-invert Lanczos, then the complex modes of the non-proportionally
 //! damped track in that basis.
 
+use super::error::Result;
 use super::model2d::{PointOperator, TrackModel2d, unit_loads};
-use crate::error::Result;
 use crate::mesh::Dof;
 use crate::model::analyses::ModalSettings;
 use crate::solve::lanczos::{self, EigenOptions};
@@ -13,7 +13,7 @@ pub fn modal_basis(model: &TrackModel2d, settings: &ModalSettings) -> Result<Mod
     basis(model, settings).map_err(|e| model.at_dof(e))
 }
 
-fn basis(model: &TrackModel2d, settings: &ModalSettings) -> Result<ModalBasis> {
+fn basis(model: &TrackModel2d, settings: &ModalSettings) -> crate::solve::Result<ModalBasis> {
     let s = &model.system;
     let lambda_max = (2.0 * std::f64::consts::PI * settings.f_max).powi(2);
     let real = lanczos::modes_below(&s.stiffness, &s.mass, lambda_max, &EigenOptions::default())?;

@@ -1,11 +1,12 @@
 //! The assembled 2D slab track and point operators on its rail and slab.
 
+use super::error::{Error, Result};
 use crate::assembly::{self, System};
-use crate::error::{Error, Result};
 use crate::fem::timoshenko2d;
 use crate::mesh::track2d::BeamElement;
 use crate::mesh::{Dof, Track2dMesh};
 use crate::model::track2d::{BeamSection, Track2d};
+use crate::solve;
 
 /// Which beam line of the track.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -60,11 +61,7 @@ impl TrackModel2d {
     fn interpolation(&self, line: Line, x: f64, derivative: bool) -> Result<PointOperator> {
         let length = self.track.length();
         if !(0.0..=length).contains(&x) {
-            return Err(Error::InvalidParameter {
-                path: "x".into(),
-                value: x.to_string(),
-                reason: format!("outside the track [0, {length}] m"),
-            });
+            return Err(Error::OutsideTrack { line, x_m: x, length_m: length });
         }
         let (elements, section) = self.line(line);
         let p = self.mesh.locate(x);
@@ -86,16 +83,16 @@ impl TrackModel2d {
 impl TrackModel2d {
     /// Names the node and DOF of a solver error that reports an equation (a non-positive or
     /// zero pivot, a singular pencil); other errors pass unchanged.
-    pub fn at_dof(&self, e: Error) -> Error {
+    pub fn at_dof(&self, e: solve::Error) -> Error {
         let equation = match e {
-            Error::NotPositiveDefinite { equation }
-            | Error::ZeroPivot { equation }
-            | Error::SingularPencil { equation, .. } => equation,
-            other => return other,
+            solve::Error::NotPositiveDefinite { equation }
+            | solve::Error::ZeroPivot { equation }
+            | solve::Error::SingularPencil { equation, .. } => equation,
+            other => return Error::Solve(other),
         };
         match self.mesh.dofs.locate(equation) {
-            Some((node, dof)) => Error::AtDof { equation, node, dof, source: Box::new(e) },
-            None => e,
+            Some((node, dof)) => Error::AtDof { equation, node, dof, source: e },
+            None => Error::Solve(e),
         }
     }
 

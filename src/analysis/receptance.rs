@@ -4,8 +4,8 @@
 //! excitation; frequencies run in parallel. The scalar summaries (resonances) are in
 //! [`super::resonance`].
 
+use super::error::Result;
 use super::model2d::{Line, PointOperator, TrackModel2d, apply, unit_loads};
-use crate::error::Result;
 use crate::model::analyses::{Excitation, ReceptanceMethod, ReceptanceSettings};
 use crate::solve::harmonic::HarmonicSolver;
 use crate::solve::modal::ModalBasis;
@@ -54,9 +54,9 @@ pub fn transfer(
     let real = unit_loads(model.system.n(), inputs);
     let rhs = Mat::<c64>::from_fn(real.nrows(), real.ncols(), |i, j| c64::new(real[(i, j)], 0.0));
     let solver = HarmonicSolver::new(&model.system)?;
-    solver.sweep(frequencies, &rhs, |u| {
+    Ok(solver.sweep(frequencies, &rhs, |u| {
         (0..inputs.len()).map(|j| outputs.iter().map(|op| apply(op, |eq| u[(eq, j)])).collect()).collect()
-    })
+    })?)
 }
 
 /// The same transfer functions by complex modal superposition (module [`crate::solve::modal`])
@@ -85,7 +85,7 @@ pub fn transfer_modal(
 /// output points matter as much as the inputs).
 pub fn augmented_basis(model: &TrackModel2d, basis: &ModalBasis, points: &[&PointOperator]) -> Result<ModalBasis> {
     let s = &model.system;
-    basis.augmented(&s.stiffness, &s.mass, &s.damping, &unit_loads(s.n(), points.iter().copied()))
+    Ok(basis.augmented(&s.stiffness, &s.mass, &s.damping, &unit_loads(s.n(), points.iter().copied()))?)
 }
 
 /// How the receptances of a [`Receptance`] are computed.

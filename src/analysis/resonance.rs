@@ -47,8 +47,8 @@
 //! samples of ln |H|; |H| is evaluated there. A test checks the result against a golden-section
 //! search on |H| within 1e-3 Hz.
 
+use super::error::Result;
 use super::receptance::{Receptance, ReceptanceCurve, Response};
-use crate::error::Result;
 use crate::fem::timoshenko2d;
 use crate::model::analyses::Excitation;
 use crate::model::foundation::FactorField;

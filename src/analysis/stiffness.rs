@@ -2,8 +2,8 @@
 //! under a unit vertical force at rail node x, i.e. H(omega = 0)^-1, for every rail node in a
 //! window of seats, from one Cholesky factorization with one right-hand side per node.
 
+use super::error::{Error, Result};
 use super::model2d::{Line, TrackModel2d, apply, unit_loads};
-use crate::error::{Error, Result};
 use crate::model::analyses::StiffnessWindow;
 use crate::solve::statics::StaticSolver;
 
@@ -30,8 +30,8 @@ pub fn track_stiffness(model: &TrackModel2d, window: &StiffnessWindow) -> Result
         let u = solver.solve(&unit_loads(n, block));
         stiffness.extend(block.iter().enumerate().map(|(j, op)| 1.0 / apply(op, |eq| u[(eq, j)])));
     }
-    if stiffness.iter().any(|k| !k.is_finite() || *k <= 0.0) {
-        return Err(Error::NonFinite { what: "track stiffness".into() });
+    if let Some(i) = stiffness.iter().position(|k| !k.is_finite() || *k <= 0.0) {
+        return Err(Error::NonFiniteStiffness { x_m: x[i], stiffness_n_per_m: stiffness[i] });
     }
     Ok(TrackStiffness { x, stiffness })
 }

@@ -2,10 +2,11 @@
 //! that share one sparsity pattern, built once; values are refilled for new parameters.
 
 pub mod elements3d;
+pub mod error;
 pub mod track2d;
 
-use crate::error::{Error, Result};
 use crate::mesh::{Dof, DofMap, NodeId};
+pub use error::{Error, Matrix, Result};
 use faer::sparse::{Pair, SparseColMat, SymbolicSparseColMat};
 
 /// One element's contribution: its node DOFs and dense local matrices (row-major n x n).
@@ -84,8 +85,8 @@ impl Pattern {
         let mut pairs = Vec::new();
         scatter(dofs, blocks, |i, j, _, _, _| pairs.push(Pair::new(i, j)));
         let n_entries = pairs.len();
-        let (symbolic, argsort) =
-            SymbolicSparseColMat::try_new_from_indices(n, n, &pairs).map_err(|e| Error::Assembly(format!("{e:?}")))?;
+        let (symbolic, argsort) = SymbolicSparseColMat::try_new_from_indices(n, n, &pairs)
+            .map_err(|source| Error::Pattern { n, entries: n_entries, source })?;
         Ok(Pattern { symbolic, argsort, n_entries })
     }
 
@@ -100,14 +101,16 @@ impl Pattern {
             m.push(mv);
         });
         if k.len() != self.n_entries {
-            return Err(Error::Assembly(format!("{} entries for a pattern of {}", k.len(), self.n_entries)));
+            return Err(Error::EntryCount { entries: k.len(), pattern: self.n_entries });
         }
-        let build = |v: &[f64]| SparseColMat::new_from_argsort(self.symbolic.clone(), &self.argsort, v);
-        let err = |e| Error::Assembly(format!("{e:?}"));
+        let build = |matrix: Matrix, v: &[f64]| {
+            SparseColMat::new_from_argsort(self.symbolic.clone(), &self.argsort, v)
+                .map_err(|source| Error::Values { matrix, source })
+        };
         Ok(System {
-            stiffness: build(&k).map_err(err)?,
-            damping: build(&c).map_err(err)?,
-            mass: build(&m).map_err(err)?,
+            stiffness: build(Matrix::Stiffness, &k)?,
+            damping: build(Matrix::Damping, &c)?,
+            mass: build(Matrix::Mass, &m)?,
         })
     }
 }

@@ -3,10 +3,10 @@
 //! force-free prediction and the responses to unit forces at the two contact points (beam shape
 //! functions, thesis eq. 2.9).
 
+use super::error::Result;
 use super::interaction::TrackStep;
 use crate::analysis::TrackModel2d;
 use crate::analysis::model2d::{Line, PointOperator, apply, unit_loads};
-use crate::error::Result;
 use crate::solve::newmark::LinearStepper;
 use crate::solve::statics::StaticSolver;
 use faer::Mat;

@@ -11,9 +11,9 @@
 //! wheels up. The run starts from the static equilibrium of the bogie on the track.
 
 use super::contact;
+use super::error::{Error, Result, State};
 use super::vehicle::Bogie;
 use crate::analysis::model2d::PointOperator;
-use crate::error::{Error, Result};
 use crate::solve::newmark::Newmark;
 
 /// What the coupled integrator needs from a track: at each step, the rail deflection under
@@ -261,6 +261,16 @@ fn mul4(a: &[[f64; 4]; 4], x: &[f64]) -> [f64; 4] {
     y
 }
 
+/// Newton iterations of the contact forces of one step.
+const CONTACT_ITERATIONS: usize = 50;
+
+/// The last iterate of a contact-force iteration that did not converge: its forces and the
+/// largest residual of the iterate before them [N].
+struct Unconverged {
+    forces_n: [f64; 2],
+    residual_n: f64,
+}
+
 /// Contact forces F solving F_i = C_H max(z0_i - Σ H_ij F_j - w0_i - Σ G_ij F_j + r_i, 0)^1.5
 /// by Newton's method from `guess` (the previous step's forces).
 fn contact_forces(
@@ -271,14 +281,16 @@ fn contact_forces(
     g: [[f64; 2]; 2],
     r: [f64; 2],
     guess: [f64; 2],
-) -> Result<[f64; 2]> {
+) -> std::result::Result<[f64; 2], Unconverged> {
     let mut f = guess;
-    for _ in 0..50 {
+    let mut residual = f64::INFINITY;
+    for _ in 0..CONTACT_ITERATIONS {
         let delta: [f64; 2] =
             std::array::from_fn(|i| z0[i] - w0[i] + r[i] - (0..2).map(|j| (h[i][j] + g[i][j]) * f[j]).sum::<f64>());
         let res: [f64; 2] = std::array::from_fn(|i| f[i] - contact::force(c_h, delta[i]));
         let scale = f[0].abs().max(f[1].abs()).max(1.0);
-        if res[0].abs().max(res[1].abs()) < 1e-10 * scale {
+        residual = res[0].abs().max(res[1].abs());
+        if residual < 1e-10 * scale {
             return Ok(f);
         }
         let slope: [f64; 2] = std::array::from_fn(|i| if delta[i] > 0.0 { 1.5 * c_h * delta[i].sqrt() } else { 0.0 });
@@ -292,7 +304,7 @@ fn contact_forces(
             f[i] = (f[i] - step[i]).max(0.0);
         }
     }
-    Err(Error::NonFinite { what: "contact force iteration did not converge".into() })
+    Err(Unconverged { forces_n: f, residual_n: residual })
 }
 
 /// Runs the bogie over `track` with rail irregularity `r(x)`.
@@ -393,12 +405,12 @@ pub fn run_with_wheels(
         let tolerance = out.energy.tolerance_j();
         if created > tolerance {
             return Err(Error::Diverged {
-                reason: format!(
-                    "the integration created {created:.3e} J of energy by t = {t:.4} s (energy balance tolerance {tolerance:.2e} J; {:.3e} J passed through the contacts); the largest contact force so far is {:.1} kN",
-                    out.energy.throughput_j,
-                    out.force.iter().flatten().cloned().fold(0.0, f64::max) / 1e3
-                ),
                 t_s: t,
+                created_j: created,
+                tolerance_j: tolerance,
+                static_j: out.energy.static_j,
+                throughput_j: out.energy.throughput_j,
+                max_force_n: out.force.iter().flatten().cloned().fold(0.0, f64::max),
             });
         }
         Ok(())
@@ -412,13 +424,25 @@ pub fn run_with_wheels(
         let z0 = solve4(&keff, &rhs);
         let (w0, g) = track.predict(&x)?;
         let r = [irregularity(0, x[0], t), irregularity(1, x[1], t)];
-        f = contact_forces(s.hertz_constant, [z0[0], z0[1]], h, w0, g, r, f)?;
+        f = contact_forces(s.hertz_constant, [z0[0], z0[1]], h, w0, g, r, f).map_err(|u| {
+            Error::ContactNotConverged {
+                t_s: t,
+                iterations: CONTACT_ITERATIONS,
+                residual_n: u.residual_n,
+                forces_n: u.forces_n,
+            }
+        })?;
         let corr0 = solve4(&keff, &[f[0], f[1], 0.0, 0.0]);
         let z_new: [f64; 4] = std::array::from_fn(|i| z0[i] - corr0[i]);
         nm.update(&z_new, &mut z, &mut zv, &mut za);
         let w = track.commit(&f);
-        if !(f.iter().chain(&w).chain(&z).all(|v| v.is_finite())) {
-            return Err(Error::NonFinite { what: format!("the contact run at t = {t:.6} s") });
+        let finite = |v: &[f64]| v.iter().all(|v| v.is_finite());
+        for (values, state) in
+            [(&f[..], State::ContactForce), (&w[..], State::RailDeflection), (&z[..], State::Vehicle)]
+        {
+            if !finite(values) {
+                return Err(Error::NonFinite { t_s: t, state });
+            }
         }
         record(&mut out, t, x, f, &z, w);
         let (slope, compliance) = (track.contact_slope(), track.massless_compliance());

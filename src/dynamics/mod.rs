@@ -4,9 +4,12 @@
 //! ([`fe_track`]) and complex modal superposition as in DIFF ([`modal_track`]).
 
 pub mod contact;
+pub mod error;
 pub mod fe_track;
 pub mod interaction;
 pub mod irregularity;
 pub mod modal_track;
 pub mod spectrum;
 pub mod vehicle;
+
+pub use error::{Error, Result};

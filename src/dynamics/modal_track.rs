@@ -29,10 +29,10 @@
 //! terms use the operators at the start and end of the step. The run starts in the static state
 //! q_n = -b_n Q / lambda_n, so there is no start-up transient.
 
+use super::error::Result;
 use super::interaction::TrackStep;
 use crate::analysis::TrackModel2d;
 use crate::analysis::model2d::{Line, PointOperator};
-use crate::error::Result;
 use crate::mesh::Dof;
 use crate::solve::modal::ModalBasis;
 use crate::solve::statics::StaticSolver;

@@ -83,7 +83,7 @@ fn modes_table(b: &ModalBasis) -> Table {
         .with("im_rad_per_s", Column::F64(im))
 }
 
-type Shared = Arc<OnceLock<std::result::Result<Arc<ModalBasis>, String>>>;
+type Shared = Arc<OnceLock<std::result::Result<Arc<ModalBasis>, crate::analysis::Error>>>;
 
 /// Modal bases shared by the cases of a study that have the same track: computed once per
 /// distinct track and modal settings, dropped when the last case that needs one is done.
@@ -126,7 +126,7 @@ impl ModalStore {
         let result = shared
             .get_or_init(|| {
                 self.computed.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                modal_basis(model, &config.modes).map(Arc::new).map_err(|e| e.to_string())
+                modal_basis(model, &config.modes).map(Arc::new)
             })
             .clone();
         let mut map = self.entries.lock().expect("modal store lock");
@@ -136,7 +136,7 @@ impl ModalStore {
                 map.remove(&key);
             }
         }
-        result.map_err(Error::Eigen)
+        result.map_err(Error::ModalBasis)
     }
 }
 

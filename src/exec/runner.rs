@@ -236,7 +236,7 @@ fn compute(case: &Case, store: &ModalStore) -> (std::result::Result<CaseOutput, 
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_case(&case.config, store)))
         .unwrap_or_else(|p| {
             let msg = p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()));
-            Err(Error::NonFinite { what: format!("internal error (panic): {}", msg.unwrap_or_default()) })
+            Err(Error::Panic { message: msg.unwrap_or_default() })
         });
     (outcome.map_err(|e| e.to_string()), start.elapsed().as_secs_f64())
 }
@@ -257,7 +257,7 @@ fn open_folder(
     }
     match folder::owner(dir) {
         Owner::Study(found) if found != plan.name && !opts.overwrite => {
-            return Err(Error::ForeignStudy { dir: dir.clone(), found, study: plan.name.clone() });
+            return Err(output::Error::ForeignStudy { dir: dir.clone(), found, study: plan.name.clone() }.into());
         }
         Owner::Unreadable { path, reason } => on_event(Event::Warning(Warning::UnreadableManifest { path, reason })),
         _ => {}
@@ -286,7 +286,7 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
     if let Some(n) = opts.threads {
         builder = builder.num_threads(n);
     }
-    let pool = builder.build().map_err(|e| Error::ThreadPool(e.to_string()))?;
+    let pool = builder.build().map_err(Error::ThreadPool)?;
     let chosen: Vec<&Case> = plan.cases.iter().filter(|c| opts.shard.is_none_or(|s| s.selects(c.index))).collect();
     let reasons: Vec<Reason> = pool.install(|| chosen.par_iter().map(|c| reason(&cache, c, opts.force)).collect());
     let selected: Vec<(&Case, Reason)> = chosen.into_iter().zip(reasons).collect();
@@ -470,7 +470,7 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
         "tool": "slabtrack", "study": plan.name, "provenance": provenance, "varied": plan.varied_paths,
         "tables": written, "cases": cases,
     });
-    output::files::write_json(&dir.join("manifest.json"), &manifest)
+    Ok(output::files::write_json(&dir.join("manifest.json"), &manifest)?)
 }
 
 #[cfg(test)]

@@ -12,10 +12,10 @@
 //! cache at once, even the same case: temporary names never collide, and a store that finds
 //! the entry already in place keeps the one there if it verifies.
 
+use super::error::Result;
 use super::files::{self, io, unique_suffix};
 use super::parquet;
 use super::table::{Scalar, Table};
-use crate::error::Result;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 

@@ -3,9 +3,9 @@
 //! matched on the parameters the new run varies; every other parameter that differs between
 //! the runs is reported, then every numeric summary whose relative change exceeds a tolerance.
 
+use super::error::Result;
 use super::parquet;
 use super::table::{Column, Table};
-use crate::error::Result;
 use crate::model::schema::PARAMS;
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;

@@ -1,7 +1,8 @@
 //! Folders and small files, written atomically (a temporary file of a unique name, then a
 //! rename), and the names that keep concurrent writers apart.
 
-use crate::error::{Error, Result};
+use super::error::{Error, Result};
+use crate::study;
 use sha2::{Digest, Sha256};
 use std::hash::{BuildHasher, Hasher};
 use std::io::Write;
@@ -96,8 +97,8 @@ pub fn create_dir(path: &Path, what: &'static str) -> Result<()> {
 }
 
 /// Reads a study file: its text and the SHA-256 of its bytes.
-pub fn read_spec(path: &Path) -> Result<(String, String)> {
-    let bytes = std::fs::read(path).map_err(|source| Error::Read { file: path.to_path_buf(), source })?;
+pub fn read_spec(path: &Path) -> study::Result<(String, String)> {
+    let bytes = std::fs::read(path).map_err(|source| study::Error::Read { file: path.to_path_buf(), source })?;
     let hash = sha256_hex(&bytes);
     let text = String::from_utf8(bytes).map_err(|e| {
         // Point at the first byte that is not UTF-8 (line and column of the characters before).
@@ -105,10 +106,10 @@ pub fn read_spec(path: &Path) -> Result<(String, String)> {
         let line = good.iter().filter(|&&b| b == b'\n').count() as u64 + 1;
         let start = good.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
         let column = String::from_utf8_lossy(&good[start..]).chars().count() as u64 + 1;
-        Error::Spec {
+        study::Error::Spec {
             file: path.to_path_buf(),
-            issues: vec![crate::error::SpecIssue {
-                span: crate::error::Span { line, column },
+            issues: vec![study::SpecIssue {
+                span: study::Span { line, column },
                 path: "(file)".into(),
                 message: format!(
                     "byte 0x{:02x} is not UTF-8 text: study files are UTF-8 (save it as UTF-8)",

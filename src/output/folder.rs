@@ -9,8 +9,8 @@
 //! node). A file system that has no locks makes [`lock`] report it, and the caller goes on
 //! without.
 
+use super::error::{Error, Result};
 use super::files::{self, io};
-use crate::error::{Error, Result};
 use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
 

@@ -3,6 +3,7 @@
 
 pub mod cache;
 pub mod compare;
+pub mod error;
 pub mod files;
 pub mod folder;
 pub mod parquet;
@@ -11,4 +12,5 @@ pub mod summary;
 pub mod table;
 
 pub use cache::CaseOutput;
+pub use error::{Error, Result, TableCause};
 pub use table::{Column, Scalar, Table};

@@ -2,8 +2,8 @@
 //! folder, then renamed, so a reader never sees a half-written table (a crash leaves only a
 //! `.tmp` file behind), and concurrent writers never share a temporary file.
 
+use super::error::{Error, Result, TableCause};
 use super::table::{Column, Table};
-use crate::error::{Error, Result};
 use arrow::array::{ArrayRef, Float64Array, Int64Array, StringArray};
 use arrow::datatypes::{DataType, Field, Schema};
 use arrow::record_batch::RecordBatch;
@@ -34,15 +34,15 @@ fn to_arrow(table: &Table) -> Result<RecordBatch, arrow::error::ArrowError> {
 /// Encodes `table` as Parquet (zstd), with `metadata` as key–value metadata; `path` names it
 /// in errors.
 pub fn encode(path: &Path, table: &Table, metadata: &[(String, String)]) -> Result<Vec<u8>> {
-    let fail = |reason: String| Error::Table { action: "write", path: path.to_path_buf(), reason };
-    let batch = to_arrow(table).map_err(|e| fail(e.to_string()))?;
+    let fail = |cause: TableCause| Error::Table { action: "write", path: path.to_path_buf(), cause };
+    let batch = to_arrow(table).map_err(|e| fail(e.into()))?;
     let props = WriterProperties::builder()
-        .set_compression(Compression::ZSTD(ZstdLevel::try_new(3).map_err(|e| fail(e.to_string()))?))
+        .set_compression(Compression::ZSTD(ZstdLevel::try_new(3).map_err(|e| fail(e.into()))?))
         .set_key_value_metadata(Some(metadata.iter().map(|(k, v)| KeyValue::new(k.clone(), v.clone())).collect()))
         .build();
-    let mut writer = ArrowWriter::try_new(Vec::new(), batch.schema(), Some(props)).map_err(|e| fail(e.to_string()))?;
-    writer.write(&batch).map_err(|e| fail(e.to_string()))?;
-    writer.into_inner().map_err(|e| fail(e.to_string()))
+    let mut writer = ArrowWriter::try_new(Vec::new(), batch.schema(), Some(props)).map_err(|e| fail(e.into()))?;
+    writer.write(&batch).map_err(|e| fail(e.into()))?;
+    writer.into_inner().map_err(|e| fail(e.into()))
 }
 
 /// Writes `table` to `path` atomically, with `metadata` as Parquet key–value metadata.
@@ -59,13 +59,13 @@ pub fn read(path: &Path) -> Result<Table> {
 pub fn decode(path: &Path, bytes: Vec<u8>) -> Result<Table> {
     use arrow::array::Array;
     use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-    let fail = |reason: String| Error::Table { action: "read", path: path.to_path_buf(), reason };
+    let fail = |cause: TableCause| Error::Table { action: "read", path: path.to_path_buf(), cause };
     let reader = ParquetRecordBatchReaderBuilder::try_new(bytes::Bytes::from(bytes))
         .and_then(|b| b.build())
-        .map_err(|e| fail(e.to_string()))?;
+        .map_err(|e| fail(e.into()))?;
     let mut table = Table::default();
     for batch in reader {
-        let batch = batch.map_err(|e| fail(e.to_string()))?;
+        let batch = batch.map_err(|e| fail(e.into()))?;
         let mut part = Table::default();
         for (field, array) in batch.schema().fields().iter().zip(batch.columns()) {
             let any = array.as_any();
@@ -76,7 +76,10 @@ pub fn decode(path: &Path, bytes: Vec<u8>) -> Result<Table> {
             } else if let Some(a) = any.downcast_ref::<StringArray>() {
                 Column::Str((0..a.len()).map(|i| a.is_valid(i).then(|| a.value(i).to_string())).collect())
             } else {
-                return Err(fail(format!("column `{}` has unsupported type {}", field.name(), field.data_type())));
+                return Err(fail(TableCause::UnsupportedColumn {
+                    name: field.name().clone(),
+                    data_type: field.data_type().clone(),
+                }));
             };
             part = part.with(field.name(), column);
         }

@@ -1,6 +1,6 @@
 //! `study summary`: the case table of a finished study, read and trimmed with polars.
 
-use crate::error::{Error, Result};
+use super::error::{Error, Result, TableCause};
 use polars::prelude as pl;
 use polars::prelude::SerReader;
 use std::path::Path;
@@ -9,9 +9,9 @@ use std::path::Path;
 /// summaries (every parameter that did not vary is left out).
 pub fn cases(dir: &Path) -> Result<pl::DataFrame> {
     let path = dir.join("cases.parquet");
-    let fail = |reason: String| Error::Table { action: "read", path: path.clone(), reason };
+    let fail = |cause: TableCause| Error::Table { action: "read", path: path.clone(), cause };
     let file = std::fs::File::open(&path).map_err(super::files::io("read", &path))?;
-    let df = pl::ParquetReader::new(file).finish().map_err(|e| fail(e.to_string()))?;
+    let df = pl::ParquetReader::new(file).finish().map_err(|e| fail(e.into()))?;
     let varied = varied_paths(dir)?;
     let keep: Vec<String> = df
         .get_column_names()
@@ -20,7 +20,7 @@ pub fn cases(dir: &Path) -> Result<pl::DataFrame> {
         .filter(|c| !crate::model::schema::PARAMS.iter().any(|p| p.path == c) || varied.contains(c))
         .filter(|c| c != "error" || df.column("error").map(|e| e.null_count() < df.height()).unwrap_or(false))
         .collect();
-    df.select(keep).map_err(|e| fail(e.to_string()))
+    df.select(keep).map_err(|e| fail(e.into()))
 }
 
 /// The parameter paths a study varies, from its `manifest.json`.
@@ -30,7 +30,7 @@ pub(crate) fn varied_paths(dir: &Path) -> Result<Vec<String>> {
     let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Table {
         action: "read",
         path: path.clone(),
-        reason: e.to_string(),
+        cause: e.into(),
     })?;
     Ok(json["varied"].as_array().into_iter().flatten().filter_map(|v| v.as_str().map(String::from)).collect())
 }

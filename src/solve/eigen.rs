@@ -2,21 +2,25 @@
 //! Cholesky reduction: M = L Lᵀ, C = L⁻¹ K L⁻ᵀ, C y = lambda y, phi = L⁻ᵀ y. For small models
 //! and as the reference that sparse solvers are checked against.
 
-use crate::error::{Error, Result};
+use super::error::{DenseProblem, Error, Result};
 use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
 use faer::{Mat, Par, Side};
 
 /// Eigenvalues ascending and M-orthonormal eigenvectors (columns).
 pub fn dense_generalized(k: &Mat<f64>, m: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>)> {
-    let llt =
-        m.llt(Side::Lower).map_err(|e| Error::Assembly(format!("mass matrix is not positive definite: {e:?}")))?;
+    let order = m.nrows();
+    let llt = m.llt(Side::Lower).map_err(|source| Error::MassNotPositiveDefinite { order, source })?;
     let l = llt.L();
     let mut c = k.clone();
     solve_lower_triangular_in_place(l, c.as_mut(), Par::Seq);
     let mut ct = c.transpose().to_owned();
     solve_lower_triangular_in_place(l, ct.as_mut(), Par::Seq);
     let sym = Mat::from_fn(ct.nrows(), ct.ncols(), |i, j| 0.5 * (ct[(i, j)] + ct[(j, i)]));
-    let evd = sym.self_adjoint_eigen(Side::Lower).map_err(|e| Error::Assembly(format!("dense eigen solver: {e:?}")))?;
+    let evd = sym.self_adjoint_eigen(Side::Lower).map_err(|error| Error::DenseEigen {
+        problem: DenseProblem::Generalized,
+        order,
+        error,
+    })?;
     let values: Vec<f64> = (0..sym.nrows()).map(|i| evd.S()[i]).collect();
     let mut vectors = evd.U().to_owned();
     solve_upper_triangular_in_place(l.transpose(), vectors.as_mut(), Par::Seq);

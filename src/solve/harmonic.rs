@@ -4,8 +4,8 @@
 //! analysis is done once for all frequencies.
 
 use super::banded::{BandLu, bandwidths};
+use super::error::{Error, HarmonicCause, Result, Symbolic};
 use crate::assembly::System;
-use crate::error::{Error, Result};
 use faer::linalg::solvers::Solve;
 use faer::sparse::SparseColMatRef;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
@@ -56,7 +56,8 @@ impl<'a> HarmonicSolver<'a> {
             Factorization::Banded { kl, ku }
         } else {
             Factorization::Sparse(
-                SymbolicLu::try_new(system.stiffness.symbolic()).map_err(|e| Error::Assembly(format!("{e:?}")))?,
+                SymbolicLu::try_new(system.stiffness.symbolic())
+                    .map_err(|source| Error::Symbolic { operation: Symbolic::Lu, source })?,
             )
         };
         Ok(HarmonicSolver { system, factorization })
@@ -79,11 +80,10 @@ impl<'a> HarmonicSolver<'a> {
         ws.values.clear();
         ws.values.extend((0..k.len()).map(|i| c64::new(k[i] - omega * omega * m[i], omega * c[i])));
         let a = SparseColMatRef::new(s.stiffness.symbolic(), &ws.values);
-        let fail = |reason: String| Error::HarmonicSolve { frequency_hz: frequency, reason };
+        let fail = |cause: HarmonicCause| Error::HarmonicSolve { frequency_hz: frequency, cause };
         let u = match (&self.factorization, ws.band.as_mut()) {
             (Factorization::Banded { .. }, Some(lu)) => {
-                lu.factor(a)
-                    .map_err(|e| fail(format!("singular dynamic stiffness (zero pivot in column {})", e.column)))?;
+                lu.factor(a).map_err(|e| fail(HarmonicCause::SingularBand { column: e.column }))?;
                 let mut u = rhs.clone();
                 for j in 0..u.ncols() {
                     let col = u.col_mut(j).try_as_col_major_mut().expect("owned columns are contiguous").as_slice_mut();
@@ -92,14 +92,14 @@ impl<'a> HarmonicSolver<'a> {
                 u
             }
             (Factorization::Sparse(symbolic), _) => {
-                Lu::try_new_with_symbolic(symbolic.clone(), a).map_err(|e| fail(format!("{e:?}")))?.solve(rhs)
+                Lu::try_new_with_symbolic(symbolic.clone(), a).map_err(|e| fail(HarmonicCause::Lu(e)))?.solve(rhs)
             }
             (Factorization::Banded { .. }, None) => unreachable!("workspace made by this solver"),
         };
         let finite =
             (0..u.ncols()).all(|j| (0..u.nrows()).all(|i| u[(i, j)].re.is_finite() && u[(i, j)].im.is_finite()));
         if !finite {
-            return Err(fail("non-finite response (singular at this frequency?)".into()));
+            return Err(fail(HarmonicCause::NonFinite));
         }
         Ok(u)
     }

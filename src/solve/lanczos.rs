@@ -10,8 +10,8 @@
 //! say have converged there, so no mode below lambda_max can be missed. Every returned pair
 //! is then checked: ||K phi - lambda M phi|| / ||K phi|| and |Phiᵀ M Phi - I|.
 
+use super::error::{Error, Result, Slice};
 use super::ldlt::{Ldlt, LdltSymbolic};
-use crate::error::{Error, Result};
 use faer::sparse::{SparseColMat, SparseColMatRef};
 use faer::{Mat, Side};
 use rand::SeedableRng;
@@ -125,12 +125,16 @@ pub fn modes_below(
     opts: &EigenOptions,
 ) -> Result<Modes> {
     if k.symbolic().row_idx() != m.symbolic().row_idx() || k.symbolic().col_ptr() != m.symbolic().col_ptr() {
-        return Err(Error::Eigen("K and M must share one sparsity pattern".into()));
+        return Err(Error::PatternMismatch {
+            n: k.nrows(),
+            k_entries: k.symbolic().row_idx().len(),
+            m_entries: m.symbolic().row_idx().len(),
+        });
     }
     let pencil = Pencil { k, m, symbolic: LdltSymbolic::new(k.as_ref())?, factorizations: AtomicUsize::new(0) };
     let (lo, below_lo) = pencil.count(-1e-9 * lambda_max.abs().max(1.0))?;
     if below_lo != 0 {
-        return Err(Error::Eigen(format!("{below_lo} negative eigenvalue(s): K is not positive semi-definite")));
+        return Err(Error::NegativeEigenvalues { count: below_lo, shift: lo });
     }
     let (hi, total) = pencil.count(lambda_max)?;
     // Slices by bisection (in omega) until each holds at most slice_size eigenvalues.
@@ -181,10 +185,12 @@ pub fn modes_below(
     lowdin(m, &mut vectors);
     let (max_residual, max_orthogonality_error) = check(k, m, &values, &vectors);
     if max_residual > opts.residual_tol || max_orthogonality_error > opts.orthogonality_tol {
-        return Err(Error::Eigen(format!(
-            "modes fail their checks: residual {max_residual:.1e} (limit {:.0e}), M-orthonormality {max_orthogonality_error:.1e} (limit {:.0e})",
-            opts.residual_tol, opts.orthogonality_tol
-        )));
+        return Err(Error::ModesFailChecks {
+            max_residual,
+            residual_tol: opts.residual_tol,
+            max_orthogonality_error,
+            orthogonality_tol: opts.orthogonality_tol,
+        });
     }
     Ok(Modes {
         values,
@@ -418,24 +424,23 @@ fn slice(pencil: &Pencil, a: f64, b: f64, want: usize, seed: u64) -> Result<(Pai
         let steps = len;
         let invariant = norm <= 1e-12 * alpha.iter().fold(1e-300_f64, |s: f64, x: &f64| s.max(x.abs()));
         if steps >= want && (steps % 10 == 0 || invariant || steps == max_steps) {
-            let found = ritz(&alpha, &beta, sigma, a, b, invariant);
+            let (found, residual) = ritz(&alpha, &beta, sigma, a, b, invariant);
             let converged = found.len();
             if converged == want {
                 return Ok((purify(pencil, &ldlt, ritz_vectors(&q, len, found))?, steps));
             }
+            let slice = Slice { wanted: want, lower: a, upper: b, shift: sigma, steps };
             if converged > want {
-                return Err(Error::Eigen(format!(
-                    "{converged} Ritz values in [{a:.4e}, {b:.4e}) but the Sturm count says {want}"
-                )));
+                return Err(Error::TooManyRitzValues { converged, slice });
             }
             if invariant || steps == max_steps {
-                return Err(Error::Eigen(format!(
-                    "shift-invert Lanczos found {converged} of {want} eigenvalues in [{a:.4e}, {b:.4e}) after {steps} steps"
-                )));
+                return Err(Error::LanczosNotConverged { converged, residual, slice });
             }
         }
         if invariant {
-            return Err(Error::Eigen("Lanczos broke down before the slice converged".into()));
+            return Err(Error::LanczosBreakdown {
+                slice: Slice { wanted: want, lower: a, upper: b, shift: sigma, steps },
+            });
         }
         if len == q.ncols() {
             let cols = max_steps.min(q.ncols() + q.ncols() / 2 + 1);
@@ -489,8 +494,10 @@ fn purify(pencil: &Pencil, ldlt: &Ldlt, found: Vec<(f64, Vec<f64>)>) -> Result<V
 }
 
 /// Converged Ritz values of the Lanczos tridiagonal in [a, b): those whose residual bound
-/// |beta_m s_m| is below `RITZ_TOL` |theta|, as (lambda, s), s the eigenvector of T.
-fn ritz(alpha: &[f64], beta: &[f64], sigma: f64, a: f64, b: f64, exact: bool) -> Vec<(f64, Vec<f64>)> {
+/// |beta_m s_m| is below `RITZ_TOL` |theta|, as (lambda, s), s the eigenvector of T; and the
+/// largest relative bound |beta_m s_m| / |theta| of the Ritz values in [a, b) that have not
+/// converged (0 if none), for the report of a slice that does not converge.
+fn ritz(alpha: &[f64], beta: &[f64], sigma: f64, a: f64, b: f64, exact: bool) -> (Vec<(f64, Vec<f64>)>, f64) {
     let m = alpha.len();
     let t = Mat::from_fn(m, m, |i, j| {
         if i == j {
@@ -501,18 +508,24 @@ fn ritz(alpha: &[f64], beta: &[f64], sigma: f64, a: f64, b: f64, exact: bool) ->
             0.0
         }
     });
-    let Ok(evd) = t.self_adjoint_eigen(Side::Lower) else { return Vec::new() };
+    let Ok(evd) = t.self_adjoint_eigen(Side::Lower) else { return (Vec::new(), f64::INFINITY) };
     let (s, u) = (evd.S(), evd.U());
     let tail = if exact { 0.0 } else { beta.get(m - 1).copied().unwrap_or(0.0) };
-    (0..m)
+    let mut unconverged: f64 = 0.0;
+    let found = (0..m)
         .filter_map(|i| {
             let theta = s[i];
             let lambda = sigma + 1.0 / theta;
-            let converged = (tail * u[(m - 1, i)]).abs() <= RITZ_TOL * theta.abs();
-            (theta.abs() > 1e-300 && lambda >= a && lambda < b && converged)
-                .then(|| (lambda, (0..m).map(|j| u[(j, i)]).collect()))
+            let bound = (tail * u[(m - 1, i)]).abs();
+            let converged = bound <= RITZ_TOL * theta.abs();
+            let inside = theta.abs() > 1e-300 && lambda >= a && lambda < b;
+            if inside && !converged {
+                unconverged = unconverged.max(bound / theta.abs());
+            }
+            (inside && converged).then(|| (lambda, (0..m).map(|j| u[(j, i)]).collect()))
         })
-        .collect()
+        .collect();
+    (found, unconverged)
 }
 
 /// The Ritz vectors Q s of converged Ritz values (Q: the first `len` columns of `q`).
@@ -530,6 +543,17 @@ fn ritz_vectors(q: &Mat<f64>, len: usize, found: Vec<(f64, Vec<f64>)>) -> Vec<(f
 mod tests {
     use super::*;
     use faer::sparse::Triplet;
+
+    /// K and M on different patterns are refused with the sizes of both.
+    #[test]
+    fn different_patterns_are_refused() {
+        let diagonal = |n: usize| {
+            let t: Vec<_> = (0..n).map(|i| Triplet::new(i, i, 1.0)).collect();
+            SparseColMat::try_new_from_triplets(3, 3, &t).unwrap()
+        };
+        let e = modes_below(&diagonal(3), &diagonal(2), 1.0, &EigenOptions::default()).unwrap_err();
+        assert!(matches!(e, Error::PatternMismatch { n: 3, k_entries: 3, m_entries: 2 }), "{e:?}");
+    }
 
     /// Fixed–fixed spring chain with lumped masses: lambda_k = (2 k/m)(1 - cos(k pi/(n+1)))
     /// (closed form). Every eigenvalue below the bound is found, in several slices.

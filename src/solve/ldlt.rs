@@ -4,7 +4,7 @@
 //! (K, M) below sigma when the factored matrix is K - sigma M (M positive definite): the
 //! count that proves an eigen solve missed no mode.
 
-use crate::error::{Error, Result};
+use super::error::{Error, Result, Symbolic};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::solvers::LdltError;
 use faer::sparse::SparseColMatRef;
@@ -50,7 +50,7 @@ impl LdltSymbolic {
     fn with_threshold(a: SparseColMatRef<'_, usize, f64>, threshold: SupernodalThreshold) -> Result<Self> {
         let params = CholeskySymbolicParams { supernodal_flop_ratio_threshold: threshold, ..Default::default() };
         let symbolic = factorize_symbolic_cholesky(a.symbolic(), Side::Lower, SymmetricOrdering::Amd, params)
-            .map_err(|e| Error::Assembly(format!("symbolic LDLt: {e:?}")))?;
+            .map_err(|source| Error::Symbolic { operation: Symbolic::Ldlt, source })?;
         Ok(LdltSymbolic { symbolic })
     }
 

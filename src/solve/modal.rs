@@ -17,9 +17,9 @@
 //! (K - omega^2 M)⁻¹ = K⁻¹ + omega^2 K⁻¹ M K⁻¹ + ... are exact and damping couples them to the
 //! modes.
 
+use super::error::{DenseProblem, Error, Result};
 use super::lanczos::Modes;
 use super::statics::StaticSolver;
-use crate::error::{Error, Result};
 use faer::sparse::SparseColMat;
 use faer::{Mat, Side, c64};
 
@@ -61,8 +61,8 @@ pub fn project(c: &SparseColMat<usize, f64>, phi: &Mat<f64>) -> Mat<f64> {
 /// Complex modes of the reduced system with real eigenvalues `omega2` and damping `c_r`.
 pub fn complex_modes(omega2: &[f64], c_r: &Mat<f64>) -> Result<ComplexModes> {
     let m = omega2.len();
-    if let Some(bad) = omega2.iter().find(|&&l| l.is_nan() || l <= 0.0) {
-        return Err(Error::Eigen(format!("complex modes need positive eigenvalues, got {bad:e}")));
+    if let Some(index) = omega2.iter().position(|&l| l.is_nan() || l <= 0.0) {
+        return Err(Error::NonPositiveEigenvalue { index, count: m, value: omega2[index] });
     }
     // Balanced first-order form in y = [Omega p; p']: y' = [[0, Omega], [-Omega, -C_r]] y, whose
     // entries are all of the order of the frequencies (the form [[0, I], [-Omega^2, -C_r]] mixes
@@ -86,7 +86,8 @@ pub fn complex_modes(omega2: &[f64], c_r: &Mat<f64>) -> Result<ComplexModes> {
         (false, false) => -c_r[(i - m, j - m)],
         (true, true) => 0.0,
     });
-    let evd = s.eigen().map_err(|e| Error::Eigen(format!("state-space eigenproblem: {e:?}")))?;
+    let evd =
+        s.eigen().map_err(|error| Error::DenseEigen { problem: DenseProblem::StateSpace, order: 2 * m, error })?;
     let (u, d) = (evd.U(), evd.S());
     let mut order: Vec<usize> = (0..2 * m).collect();
     order.sort_by(|&x, &y| d[x].im.abs().total_cmp(&d[y].im.abs()).then(d[x].im.total_cmp(&d[y].im)));
@@ -105,8 +106,8 @@ pub fn complex_modes(omega2: &[f64], c_r: &Mat<f64>) -> Result<ComplexModes> {
             cpp + lambda[k] * pp * 2.0
         })
         .collect();
-    if a.iter().any(|x| x.norm() < 1e-300 || !x.re.is_finite()) {
-        return Err(Error::Eigen("a complex mode has zero Foss normalisation (defective system)".into()));
+    if let Some(index) = a.iter().position(|x| x.norm() < 1e-300 || !x.re.is_finite()) {
+        return Err(Error::DefectiveMode { index, eigenvalue: lambda[index], normalisation: a[index] });
     }
     Ok(ComplexModes { lambda, p, a })
 }
@@ -125,8 +126,14 @@ pub fn ritz_extension(
     mut vectors: Mat<f64>,
 ) -> Result<(Vec<f64>, Mat<f64>)> {
     let sym = |a: Mat<f64>| Mat::from_fn(a.nrows(), a.ncols(), |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
-    let eigen =
-        |a: Mat<f64>| sym(a).self_adjoint_eigen(Side::Lower).map_err(|e| Error::Eigen(format!("augmentation: {e:?}")));
+    let eigen = |a: Mat<f64>| {
+        let order = a.nrows();
+        sym(a).self_adjoint_eigen(Side::Lower).map_err(|error| Error::DenseEigen {
+            problem: DenseProblem::Augmentation,
+            order,
+            error,
+        })
+    };
     for _ in 0..2 {
         let mv = m * &vectors;
         vectors -= phi * (phi.transpose() * &mv);
@@ -235,6 +242,14 @@ impl ModalBasis {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A non-positive eigenvalue is reported with its index and value.
+    #[test]
+    fn non_positive_eigenvalue_is_named() {
+        let e = complex_modes(&[4.0, -1.0], &Mat::zeros(2, 2)).unwrap_err();
+        assert!(matches!(e, Error::NonPositiveEigenvalue { index: 1, count: 2, value } if value == -1.0), "{e:?}");
+        assert!(e.to_string().contains("got -1e0 (eigenvalue 1 of 2)"), "{e}");
+    }
 
     /// One damped oscillator (omega^2 = 4, c = 0.4): lambda = -0.2 ± i sqrt(3.96), and the modal
     /// receptance equals 1 / (omega_0^2 - omega^2 + i c omega) exactly.

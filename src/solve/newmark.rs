@@ -9,8 +9,8 @@
 //! conserves energy; α < 0 damps the highest frequencies (spectral radius (1+α)/(1-α) as
 //! omega dt -> inf) and stays second-order accurate and unconditionally stable.
 
+use super::error::{Error, Result, Symbolic};
 use super::statics::StaticSolver;
-use crate::error::{Error, Result};
 use faer::Mat;
 use faer::sparse::{SparseColMat, SparseColMatRef};
 
@@ -97,17 +97,14 @@ impl<'a> LinearStepper<'a> {
         alpha: f64,
     ) -> Result<Self> {
         if !(-1.0 / 3.0..=0.0).contains(&alpha) {
-            return Err(Error::InvalidParameter {
-                path: "hht_alpha".into(),
-                value: alpha.to_string(),
-                reason: "HHT-α needs -1/3 <= α <= 0".into(),
-            });
+            return Err(Error::InvalidHhtAlpha { alpha });
         }
         let scheme = Newmark::hht(dt, alpha);
         let w = 1.0 + alpha;
         let (kv, cv, mv) = (k.val(), c.val(), m.val());
         let values: Vec<f64> = (0..kv.len()).map(|i| w * (kv[i] + scheme.a1 * cv[i]) + scheme.a0 * mv[i]).collect();
-        let symbolic = k.symbolic().to_owned().map_err(|e| Error::Assembly(format!("{e:?}")))?;
+        let symbolic =
+            k.symbolic().to_owned().map_err(|source| Error::Symbolic { operation: Symbolic::CopyPattern, source })?;
         let effective = StaticSolver::new(&SparseColMat::new(symbolic, values))?;
         let n = k.nrows();
         Ok(LinearStepper {
@@ -212,7 +209,9 @@ mod tests {
     #[test]
     fn alpha_outside_the_range_is_rejected() {
         let k = diagonal(&[1.0]);
-        assert!(LinearStepper::new(&k, &k, &k, 0.1, -0.5).is_err());
+        assert!(
+            matches!(LinearStepper::new(&k, &k, &k, 0.1, -0.5), Err(Error::InvalidHhtAlpha { alpha }) if alpha == -0.5)
+        );
         assert!(LinearStepper::new(&k, &k, &k, 0.1, 0.1).is_err());
     }
 }

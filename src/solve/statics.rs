@@ -1,7 +1,7 @@
 //! Static solution K u = f by sparse Cholesky (K symmetric positive definite after the
 //! prescribed DOFs are removed), one factorization for many right-hand sides.
 
-use crate::error::{Error, Result};
+use super::error::{Error, Result};
 use faer::linalg::solvers::Solve;
 use faer::sparse::SparseColMat;
 use faer::sparse::linalg::solvers::Llt;
@@ -17,7 +17,7 @@ impl StaticSolver {
             faer::sparse::linalg::LltError::Numeric(faer::linalg::solvers::LltError::NonPositivePivot { index }) => {
                 Error::NotPositiveDefinite { equation: super::ldlt::cholesky_pivot_equation(stiffness.as_ref(), index) }
             }
-            other => Error::Assembly(format!("Cholesky factorization failed: {other:?}")),
+            other => Error::Cholesky { source: other },
         })?;
         Ok(StaticSolver { llt })
     }

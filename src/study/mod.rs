@@ -1,12 +1,13 @@
 //! Study files: reading, validation and expansion into cases. Computes nothing.
 
+pub mod error;
 pub mod plan;
 pub mod spec;
 pub mod yaml;
 
+pub use error::{Error, Result, Span, SpecIssue};
 pub use plan::{Case, Plan};
 
-use crate::error::{Error, Result};
 use crate::model::vehicle::MeasuredProfile;
 use std::cell::RefCell;
 use std::collections::HashMap;

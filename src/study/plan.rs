@@ -1,8 +1,8 @@
 //! The planner: expands a study's axes into cases (full factorial over the axes), applies the
 //! settings, checks every case and gives each a stable id.
 
+use super::error::SpecIssue;
 use super::spec::{Setting, StudySpec};
-use crate::error::SpecIssue;
 use crate::model::CaseConfig;
 use crate::model::schema::{self, Value};
 use crate::model::vehicle::{IrregularityKind, MeasuredProfile};

@@ -18,8 +18,8 @@
 //!   - {mesh.elements_per_bay: 8}
 //! ```
 
+use super::error::{Span, SpecIssue};
 use super::yaml::{Key, Node, NodeKind};
-use crate::error::{Span, SpecIssue};
 use crate::model::schema::{self, Kind, ParamDef, Value};
 use crate::model::track2d::Zone;
 use crate::model::units::{Dimension, parse_quantity};

@@ -1,7 +1,7 @@
 //! A YAML document as a tree whose every node and key carries its line and column, so that
 //! the study reader can point at the exact place of a bad value.
 
-use crate::error::Span;
+use super::error::Span;
 use serde::de::{self, Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde_saphyr::Spanned;
 

@@ -4,11 +4,11 @@
 
 use slabtrack::analysis::modal::modal_basis;
 use slabtrack::analysis::model2d::TrackModel2d;
+use slabtrack::dynamics::Error;
 use slabtrack::dynamics::fe_track::FeTrack;
 use slabtrack::dynamics::interaction::{History, RunSettings, run};
 use slabtrack::dynamics::modal_track::{ForceHold, ModalTrack};
 use slabtrack::dynamics::vehicle::Bogie;
-use slabtrack::error::Error;
 use slabtrack::model::analyses::ModalSettings;
 use slabtrack::model::track2d::Track2d;
 
@@ -89,7 +89,10 @@ fn energy_balance_stops_a_diverging_run() {
     let s = settings(1.0, 1.0, 5e-4);
     let linear = ModalTrack::with_hold(&model, &basis, s.dt, true, ForceHold::Linear).unwrap();
     match run(&mut { linear }, &bogie, &s, &|_| 0.0) {
-        Err(Error::Diverged { reason, t_s }) => println!("first-order hold stopped at {t_s} s: {reason}"),
+        Err(e @ Error::Diverged { t_s, created_j, tolerance_j, .. }) => {
+            assert!(created_j > tolerance_j, "{e}");
+            println!("first-order hold stopped at {t_s} s: {e}");
+        }
         other => panic!("expected a divergence, got {:?}", other.map(|h| extreme(&h))),
     }
     let h = run(&mut ModalTrack::new(&model, &basis, s.dt, true).unwrap(), &bogie, &s, &|_| 0.0).unwrap();

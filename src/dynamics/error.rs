@@ -1,0 +1,50 @@
+//! Failures of the vehicle–track interaction: a contact step whose forces do not converge, a
+//! run whose state stops being finite, and a run whose energy balance shows that the scheme
+//! creates energy (the audit of [`super::interaction::EnergyAudit`]).
+
+/// Which part of the coupled state of a run became non-finite.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum State {
+    ContactForce,
+    RailDeflection,
+    Vehicle,
+}
+
+impl std::fmt::Display for State {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            State::ContactForce => "contact force",
+            State::RailDeflection => "rail deflection under a wheel",
+            State::Vehicle => "bogie displacement",
+        })
+    }
+}
+
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum Error {
+    /// Newton's method for the two Hertz contact forces of one step did not converge.
+    #[error(
+        "the contact force iteration did not converge at t = {t_s:.6} s: {iterations} Newton iterations, residual {residual_n:.3e} N before the last (forces {:.1} N and {:.1} N)",
+        forces_n[0],
+        forces_n[1]
+    )]
+    ContactNotConverged { t_s: f64, iterations: usize, residual_n: f64, forces_n: [f64; 2] },
+
+    #[error("non-finite result in the contact run at t = {t_s:.6} s ({state})")]
+    NonFinite { t_s: f64, state: State },
+
+    /// The energy balance created more than its tolerance: E(t) - E(0) - W(t) > tolerance.
+    #[error(
+        "the contact run diverged: the integration created {created_j:.3e} J of energy by t = {t_s:.4} s (energy balance tolerance {tolerance_j:.2e} J from the static energy {static_j:.3e} J and the {throughput_j:.3e} J that passed through the contacts); the largest contact force so far is {:.1} kN",
+        max_force_n / 1e3
+    )]
+    Diverged { t_s: f64, created_j: f64, tolerance_j: f64, static_j: f64, throughput_j: f64, max_force_n: f64 },
+
+    #[error(transparent)]
+    Analysis(#[from] crate::analysis::Error),
+
+    #[error(transparent)]
+    Solve(#[from] crate::solve::Error),
+}
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,0 +1,45 @@
+//! Failures of the file layer: I/O on a path, a table that cannot be encoded or decoded, and
+//! a results folder that is locked or belongs to another study.
+
+use std::path::PathBuf;
+
+/// Why a table could not be encoded or decoded: the library's error.
+#[derive(Debug, thiserror::Error)]
+pub enum TableCause {
+    #[error(transparent)]
+    Arrow(#[from] arrow::error::ArrowError),
+    #[error(transparent)]
+    Parquet(#[from] parquet::errors::ParquetError),
+    #[error(transparent)]
+    Polars(#[from] polars::prelude::PolarsError),
+    #[error(transparent)]
+    Json(#[from] serde_json::Error),
+    /// A column of a type the tables do not use (only Float64, Int64 and Utf8).
+    #[error("column `{name}` has unsupported type {data_type}")]
+    UnsupportedColumn { name: String, data_type: arrow::datatypes::DataType },
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file or folder could not be read or written; `action` says what was being done
+    /// (e.g. `create results folder`, `write`, `read`).
+    #[error("cannot {action} {}: {source}", path.display())]
+    Io { action: &'static str, path: PathBuf, source: std::io::Error },
+
+    /// A table could not be encoded or decoded (`action`: `write` or `read`).
+    #[error("cannot {action} table {}: {cause}", path.display())]
+    Table { action: &'static str, path: PathBuf, cause: TableCause },
+
+    /// Another process holds the lock of a results folder.
+    #[error("results folder {} is in use by {holder}; {advice}", dir.display())]
+    Locked { dir: PathBuf, holder: String, advice: &'static str },
+
+    /// The results folder holds the tables of another study.
+    #[error(
+        "results folder {} holds the tables of study `{found}` (its manifest.json), not of `{study}`: choose another --out, or pass --overwrite to replace them",
+        dir.display()
+    )]
+    ForeignStudy { dir: PathBuf, found: String, study: String },
+}
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;
