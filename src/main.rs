@@ -10,11 +10,12 @@ use indicatif::{ProgressBar, ProgressStyle};
 use slabtrack::error::ErrorKind;
 use slabtrack::exec::{Event, RunOptions, Shard, StudyReport, collect, run_study};
 use slabtrack::model::{CaseConfig, schema};
+use slabtrack::output::text::{Align, TextTable};
 use slabtrack::study::Plan;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 /// Exit codes.
@@ -22,6 +23,8 @@ const CASES_FAILED: u8 = 1;
 const INVALID_INPUT: u8 = 2;
 const STORAGE: u8 = 3;
 const CONFLICT: u8 = 4;
+/// Interrupted by SIGINT, SIGTERM or SIGHUP (128 + SIGINT, the shell's convention).
+const INTERRUPTED: u8 = 130;
 
 /// Why a command failed.
 #[derive(Debug)]
@@ -193,8 +196,16 @@ enum Command {
         #[arg(long, default_value_t = 1e-9)]
         tolerance: f64,
     },
-    /// Print the case table of a finished study (a results folder).
-    Summary { results: PathBuf },
+    /// Print the case table of a finished study (a results folder). A table wider than the
+    /// terminal is printed in blocks of columns, each repeating the case and the varied
+    /// parameters.
+    Summary {
+        results: PathBuf,
+        /// Line width to fit (default: the terminal's; not split when not printing to a
+        /// terminal, unless COLUMNS is set). 0: never split.
+        #[arg(long)]
+        width: Option<usize>,
+    },
     /// List every parameter: path, unit, default, allowed range, meaning.
     Params,
 }
@@ -206,6 +217,13 @@ fn load(spec: &Path) -> Result<(Plan, String)> {
         eprintln!("warning: {}: {warning}", spec.display());
     }
     Ok((plan, hash))
+}
+
+/// A word for a POSIX shell as a person would type it: as is when it has no special
+/// character, else quoted.
+fn shell_word(word: &str) -> String {
+    let plain = !word.is_empty() && word.chars().all(|c| c.is_ascii_alphanumeric() || "_./=:@%+,-".contains(c));
+    if plain { word.to_string() } else { shell_quote(word) }
 }
 
 /// A word for a POSIX shell: single-quoted, with embedded quotes escaped.
@@ -286,70 +304,132 @@ fn print_comparison(
     if c.changes.is_empty() {
         return writeln!(o, "no summary changed by more than {tolerance:e} (relative)");
     }
-    writeln!(o, "{:<36} {:>12}  {:>14} {:>14}  case", "summary", "max change", "old", "new")?;
+    let mut t = TextTable::new(
+        &["summary", "max change", "old", "new", "case"],
+        &[Align::Left, Align::Right, Align::Right, Align::Right, Align::Left],
+    );
     let show = |v: Option<f64>| v.map_or("null".to_string(), |x| format!("{x:.6e}"));
     for ch in &c.changes {
-        writeln!(
-            o,
-            "{:<36} {:>12.3e}  {:>14} {:>14}  {}",
-            ch.column,
-            ch.relative,
-            show(ch.old),
-            show(ch.new),
-            ch.case
-        )?;
+        t.push(vec![ch.column.clone(), format!("{:.3e}", ch.relative), show(ch.old), show(ch.new), ch.case.clone()]);
     }
-    Ok(())
+    o.write_all(t.render(None).as_bytes())
 }
 
 fn print_params(o: &mut dyn Write) -> std::io::Result<()> {
     let defaults = CaseConfig::default();
-    writeln!(o, "{:<40} {:<10} {:<16} {:<30} meaning", "path", "unit", "default", "allowed")?;
+    let mut t = TextTable::new(&["path", "unit", "default", "allowed", "meaning"], &[Align::Left; 5]);
     for def in schema::PARAMS {
         let (unit, range) = def.kind.describe();
-        writeln!(
-            o,
-            "{:<40} {:<10} {:<16} {:<30} {}",
-            def.path,
-            unit,
+        t.push(vec![
+            def.path.to_string(),
+            unit.to_string(),
             (def.get)(&defaults).to_string(),
             range,
-            def.doc
-        )?;
+            def.doc.to_string(),
+        ]);
     }
-    Ok(())
+    o.write_all(t.render(None).as_bytes())
 }
 
 fn print_plan(o: &mut dyn Write, plan: &Plan) -> std::io::Result<()> {
-    write!(o, "{:>5}  {:<16}", "case", "case_id")?;
-    for p in &plan.varied_paths {
-        write!(o, "  {p}")?;
-    }
-    writeln!(o)?;
+    let mut headers = vec!["case", "case_id"];
+    headers.extend(plan.varied_paths.iter().copied());
+    let mut align = vec![Align::Right, Align::Left];
+    align.extend(plan.varied_paths.iter().map(|_| Align::Right));
+    let mut t = TextTable::new(&headers, &align);
+    t.keys = 2;
     for c in &plan.cases {
-        write!(o, "{:>5}  {:<16}", c.index, c.id)?;
-        for (_, v) in &c.varied {
-            write!(o, "  {v}")?;
-        }
-        writeln!(o)?;
+        let mut row = vec![c.index.to_string(), c.id.clone()];
+        row.extend(c.varied.iter().map(|(_, v)| v.to_string()));
+        t.push(row);
     }
-    Ok(())
+    o.write_all(t.render(terminal_width()).as_bytes())
 }
 
-/// Progress: a bar on a terminal, a log line every few seconds otherwise, nothing with --quiet
-/// (but for warnings); with --explain, why each case runs.
+/// The width of the terminal on stdout; else `COLUMNS` if set; else none (lines are not split,
+/// for files and pipes).
+fn terminal_width() -> Option<usize> {
+    if std::io::stdout().is_terminal()
+        && let Some((_, w)) = console::Term::stdout().size_checked()
+    {
+        return Some(w as usize);
+    }
+    std::env::var("COLUMNS").ok()?.trim().parse().ok().filter(|w| *w > 0)
+}
+
+/// Counts of a run, for the progress lines and the message on an interrupt.
+#[derive(Debug, Default)]
+struct Counts {
+    total: usize,
+    /// Cases taken from the cache.
+    cached: usize,
+    /// Cases computed by this run (ok or failed).
+    computed: usize,
+    failed: usize,
+    running: usize,
+    started: Option<Instant>,
+    last_log: Option<Instant>,
+}
+
+impl Counts {
+    fn done(&self) -> usize {
+        self.cached + self.computed
+    }
+
+    /// Remaining time from the rate of the cases this run computed (cases in parallel
+    /// included); `None` before the first finishes.
+    fn eta(&self) -> Option<Duration> {
+        let elapsed = self.started?.elapsed();
+        (self.computed > 0)
+            .then(|| elapsed.mul_f64(self.total.saturating_sub(self.done()) as f64 / self.computed as f64))
+    }
+}
+
+/// A duration as `1h02m`, `3m05s` or `12s`.
+fn short(d: Duration) -> String {
+    let s = d.as_secs();
+    match s {
+        0..60 => format!("{s}s"),
+        60..3600 => format!("{}m{:02}s", s / 60, s % 60),
+        _ => format!("{}h{:02}m", s / 3600, (s % 3600) / 60),
+    }
+}
+
+/// The time now in UTC, ISO 8601 (`2026-12-16T09:41:07Z`), for log lines.
+fn timestamp() -> String {
+    let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
+    utc(secs)
+}
+
+/// Seconds since 1970-01-01T00:00:00Z as ISO 8601 UTC: days to a proleptic Gregorian date by
+/// Hinnant's `civil_from_days` (eras of 400 years).
+fn utc(secs: u64) -> String {
+    let (days, rest) = ((secs / 86_400) as i64, secs % 86_400);
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!("{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z", rest / 3600, rest % 3600 / 60, rest % 60)
+}
+
+/// Progress: a bar on a terminal, a timestamped log line every 10 s otherwise (with elapsed
+/// time and ETA), nothing with --quiet (but for warnings); with --explain, why each case runs.
 struct Progress {
     bar: Option<ProgressBar>,
     log: bool,
     explain: bool,
-    state: Mutex<(usize, usize, usize, usize, Instant)>,
+    state: Arc<Mutex<Counts>>,
 }
 
 impl Progress {
     fn new(quiet: bool, explain: bool) -> Self {
         let tty = std::io::stderr().is_terminal();
-        Progress { bar: None, log: !quiet && !tty, explain, state: Mutex::new((0, 0, 0, 0, Instant::now())) }
-            .with_bar(!quiet && tty)
+        Progress { bar: None, log: !quiet && !tty, explain, state: Arc::default() }.with_bar(!quiet && tty)
     }
     fn with_bar(mut self, on: bool) -> Self {
         if on {
@@ -369,9 +449,22 @@ impl Progress {
             None => tell!("{line}"),
         }
     }
+    fn log_line(&self, s: &Counts) {
+        let eta = s.eta().map_or("ETA unknown".to_string(), |d| format!("ETA {}", short(d)));
+        let elapsed = s.started.map_or(Duration::ZERO, |t| t.elapsed());
+        tell!(
+            "{} study: {}/{} done ({} cached, {} failed, {} running), {} elapsed, {eta}",
+            timestamp(),
+            s.done(),
+            s.total,
+            s.cached,
+            s.failed,
+            s.running,
+            short(elapsed)
+        );
+    }
     fn event(&self, e: Event) {
         let mut s = self.state.lock().expect("progress lock");
-        let (done, total, cached, failed, last_log) = &mut *s;
         match e {
             Event::Planned { case, reason } => {
                 if self.explain {
@@ -387,38 +480,83 @@ impl Progress {
                 self.line(format!("warning: {w}"));
                 return;
             }
-            Event::Start { total: t, cached: c } => {
-                (*total, *cached, *done) = (t, c, c);
+            Event::Start { total, cached } => {
+                (s.total, s.cached, s.started) = (total, cached, Some(Instant::now()));
                 if let Some(b) = &self.bar {
-                    b.set_length(t as u64);
-                    b.set_position(c as u64);
+                    b.set_length(total as u64);
+                    b.set_position(cached as u64);
                 }
                 if self.log {
-                    tell!("study: {t} case(s), {c} cached, {} to run", t - c);
+                    tell!("{} study: {total} case(s), {cached} cached, {} to run", timestamp(), total - cached);
+                    s.last_log = Some(Instant::now());
                 }
             }
+            Event::Began { .. } => {
+                s.running += 1;
+                return;
+            }
             Event::Finished { case, error, .. } => {
-                *done += 1;
+                s.computed += 1;
+                s.running = s.running.saturating_sub(1);
                 if let Some(err) = error {
-                    *failed += 1;
+                    s.failed += 1;
                     if self.bar.is_some() || self.log {
                         self.line(format!("case {} ({}) failed: {err}", case.index, case.id));
                     }
                 }
             }
         }
-        let msg = format!("{cached} cached, {failed} failed");
         if let Some(b) = &self.bar {
-            b.set_position(*done as u64);
-            b.set_message(msg);
-        } else if self.log && (last_log.elapsed() > Duration::from_secs(10) || *done == *total) {
-            *last_log = Instant::now();
-            tell!("study: {done}/{total} done, {msg}");
+            b.set_position(s.done() as u64);
+            b.set_message(format!("{} cached, {} failed", s.cached, s.failed));
+        } else if self.log && (s.last_log.is_none_or(|t| t.elapsed() > Duration::from_secs(10)) || s.done() == s.total)
+        {
+            s.last_log = Some(Instant::now());
+            self.log_line(&s);
         }
     }
     fn finish(&self) {
         if let Some(b) = &self.bar {
             b.finish_and_clear();
+        }
+    }
+
+    /// On SIGINT, SIGTERM (Slurm's `scancel`, a time limit) or SIGHUP: says what is kept and
+    /// how to resume, then exits with 130. Every finished case is already in the cache (stored
+    /// atomically); the cases still running are lost, and no tables are written.
+    fn exit_on_interrupt(&self, out_dir: PathBuf, rerun: String) {
+        let state = Arc::clone(&self.state);
+        let bar = self.bar.clone();
+        let handler = move || {
+            if let Some(b) = &bar {
+                b.finish_and_clear();
+            }
+            let s = state.lock().unwrap_or_else(|e| e.into_inner());
+            tell!(
+                "{} interrupted: {} of {} case(s) are done and kept in the cache of {} ({} computed now, {} from \
+                 before; {} failed); {} running case(s) lost; the tables are not updated. Run `{rerun}` to resume: \
+                 it computes only what is missing.",
+                timestamp(),
+                s.done(),
+                s.total,
+                out_dir.display(),
+                s.computed,
+                s.cached,
+                s.failed,
+                s.running,
+            );
+            std::process::exit(INTERRUPTED.into());
+        };
+        use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+        match signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) {
+            Ok(mut signals) => {
+                std::thread::spawn(move || {
+                    if signals.forever().next().is_some() {
+                        handler();
+                    }
+                });
+            }
+            Err(e) => tell!("warning: cannot catch interrupts ({e}); an interrupted run still resumes from its cache"),
         }
     }
 }
@@ -502,22 +640,22 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let plan = load(&spec)?.0;
             emit(|o| print_plan(o, &plan))?;
         }
-        Command::Summary { results } => {
-            // SAFETY: no other thread exists yet; polars reads these when it formats the table.
-            unsafe {
-                for (k, v) in [
-                    ("POLARS_FMT_MAX_COLS", "100"),
-                    ("POLARS_FMT_MAX_ROWS", "1000"),
-                    ("POLARS_TABLE_WIDTH", "4000"),
-                    ("POLARS_FMT_STR_LEN", "40"),
-                ] {
-                    if std::env::var_os(k).is_none() {
-                        std::env::set_var(k, v);
-                    }
-                }
-            }
+        Command::Summary { results, width } => {
             let table = slabtrack::output::summary::cases(&results)?;
-            emit(|o| writeln!(o, "{table}"))?;
+            let varied = slabtrack::output::summary::varied_paths(&results)?;
+            let width = match width {
+                Some(0) => None,
+                Some(w) => Some(w),
+                None => terminal_width(),
+            };
+            let mut text = TextTable::from_frame(&table, if width.is_some() { 60 } else { usize::MAX });
+            // Rows are named by the case index and the varied parameters in every block.
+            let names: Vec<&str> = table.get_column_names().iter().map(|c| c.as_str()).collect();
+            text.keys = names
+                .iter()
+                .take_while(|c| **c == "case_id" || **c == "case_index" || varied.iter().any(|v| v == *c))
+                .count();
+            emit(|o| o.write_all(text.render(width).as_bytes()))?;
         }
         Command::Compare { old, new, tolerance } => {
             let c = slabtrack::output::compare::compare(&old, &new, tolerance)?;
@@ -542,7 +680,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
             opts.fail_fast = fail_fast;
             opts.shard =
                 shard.map(|s| Shard::parse(&s, |k| std::env::var(k).ok())).transpose().map_err(Failure::Usage)?;
+            opts.explain = explain;
             let progress = Progress::new(quiet, explain);
+            let rerun: Vec<String> = std::env::args().map(|a| shell_word(&a)).collect();
+            progress.exit_on_interrupt(opts.out_dir.clone(), rerun.join(" "));
             let report = run_study(&plan, &opts, &|e| progress.event(e));
             progress.finish();
             // A shard always ends its log with what it ran (a Slurm task's log says so).
@@ -559,6 +700,22 @@ fn main() -> ExitCode {
         Err(e) => {
             tell!("error: {e}");
             ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// Against dates computed by `date -u -d @SECS` (GNU coreutils).
+    #[test]
+    fn utc_timestamps_match_gnu_date() {
+        for (secs, text) in [
+            (0, "1970-01-01T00:00:00Z"),
+            (951_782_400, "2000-02-29T00:00:00Z"),
+            (1_781_601_667, "2026-06-16T09:21:07Z"),
+            (4_107_542_399, "2100-02-28T23:59:59Z"),
+        ] {
+            assert_eq!(super::utc(secs), text);
         }
     }
 }

@@ -1245,3 +1245,92 @@ fn non_utf8_byte_is_located() {
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("line 2, column 6") && text(&o).contains("0xe9"), "{}", text(&o));
 }
+
+/// `--explain` names, for a case that is not cached, the nearest cached case and the
+/// parameters that differ (with their units); the closest value wins a tie.
+#[test]
+fn explain_names_the_nearest_cached_case_and_what_differs() {
+    let dir = tempfile::tempdir().unwrap();
+    let head = "study: near\nbase: {geometry: {bays: 40}}\nanalyses:\n  track_stiffness: {}\ngrid:\n";
+    write_spec(dir.path(), "near.yaml", &format!("{head}  pads.stiffness: [20 MN/m, 60 MN/m]\n"));
+    assert!(study(&["run", "near.yaml", "--out", "out", "--quiet"], dir.path()).status.success());
+    let ids = case_ids(&dir.path().join("out"));
+    write_spec(dir.path(), "near.yaml", &format!("{head}  pads.stiffness: [20 MN/m, 60 MN/m, 50 MN/m]\n"));
+    let o = study(&["run", "near.yaml", "--out", "out", "--explain", "--quiet"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let report = text(&o);
+    let line = report.lines().find(|l| l.starts_with("case    2")).unwrap_or_else(|| panic!("{report}"));
+    assert!(line.contains(&format!("nearest cached case {}", ids[1])), "{line} (cached: {ids:?})");
+    assert!(line.contains("differs in 1 parameter(s): pads.stiffness = 6e7 N/m there, 5e7 N/m here"), "{line}");
+    assert_eq!(report.lines().filter(|l| l.contains(": cached:")).count(), 2, "{report}");
+}
+
+/// SIGINT (and SIGTERM, as Slurm sends) ends a run with exit code 130 and a message saying
+/// what is cached and how to resume; the rerun takes those cases from the cache.
+#[test]
+fn interrupted_run_says_what_is_kept_and_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        dir.path(),
+        "int.yaml",
+        "study: int\nbase: {geometry: {bays: 60}}\nanalyses:\n  receptance: {seat: 30, f_step: 0.5 Hz}\n\
+         grid:\n  pads.stiffness: {from: 20 MN/m, to: 120 MN/m, num: 8}\n",
+    );
+    for signal in ["INT", "TERM"] {
+        let out = format!("out-{signal}");
+        let child = Command::new(env!("CARGO_BIN_EXE_study"))
+            .args(["run", spec.to_str().unwrap(), "--out", &out, "-j", "1"])
+            .current_dir(dir.path())
+            .stderr(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let start = std::time::Instant::now();
+        while cache_entries(&dir.path().join(&out)) < 1 && start.elapsed().as_secs() < 120 {
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        let kill = Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status().unwrap();
+        assert!(kill.success());
+        let o = child.wait_with_output().unwrap();
+        let finished = cache_entries(&dir.path().join(&out));
+        assert_eq!(o.status.code(), Some(130), "{}", text(&o));
+        let msg = stderr(&o);
+        assert!(msg.contains("interrupted:") && msg.contains("of 8 case(s) are done and kept"), "{msg}");
+        assert!(msg.contains("to resume") && msg.contains(&format!("--out {out}")), "{msg}");
+        assert!(!dir.path().join(&out).join("cases.parquet").exists(), "no tables are written");
+        let o = study(&["run", spec.to_str().unwrap(), "--out", &out], dir.path());
+        assert!(o.status.success(), "{}", text(&o));
+        assert!(text(&o).contains(&format!("({finished} from cache)")), "{}", text(&o));
+    }
+}
+
+/// `study summary --width W` splits a wide table into blocks of at most W characters, each
+/// repeating the case and the varied parameters; `plan` aligns its columns; progress lines
+/// in a log (not a terminal) carry a UTC timestamp, the elapsed time and an ETA.
+#[test]
+fn summary_fits_the_width_and_logs_carry_time() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = repo("studies/smoke.yaml");
+    let o = study(&["run", spec.to_str().unwrap(), "--out", "out"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let log = stderr(&o);
+    let last = log.lines().rev().find(|l| l.contains(" study: ")).unwrap_or_else(|| panic!("{log}"));
+    let (stamp, rest) = last.split_once(' ').unwrap();
+    assert!(stamp.len() == 20 && stamp.ends_with('Z') && stamp.as_bytes()[10] == b'T', "{last}");
+    assert!(rest.contains("2/2 done") && rest.contains("elapsed") && rest.contains("ETA"), "{last}");
+
+    let o = study(&["summary", "out", "--width", "80"], dir.path());
+    let summary = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(summary.lines().all(|l| l.chars().count() <= 80), "{summary}");
+    let blocks: Vec<&str> = summary.split("\n\n").collect();
+    assert!(blocks.len() > 2, "{summary}");
+    assert!(blocks.iter().all(|b| b.starts_with("case_id") && b.contains("foundation.stiffness")), "{summary}");
+    let wide = study(&["summary", "out", "--width", "0"], dir.path());
+    assert_eq!(String::from_utf8_lossy(&wide.stdout).lines().count(), 3, "one block: header and two cases");
+
+    let o = study(&["plan", spec.to_str().unwrap()], dir.path());
+    let plan = String::from_utf8_lossy(&o.stdout).to_string();
+    let ends: Vec<usize> = plan.lines().map(|l| l.trim_end().len()).collect();
+    assert!(ends.windows(2).all(|w| w[0] == w[1]), "right-aligned last column ends in one place:\n{plan}");
+}

@@ -18,6 +18,7 @@ use crate::model::schema::{self, Value};
 use crate::output::cache::{Cache, Cleanup, Damage, Entry};
 use crate::output::folder::{self, Access, FolderLock, Owner};
 use crate::output::{self, CaseOutput, Scalar, Table};
+use crate::study::plan::{canonical, canonical_differences};
 use crate::study::{Case, Plan};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -39,6 +40,8 @@ pub struct RunOptions {
     pub shard: Option<Shard>,
     /// Write into a results folder that holds the tables of another study.
     pub overwrite: bool,
+    /// Name, for every case that is not cached, the nearest cached case and what differs.
+    pub explain: bool,
 }
 
 /// Shard `index` of `count`: the cases whose index is `index` modulo `count` (round robin, so
@@ -97,18 +100,69 @@ impl Shard {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Reason {
     Cached,
-    NotCached,
+    NotCached(Nearest),
     Forced,
     /// Its cache entry is damaged (a file truncated, changed or missing, or an entry of an
     /// older version without checksums): it runs again.
     Damaged(Damage),
 }
 
+/// The cached case closest to one that is not cached: the fewest parameters that differ.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Nearest {
+    /// Not looked for (no `--explain`).
+    NotAsked,
+    /// No cached entry records its parameters.
+    NoneCached,
+    /// Case `id` of the cache; `differences` are (path, value there, value here), SI.
+    Case { id: String, differences: Vec<(String, String, String)> },
+}
+
+/// A canonical (SI) value with its unit, as the tables show numbers.
+fn shown(path: &str, value: &str) -> String {
+    match (value.parse::<f64>(), schema::find(path)) {
+        (Ok(x), Some(def)) => {
+            let unit = def.kind.describe().0;
+            let number = crate::output::text::number(x);
+            if unit.is_empty() || unit == "-" { number } else { format!("{number} {unit}") }
+        }
+        _ => value.to_string(),
+    }
+}
+
+/// At most this many differences are listed.
+const LISTED_DIFFERENCES: usize = 6;
+
 impl Reason {
     pub fn describe(&self) -> String {
         match self {
             Reason::Cached => "cached: a result for exactly these parameters exists and verifies, not run".to_string(),
-            Reason::NotCached => "runs: no cached result for these parameters (new or changed case)".to_string(),
+            Reason::NotCached(Nearest::NotAsked) => {
+                "runs: no cached result for these parameters (new or changed case)".to_string()
+            }
+            Reason::NotCached(Nearest::NoneCached) => {
+                "runs: no cached result for these parameters, and no cached case to compare with".to_string()
+            }
+            Reason::NotCached(Nearest::Case { id, differences }) => {
+                let mut listed: Vec<String> = differences
+                    .iter()
+                    .take(LISTED_DIFFERENCES)
+                    .map(|(path, there, here)| match path.as_str() {
+                        "engine" => format!(
+                            "engine version {there} there, {here} here (results of other versions are not reused)"
+                        ),
+                        _ => format!("{path} = {} there, {} here", shown(path, there), shown(path, here)),
+                    })
+                    .collect();
+                if differences.len() > LISTED_DIFFERENCES {
+                    listed.push(format!("and {} more", differences.len() - LISTED_DIFFERENCES));
+                }
+                format!(
+                    "runs: not cached; the nearest cached case {id} differs in {} parameter(s): {}",
+                    differences.len(),
+                    listed.join("; ")
+                )
+            }
             Reason::Forced => "runs: --force".to_string(),
             Reason::Damaged(d) => format!("runs: the cached result is damaged ({d}), so it is recomputed"),
         }
@@ -156,6 +210,10 @@ pub enum Event<'a> {
     Start {
         total: usize,
         cached: usize,
+    },
+    /// A case starts computing.
+    Began {
+        case: &'a Case,
     },
     Finished {
         case: &'a Case,
@@ -220,15 +278,53 @@ fn reason(cache: &Cache, case: &Case, force: bool) -> Reason {
     }
     match cache.check(&case.id) {
         Entry::Valid(()) => Reason::Cached,
-        Entry::Missing => Reason::NotCached,
+        Entry::Missing => Reason::NotCached(Nearest::NotAsked),
         Entry::Damaged(d) => Reason::Damaged(d),
     }
+}
+
+/// How far apart the values of differing parameters are: the sum of |ln(a / b)| over the
+/// numeric ones (a tie-break between cases that differ in as many parameters).
+fn distance(differences: &[(String, String, String)]) -> f64 {
+    differences
+        .iter()
+        .map(|(_, a, b)| match (a.parse::<f64>(), b.parse::<f64>()) {
+            (Ok(a), Ok(b)) if a == b => 0.0,
+            (Ok(a), Ok(b)) if a * b > 0.0 => (a / b).ln().abs(),
+            _ => 1.0,
+        })
+        .sum()
+}
+
+/// Why each case would run, with the nearest cached case of every case that is not cached
+/// (the cached entries' recorded parameters against the case's, `study::plan::canonical`).
+fn reasons(cache: &Cache, cases: &[&Case], force: bool, explain: bool) -> Vec<Reason> {
+    let mut reasons: Vec<Reason> = cases.par_iter().map(|c| reason(cache, c, force)).collect();
+    if !explain || !reasons.iter().any(|r| matches!(r, Reason::NotCached(_))) {
+        return reasons;
+    }
+    let known: Vec<(String, String)> =
+        cache.ids().into_par_iter().filter_map(|id| cache.parameters(&id).map(|p| (id, p))).collect();
+    reasons.par_iter_mut().zip(cases).for_each(|(r, case)| {
+        if let Reason::NotCached(nearest) = r {
+            let mine = canonical(&case.config);
+            *nearest = known
+                .iter()
+                .map(|(id, theirs)| (id, canonical_differences(theirs, &mine)))
+                .min_by(|(ia, a), (ib, b)| {
+                    (a.len().cmp(&b.len())).then(distance(a).total_cmp(&distance(b))).then(ia.cmp(ib))
+                })
+                .map_or(Nearest::NoneCached, |(id, differences)| Nearest::Case { id: id.clone(), differences });
+        }
+    });
+    reasons
 }
 
 /// Why each case of the plan would run, given the cache in `opts.out_dir` (verified).
 pub fn explain(plan: &Plan, opts: &RunOptions) -> Result<Vec<Reason>> {
     let cache = Cache::open(&opts.out_dir, Cleanup::Nothing)?;
-    Ok(plan.cases.par_iter().map(|c| reason(&cache, c, opts.force)).collect())
+    let cases: Vec<&Case> = plan.cases.iter().collect();
+    Ok(reasons(&cache, &cases, opts.force, opts.explain))
 }
 
 fn compute(case: &Case, store: &ModalStore) -> (std::result::Result<CaseOutput, String>, f64) {
@@ -288,7 +384,7 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
     }
     let pool = builder.build().map_err(Error::ThreadPool)?;
     let chosen: Vec<&Case> = plan.cases.iter().filter(|c| opts.shard.is_none_or(|s| s.selects(c.index))).collect();
-    let reasons: Vec<Reason> = pool.install(|| chosen.par_iter().map(|c| reason(&cache, c, opts.force)).collect());
+    let reasons = pool.install(|| reasons(&cache, &chosen, opts.force, opts.explain));
     let selected: Vec<(&Case, Reason)> = chosen.into_iter().zip(reasons).collect();
     for (case, reason) in &selected {
         on_event(Event::Planned { case, reason });
@@ -324,10 +420,11 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
         let (outcome, elapsed_s) = if stop.load(Ordering::SeqCst) {
             (Outcome::NotRun("not run: --fail-fast stopped the study after a failure".to_string()), 0.0)
         } else {
+            on_event(Event::Began { case });
             let (outcome, elapsed) = compute(case, &store);
             let outcome = match outcome {
                 Ok(out) => {
-                    cache.store(&case.id, &out, elapsed, opts.force)?;
+                    cache.store(&case.id, &out, elapsed, opts.force, &canonical(&case.config))?;
                     Outcome::Done(out)
                 }
                 Err(e) => {

@@ -69,6 +69,8 @@ pub enum Stored {
 
 const SUMMARY: &str = "summary.json";
 const MANIFEST: &str = "entry.json";
+/// The case's canonical parameters (`study::canonical`), for `--explain`.
+const PARAMETERS: &str = "parameters.txt";
 /// Version of the entry layout, recorded in `entry.json`.
 const FORMAT: u64 = 1;
 const TMP_PREFIX: &str = ".tmp-";
@@ -204,6 +206,26 @@ impl Cache {
         }
     }
 
+    /// The ids of the entries in the cache (valid or not; of any engine version).
+    pub fn ids(&self) -> Vec<String> {
+        let Ok(entries) = std::fs::read_dir(&self.dir) else { return Vec::new() };
+        entries
+            .flatten()
+            .filter(|e| e.file_type().is_ok_and(|t| t.is_dir()))
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|name| !name.starts_with(TMP_PREFIX))
+            .collect()
+    }
+
+    /// The canonical parameter text an entry was stored with, if it verifies and has one
+    /// (entries stored before parameters were recorded have none).
+    pub fn parameters(&self, id: &str) -> Option<String> {
+        match self.verify(id) {
+            Entry::Valid(mut contents) => String::from_utf8(contents.remove(PARAMETERS)?).ok(),
+            _ => None,
+        }
+    }
+
     fn failure_path(&self, id: &str) -> PathBuf {
         self.dir.join(format!("{id}.failed.json"))
     }
@@ -235,7 +257,18 @@ impl Cache {
     /// one too with `replace` (a forced rerun), else it is kept and ours discarded. If another
     /// process renames its entry into place first, ours is discarded once theirs verifies. No
     /// temporary folder is left behind, whatever happens.
-    pub fn store(&self, id: &str, output: &CaseOutput, elapsed_s: f64, replace: bool) -> Result<Stored> {
+    ///
+    /// `parameters` (the case's canonical parameter text, may be empty) is kept beside the
+    /// results, so that `--explain` can name what differs between a new case and the nearest
+    /// cached one.
+    pub fn store(
+        &self,
+        id: &str,
+        output: &CaseOutput,
+        elapsed_s: f64,
+        replace: bool,
+        parameters: &str,
+    ) -> Result<Stored> {
         let mut tmp = TempDir(Some(self.dir.join(format!("{TMP_PREFIX}{id}-{}", unique_suffix()))));
         std::fs::create_dir(tmp.path()).map_err(io("create", tmp.path()))?;
         let mut records = Vec::new();
@@ -253,6 +286,9 @@ impl Cache {
         let order: Vec<&str> = output.tables.iter().map(|(n, _)| n.as_str()).collect();
         let summary = serde_json::json!({ "summaries": summaries, "tables": order, "elapsed_s": elapsed_s });
         put(SUMMARY, &files::json_bytes(&summary))?;
+        if !parameters.is_empty() {
+            put(PARAMETERS, parameters.as_bytes())?;
+        }
         let manifest = serde_json::json!({ "format": FORMAT, "files": records });
         files::write_new(&tmp.path().join(MANIFEST), &files::json_bytes(&manifest))?;
         if let Ok(d) = std::fs::File::open(tmp.path()) {
@@ -369,7 +405,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let cache = Cache::open(dir.path(), Cleanup::Leftovers).unwrap();
         let out = output();
-        assert_eq!(cache.store("abc", &out, 1.5, false).unwrap(), Stored::Written);
+        assert_eq!(cache.store("abc", &out, 1.5, false, "").unwrap(), Stored::Written);
         assert_eq!((cache.check("abc"), cache.check("abd")), (Entry::Valid(()), Entry::Missing));
         assert_eq!(cache.load("abc"), Entry::Valid((out.clone(), 1.5)));
         std::fs::create_dir_all(dir.path().join("cache/.tmp-zzz-1")).unwrap();
@@ -380,7 +416,7 @@ mod tests {
         assert!(leftovers(dir.path()).is_empty());
         cache.store_failure("bad", "it broke", 0.5).unwrap();
         assert_eq!(cache.failure("bad"), Some(("it broke".to_string(), 0.5)));
-        cache.store("bad", &out, 1.0, false).unwrap();
+        cache.store("bad", &out, 1.0, false, "").unwrap();
         assert_eq!(cache.failure("bad"), None, "a success clears the failure");
         std::fs::write(cache.failure_path("garbled"), "{not json").unwrap();
         assert_eq!(cache.failure("garbled"), None);
@@ -423,17 +459,17 @@ mod tests {
             ("entry.json", Box::new(|| std::fs::write(entry.join("entry.json"), "[").unwrap()), "JSON"),
         ];
         for (file, harm, problem) in harms {
-            cache.store("abc", &out, 1.5, false).unwrap();
+            cache.store("abc", &out, 1.5, false, "").unwrap();
             harm();
             let d = damaged(&cache);
             assert!(d.file == file && d.problem.contains(problem), "{d}");
             assert_eq!(cache.check("abc"), Entry::Damaged(d));
-            assert_eq!(cache.store("abc", &out, 1.5, false).unwrap(), Stored::Written, "{file}");
+            assert_eq!(cache.store("abc", &out, 1.5, false, "").unwrap(), Stored::Written, "{file}");
             assert_eq!(cache.load("abc"), Entry::Valid((out.clone(), 1.5)));
         }
-        assert_eq!(cache.store("abc", &out, 2.5, false).unwrap(), Stored::Kept);
+        assert_eq!(cache.store("abc", &out, 2.5, false, "").unwrap(), Stored::Kept);
         assert_eq!(cache.load("abc"), Entry::Valid((out.clone(), 1.5)));
-        assert_eq!(cache.store("abc", &out, 2.5, true).unwrap(), Stored::Written);
+        assert_eq!(cache.store("abc", &out, 2.5, true, "").unwrap(), Stored::Written);
         assert_eq!(cache.load("abc"), Entry::Valid((out.clone(), 2.5)));
         assert!(leftovers(dir.path()).is_empty(), "{:?}", leftovers(dir.path()));
     }
@@ -450,7 +486,7 @@ mod tests {
                 let (cache, out) = (&cache, &out);
                 s.spawn(move || {
                     for _ in 0..10 {
-                        cache.store("abc", out, 1.0, i % 2 == 0).unwrap();
+                        cache.store("abc", out, 1.0, i % 2 == 0, "").unwrap();
                     }
                 });
             }

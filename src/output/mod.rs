@@ -10,6 +10,7 @@ pub mod parquet;
 pub mod profile;
 pub mod summary;
 pub mod table;
+pub mod text;
 
 pub use cache::CaseOutput;
 pub use error::{Error, Result, TableCause};

@@ -24,7 +24,7 @@ pub fn cases(dir: &Path) -> Result<pl::DataFrame> {
 }
 
 /// The parameter paths a study varies, from its `manifest.json`.
-pub(crate) fn varied_paths(dir: &Path) -> Result<Vec<String>> {
+pub fn varied_paths(dir: &Path) -> Result<Vec<String>> {
     let path = dir.join("manifest.json");
     let text = std::fs::read_to_string(&path).map_err(super::files::io("read", &path))?;
     let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Table {

@@ -51,10 +51,30 @@ pub fn canonical(config: &CaseConfig) -> String {
     s
 }
 
+/// The parameters that differ between two canonical texts, as (path, value in `a`, value in
+/// `b`), in the order of `b` (a path only one has shows as `-` in the other). The engine
+/// version counts as a parameter (`engine`).
+pub fn canonical_differences(a: &str, b: &str) -> Vec<(String, String, String)> {
+    let pairs = |t: &str| -> Vec<(String, String)> {
+        t.lines().filter_map(|l| l.split_once('=')).map(|(k, v)| (k.to_string(), v.to_string())).collect()
+    };
+    let (a, b) = (pairs(a), pairs(b));
+    let in_a: std::collections::HashMap<&str, &str> = a.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
+    let in_b: std::collections::HashSet<&str> = b.iter().map(|(k, _)| k.as_str()).collect();
+    let mut out: Vec<(String, String, String)> = b
+        .iter()
+        .filter(|(k, vb)| in_a.get(k.as_str()) != Some(&vb.as_str()))
+        .map(|(k, vb)| (k.clone(), in_a.get(k.as_str()).unwrap_or(&"-").to_string(), vb.clone()))
+        .collect();
+    out.extend(a.iter().filter(|(k, _)| !in_b.contains(k.as_str())).map(|(k, va)| (k.clone(), va.clone(), "-".into())));
+    out
+}
+
 /// Reads the file a `Kind::File` parameter names (as written in the study); the study layer
 /// touches no files itself.
 pub type FileReader<'a> = dyn Fn(&str) -> Result<Arc<MeasuredProfile>, String> + 'a;
 
+/// The case id: the first 8 bytes of the SHA-256 of [`canonical`], in hex.
 pub fn case_id(config: &CaseConfig) -> String {
     let digest = Sha256::digest(canonical(config).as_bytes());
     digest.iter().take(8).map(|b| format!("{b:02x}")).collect()
@@ -165,4 +185,25 @@ pub fn plan(spec: &StudySpec, files: &FileReader) -> Result<Plan, Vec<SpecIssue>
         }
     }
     if issues.is_empty() { Ok(Plan { name: spec.name.clone(), cases, varied_paths, warnings }) } else { Err(issues) }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn canonical_differences_name_changed_added_and_removed_paths() {
+        let a = "engine=0.2.0\npads.stiffness=60000000.0\nslab.height=0.2\nold=1\n";
+        let b = "engine=0.3.0\npads.stiffness=80000000.0\nslab.height=0.2\nnew=2\n";
+        let d = super::canonical_differences(a, b);
+        let d: Vec<(&str, &str, &str)> = d.iter().map(|(k, x, y)| (k.as_str(), x.as_str(), y.as_str())).collect();
+        assert_eq!(
+            d,
+            [
+                ("engine", "0.2.0", "0.3.0"),
+                ("pads.stiffness", "60000000.0", "80000000.0"),
+                ("new", "-", "2"),
+                ("old", "1", "-")
+            ]
+        );
+        assert!(super::canonical_differences(a, a).is_empty());
+    }
 }
