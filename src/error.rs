@@ -106,8 +106,7 @@ mod tests {
     #[test]
     fn kinds_follow_the_wrapped_error() {
         let alpha = || solve::Error::InvalidHhtAlpha { alpha: 0.5 };
-        let outside =
-            || analysis::Error::OutsideTrack { line: analysis::model2d::Line::Rail, x_m: 50.0, length_m: 40.0 };
+        let outside = || analysis::Error::OutsideTrack { line: "rail", x_m: 50.0, length_m: 40.0 };
         let pivot = solve::Error::ZeroPivot { equation: 3 };
         assert_eq!(Error::from(alpha()).kind(), ErrorKind::Input);
         assert_eq!(Error::from(analysis::Error::from(alpha())).kind(), ErrorKind::Input);

@@ -1,7 +1,6 @@
 //! Failures of the track analyses: the model that cannot be built, a point off the track, a
 //! solver failure located at its node and DOF, and the layers' own failures passed through.
 
-use super::model2d::Line;
 use crate::mesh::{Dof, NodeId};
 
 #[derive(Debug, Clone, thiserror::Error)]
@@ -12,8 +11,9 @@ pub enum Error {
     TooLarge { equations: usize, limit: usize },
 
     /// A point operator asked for off the track.
-    #[error("invalid parameter `x` = {x_m} ({line:?}): outside the track [0, {length_m}] m")]
-    OutsideTrack { line: Line, x_m: f64, length_m: f64 },
+    /// `line` names the line (`rail`, `slab`).
+    #[error("invalid parameter `x` = {x_m} (on the {line}): outside the track [0, {length_m}] m")]
+    OutsideTrack { line: &'static str, x_m: f64, length_m: f64 },
 
     /// A solver failure at an equation, with the node and DOF of that equation.
     #[error("{source} (equation {equation} is node {node}, {dof:?})")]

@@ -1,5 +1,6 @@
-//! Track analyses of the thesis (section 3.3.1): the 2D track model, static track stiffness
-//! at rail level, and receptances with their summaries.
+//! Track analyses of the thesis (section 3.3.1) on any track model behind the [`TrackModel`]
+//! seam (the 2D model of section 3.2.1 today): static track stiffness at rail level, the modal
+//! basis, receptances with their summaries and the slab fields.
 
 pub mod error;
 pub mod modal;
@@ -8,6 +9,8 @@ pub mod receptance;
 pub mod resonance;
 pub mod slab;
 pub mod stiffness;
+pub mod track_model;
 
 pub use error::{Error, Result};
 pub use model2d::TrackModel2d;
+pub use track_model::{Line, TrackModel};

@@ -3,18 +3,18 @@
 //! damped track in that basis.
 
 use super::error::Result;
-use super::model2d::{PointOperator, TrackModel2d, unit_loads};
-use crate::mesh::Dof;
+use super::track_model::TrackModel;
+use crate::assembly::unit_loads;
 use crate::model::analyses::ModalSettings;
 use crate::solve::lanczos::{self, EigenOptions};
 use crate::solve::modal::ModalBasis;
 
-pub fn modal_basis(model: &TrackModel2d, settings: &ModalSettings) -> Result<ModalBasis> {
+pub fn modal_basis(model: &dyn TrackModel, settings: &ModalSettings) -> Result<ModalBasis> {
     basis(model, settings).map_err(|e| model.at_dof(e))
 }
 
-fn basis(model: &TrackModel2d, settings: &ModalSettings) -> crate::solve::Result<ModalBasis> {
-    let s = &model.system;
+fn basis(model: &dyn TrackModel, settings: &ModalSettings) -> crate::solve::Result<ModalBasis> {
+    let s = model.system();
     let lambda_max = (2.0 * std::f64::consts::PI * settings.f_max).powi(2);
     let real = lanczos::modes_below(&s.stiffness, &s.mass, lambda_max, &EigenOptions::default())?;
     if !settings.augment_seats {
@@ -22,8 +22,6 @@ fn basis(model: &TrackModel2d, settings: &ModalSettings) -> crate::solve::Result
     }
     // Static responses to a vertical rail force at every seat (K⁻¹ f, K⁻¹ M K⁻¹ f): the local
     // deformation of rail and pads that the moving wheel excites, damped by the pad dashpots.
-    let mesh = &model.mesh;
-    let seats: Vec<PointOperator> =
-        mesh.seat_index.iter().map(|&i| mesh.dofs.terms(mesh.rail_nodes[i], Dof::Uz).to_vec()).collect();
+    let seats = model.seat_loads();
     ModalBasis::with_augmentation(real, &s.stiffness, &s.mass, &s.damping, &unit_loads(s.n(), &seats))
 }

@@ -1,19 +1,13 @@
 //! The assembled 2D slab track and point operators on its rail and slab.
 
 use super::error::{Error, Result};
+pub use super::track_model::Line;
 use crate::assembly::{self, System};
 use crate::fem::timoshenko2d;
 use crate::mesh::track2d::BeamElement;
 use crate::mesh::{Dof, Track2dMesh};
 use crate::model::track2d::{BeamSection, Track2d};
 use crate::solve;
-
-/// Which beam line of the track.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Line {
-    Rail,
-    Slab,
-}
 
 pub struct TrackModel2d {
     pub track: Track2d,
@@ -24,8 +18,7 @@ pub struct TrackModel2d {
 /// Largest model built (about 1 GB of banded factors per worker thread).
 pub const MAX_EQUATIONS: usize = 4_000_000;
 
-/// A sparse row vector over equations: w(x) = Σ c_i u_i.
-pub type PointOperator = Vec<(usize, f64)>;
+pub use crate::assembly::operator::{PointOperator, apply, unit_loads};
 
 impl TrackModel2d {
     pub fn new(track: &Track2d) -> Result<Self> {
@@ -61,7 +54,7 @@ impl TrackModel2d {
     fn interpolation(&self, line: Line, x: f64, derivative: bool) -> Result<PointOperator> {
         let length = self.track.length();
         if !(0.0..=length).contains(&x) {
-            return Err(Error::OutsideTrack { line, x_m: x, length_m: length });
+            return Err(Error::OutsideTrack { line: line.name(), x_m: x, length_m: length });
         }
         let (elements, section) = self.line(line);
         let p = self.mesh.locate(x);
@@ -105,22 +98,52 @@ impl TrackModel2d {
     }
 }
 
-/// Σ c_i u_i for a real or complex solution column.
-pub fn apply<T>(op: &PointOperator, u: impl Fn(usize) -> T) -> T
-where
-    T: std::ops::Mul<f64, Output = T> + std::iter::Sum,
-{
-    op.iter().map(|&(eq, c)| u(eq) * c).sum()
-}
-
-/// The operators as columns of an n-row matrix: unit forces at the points they describe.
-pub fn unit_loads<'a>(n: usize, ops: impl IntoIterator<Item = &'a PointOperator>) -> faer::Mat<f64> {
-    let ops: Vec<&PointOperator> = ops.into_iter().collect();
-    let mut loads = faer::Mat::<f64>::zeros(n, ops.len());
-    for (j, op) in ops.iter().enumerate() {
-        for &(eq, c) in op.iter() {
-            loads[(eq, j)] += c;
-        }
+impl super::track_model::TrackModel for TrackModel2d {
+    fn kind(&self) -> &'static str {
+        "track2d"
     }
-    loads
+    fn track(&self) -> &Track2d {
+        &self.track
+    }
+    fn system(&self) -> &System {
+        &self.system
+    }
+    fn point(&self, line: Line, x: f64) -> Result<PointOperator> {
+        TrackModel2d::point(self, line, x)
+    }
+    fn slope(&self, line: Line, x: f64) -> Result<PointOperator> {
+        TrackModel2d::slope(self, line, x)
+    }
+    fn rail_nodes_between_seats(&self, first: usize, last: usize) -> Vec<f64> {
+        let m = &self.mesh;
+        m.x[m.seat_index[first - 1]..=m.seat_index[last - 1]].to_vec()
+    }
+    fn seat_loads(&self) -> Vec<PointOperator> {
+        let m = &self.mesh;
+        m.seat_index.iter().map(|&i| m.dofs.terms(m.rail_nodes[i], Dof::Uz).to_vec()).collect()
+    }
+    fn contact_equations(&self) -> Vec<usize> {
+        let m = &self.mesh;
+        let mut eqs: Vec<usize> = Vec::new();
+        for &node in &m.rail_nodes {
+            for dof in [Dof::Uz, Dof::Ry] {
+                eqs.extend(m.dofs.terms(node, dof).iter().map(|&(eq, _)| eq));
+            }
+        }
+        eqs.sort_unstable();
+        eqs.dedup();
+        eqs
+    }
+    fn rail_local_compliance(&self, x: f64) -> f64 {
+        TrackModel2d::rail_local_compliance(self, x)
+    }
+    fn foundation(&self) -> (Vec<f64>, Vec<f64>) {
+        (self.mesh.x.clone(), crate::assembly::track2d::bed_modulus_at_nodes(&self.track, &self.mesh))
+    }
+    fn slab_probe(&self, from: f64, to: f64) -> super::slab::SlabProbe {
+        super::slab::SlabProbe::new(&self.track, &self.mesh, from, to)
+    }
+    fn at_dof(&self, e: solve::Error) -> Error {
+        TrackModel2d::at_dof(self, e)
+    }
 }

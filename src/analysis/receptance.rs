@@ -5,7 +5,8 @@
 //! [`super::resonance`].
 
 use super::error::Result;
-use super::model2d::{Line, PointOperator, TrackModel2d, apply, unit_loads};
+use super::track_model::{Line, TrackModel};
+use crate::assembly::{PointOperator, apply, unit_loads};
 use crate::model::analyses::{Excitation, ReceptanceMethod, ReceptanceSettings};
 use crate::solve::harmonic::HarmonicSolver;
 use crate::solve::modal::ModalBasis;
@@ -35,25 +36,25 @@ pub struct ReceptanceCurve {
 }
 
 /// x of an excitation on the rail.
-pub fn excitation_x(model: &TrackModel2d, seat: usize, excitation: Excitation) -> f64 {
-    let x = model.track.seat_x(seat);
+pub fn excitation_x(model: &dyn TrackModel, seat: usize, excitation: Excitation) -> f64 {
+    let x = model.seat_x(seat);
     match excitation {
         Excitation::Seat => x,
-        Excitation::Midspan => x + 0.5 * model.track.geometry.seat_spacing,
+        Excitation::Midspan => x + 0.5 * model.track().geometry.seat_spacing,
     }
 }
 
 /// Harmonic responses `outputs` to unit forces `inputs` (each a point operator) at `frequencies`:
 /// result[f][(input, output)].
 pub fn transfer(
-    model: &TrackModel2d,
+    model: &dyn TrackModel,
     inputs: &[PointOperator],
     outputs: &[PointOperator],
     frequencies: &[f64],
 ) -> Result<Vec<Vec<Vec<c64>>>> {
-    let real = unit_loads(model.system.n(), inputs);
+    let real = unit_loads(model.system().n(), inputs);
     let rhs = Mat::<c64>::from_fn(real.nrows(), real.ncols(), |i, j| c64::new(real[(i, j)], 0.0));
-    let solver = HarmonicSolver::new(&model.system)?;
+    let solver = HarmonicSolver::new(model.system())?;
     Ok(solver.sweep(frequencies, &rhs, |u| {
         (0..inputs.len()).map(|j| outputs.iter().map(|op| apply(op, |eq| u[(eq, j)])).collect()).collect()
     })?)
@@ -83,8 +84,8 @@ pub fn transfer_modal(
 /// The static correction of the modal receptance: `basis` extended by the static responses to
 /// unit forces at every input and output point ([`ModalBasis::augmented`]; by reciprocity the
 /// output points matter as much as the inputs).
-pub fn augmented_basis(model: &TrackModel2d, basis: &ModalBasis, points: &[&PointOperator]) -> Result<ModalBasis> {
-    let s = &model.system;
+pub fn augmented_basis(model: &dyn TrackModel, basis: &ModalBasis, points: &[&PointOperator]) -> Result<ModalBasis> {
+    let s = model.system();
     Ok(basis.augmented(&s.stiffness, &s.mass, &s.damping, &unit_loads(s.n(), points.iter().copied()))?)
 }
 
@@ -100,7 +101,7 @@ enum Method<'a> {
 /// the method, so that the same transfer functions can be evaluated on the sweep and, for the
 /// summaries, at any other frequency.
 pub struct Receptance<'a> {
-    pub model: &'a TrackModel2d,
+    pub model: &'a dyn TrackModel,
     pub settings: &'a ReceptanceSettings,
     /// x of each excitation of `settings.excitations`.
     pub x: Vec<f64>,
@@ -112,7 +113,7 @@ pub struct Receptance<'a> {
 impl<'a> Receptance<'a> {
     /// `basis` (and whether to apply the static correction) is used with the modal method.
     pub fn new(
-        model: &'a TrackModel2d,
+        model: &'a dyn TrackModel,
         settings: &'a ReceptanceSettings,
         basis: Option<(&'a ModalBasis, bool)>,
     ) -> Result<Self> {
@@ -175,7 +176,7 @@ impl<'a> Receptance<'a> {
 
 /// Receptance curves; `basis` (and `static_correction`) are used with the modal method.
 pub fn receptance(
-    model: &TrackModel2d,
+    model: &dyn TrackModel,
     settings: &ReceptanceSettings,
     basis: Option<(&ModalBasis, bool)>,
 ) -> Result<Vec<ReceptanceCurve>> {

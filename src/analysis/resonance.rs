@@ -309,8 +309,8 @@ pub fn summarize(receptance: &Receptance, curves: &[ReceptanceCurve]) -> Result<
     let seat = direct(Excitation::Seat);
     let midspan = direct(Excitation::Midspan);
     let main = seat.or(midspan);
-    let x = main.map_or_else(|| receptance.model.track.seat_x(receptance.settings.seat), |(i, _)| receptance.x[i]);
-    let estimates = Estimates::new(&receptance.model.track, x);
+    let x = main.map_or_else(|| receptance.model.seat_x(receptance.settings.seat), |(i, _)| receptance.x[i]);
+    let estimates = Estimates::new(receptance.model.track(), x);
     let find = |source: Option<(usize, &ReceptanceCurve)>, window: Window, sign: f64| -> Result<Identified> {
         let Some((index, curve)) = source else { return Ok(Err(Missing::NotComputed)) };
         let y: Vec<f64> = curve.log_magnitude().into_iter().map(|v| sign * v).collect();

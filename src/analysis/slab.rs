@@ -8,9 +8,11 @@
 //! slab) is positive. The foundation force per length at a slab node is
 //! q = k_w f(x) b w + c_w b w' (positive pressing the ground), k_w f(x) the bed modulus used.
 
-use super::model2d::{PointOperator, TrackModel2d};
+use crate::assembly::PointOperator;
 use crate::assembly::track2d::bed_modulus_at_nodes;
 use crate::mesh::Dof;
+use crate::mesh::Track2dMesh;
+use crate::model::track2d::Track2d;
 
 /// Where the slab fields are evaluated and how, for the slab nodes in a stretch of track.
 #[derive(Debug, Clone)]
@@ -28,9 +30,7 @@ pub struct SlabProbe {
 
 impl SlabProbe {
     /// The slab nodes with from <= x <= to.
-    pub fn new(model: &TrackModel2d, from: f64, to: f64) -> Self {
-        let mesh = &model.mesh;
-        let t = &model.track;
+    pub fn new(t: &Track2d, mesh: &Track2dMesh, from: f64, to: f64) -> Self {
         let bed = bed_modulus_at_nodes(t, mesh);
         let nodes: Vec<usize> = (0..mesh.x.len()).filter(|&i| mesh.x[i] >= from && mesh.x[i] <= to).collect();
         let operators = nodes

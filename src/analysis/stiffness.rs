@@ -3,7 +3,8 @@
 //! window of seats, from one Cholesky factorization with one right-hand side per node.
 
 use super::error::{Error, Result};
-use super::model2d::{Line, TrackModel2d, apply, unit_loads};
+use super::track_model::{Line, TrackModel};
+use crate::assembly::{apply, unit_loads};
 use crate::model::analyses::StiffnessWindow;
 use crate::solve::statics::StaticSolver;
 
@@ -16,14 +17,11 @@ pub struct TrackStiffness {
 /// Right-hand sides solved together.
 const RHS_BLOCK: usize = 64;
 
-pub fn track_stiffness(model: &TrackModel2d, window: &StiffnessWindow) -> Result<TrackStiffness> {
-    let mesh = &model.mesh;
-    let first = mesh.seat_index[window.first_seat - 1];
-    let last = mesh.seat_index[window.last_seat - 1];
-    let x: Vec<f64> = mesh.x[first..=last].to_vec();
+pub fn track_stiffness(model: &dyn TrackModel, window: &StiffnessWindow) -> Result<TrackStiffness> {
+    let x = model.rail_nodes_between_seats(window.first_seat, window.last_seat);
     let ops = x.iter().map(|&x| model.point(Line::Rail, x)).collect::<Result<Vec<_>>>()?;
-    let n = model.system.n();
-    let solver = StaticSolver::new(&model.system.stiffness).map_err(|e| model.at_dof(e))?;
+    let n = model.system().n();
+    let solver = StaticSolver::new(&model.system().stiffness).map_err(|e| model.at_dof(e))?;
     let mut stiffness = Vec::with_capacity(ops.len());
     // Right-hand sides in blocks, so a long window on a fine mesh needs little memory.
     for block in ops.chunks(RHS_BLOCK) {

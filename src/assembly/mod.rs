@@ -3,11 +3,13 @@
 
 pub mod elements3d;
 pub mod error;
+pub mod operator;
 pub mod track2d;
 
 use crate::mesh::{Dof, DofMap, NodeId};
 pub use error::{Error, Matrix, Result};
 use faer::sparse::{Pair, SparseColMat, SymbolicSparseColMat};
+pub use operator::{PointOperator, apply, unit_loads};
 
 /// One element's contribution: its node DOFs and dense local matrices (row-major n x n).
 /// A matrix left empty contributes nothing.

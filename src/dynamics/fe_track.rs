@@ -1,18 +1,19 @@
-//! The 2D FE track as a [`TrackStep`] for direct integration by Newmark / HHT-α
+//! A track model's FE system as a [`TrackStep`] for direct integration by Newmark / HHT-α
 //! ([`crate::solve::newmark`]): the effective matrix is factored once; each step solves for the
 //! force-free prediction and the responses to unit forces at the two contact points (beam shape
 //! functions, thesis eq. 2.9).
 
 use super::error::Result;
 use super::interaction::TrackStep;
-use crate::analysis::TrackModel2d;
-use crate::analysis::model2d::{Line, PointOperator, apply, unit_loads};
+use crate::analysis::Line;
+use crate::analysis::TrackModel;
+use crate::assembly::{PointOperator, apply, unit_loads};
 use crate::solve::newmark::LinearStepper;
 use crate::solve::statics::StaticSolver;
 use faer::Mat;
 
 pub struct FeTrack<'a> {
-    model: &'a TrackModel2d,
+    model: &'a dyn TrackModel,
     stepper: LinearStepper<'a>,
     /// Of the current step: force-free prediction, unit-force responses, contact operators.
     prediction: Mat<f64>,
@@ -22,8 +23,8 @@ pub struct FeTrack<'a> {
 
 impl<'a> FeTrack<'a> {
     /// HHT-α with `alpha` in [-1/3, 0]; 0 is average acceleration.
-    pub fn new(model: &'a TrackModel2d, dt: f64, alpha: f64) -> Result<Self> {
-        let s = &model.system;
+    pub fn new(model: &'a dyn TrackModel, dt: f64, alpha: f64) -> Result<Self> {
+        let s = model.system();
         let stepper = LinearStepper::new(&s.stiffness, &s.damping, &s.mass, dt, alpha).map_err(|e| model.at_dof(e))?;
         Ok(FeTrack { model, stepper, prediction: Mat::zeros(s.n(), 3), ops: [Vec::new(), Vec::new()], x: [0.0; 2] })
     }
@@ -34,7 +35,7 @@ impl<'a> FeTrack<'a> {
 
     /// The load vector of contact forces `f` at the current contact points.
     fn load(&self, f: &[f64; 2]) -> Vec<f64> {
-        let mut load = vec![0.0; self.model.system.n()];
+        let mut load = vec![0.0; self.model.system().n()];
         for (op, fi) in self.ops.iter().zip(f) {
             for &(eq, c) in op {
                 load[eq] += c * fi;
@@ -50,7 +51,7 @@ impl TrackStep for FeTrack<'_> {
         self.x = *x;
         let load = self.load(loads);
         let n = load.len();
-        let u = StaticSolver::new(&self.model.system.stiffness)?.solve(&Mat::from_fn(n, 1, |i, _| load[i]));
+        let u = StaticSolver::new(&self.model.system().stiffness)?.solve(&Mat::from_fn(n, 1, |i, _| load[i]));
         let u: Vec<f64> = (0..n).map(|i| u[(i, 0)]).collect();
         let w = [apply(&self.ops[0], |eq| u[eq]), apply(&self.ops[1], |eq| u[eq])];
         self.stepper.start_static(u, load);
@@ -60,7 +61,7 @@ impl TrackStep for FeTrack<'_> {
     fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])> {
         self.ops = self.operators(x)?;
         self.x = *x;
-        self.prediction = self.stepper.predict(&unit_loads(self.model.system.n(), &self.ops));
+        self.prediction = self.stepper.predict(&unit_loads(self.model.system().n(), &self.ops));
         let p = &self.prediction;
         let w0 = [apply(&self.ops[0], |eq| p[(eq, 0)]), apply(&self.ops[1], |eq| p[(eq, 0)])];
         let g = std::array::from_fn(|i| std::array::from_fn(|j| apply(&self.ops[i], |eq| p[(eq, j + 1)])));
@@ -97,6 +98,7 @@ impl TrackStep for FeTrack<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::TrackModel2d;
     use crate::dynamics::interaction::{RunSettings, run};
     use crate::dynamics::vehicle::Bogie;
     use crate::model::track2d::Track2d;

@@ -13,7 +13,7 @@
 use super::contact;
 use super::error::{Error, Result, State};
 use super::vehicle::Bogie;
-use crate::analysis::model2d::PointOperator;
+use crate::assembly::PointOperator;
 use crate::solve::newmark::Newmark;
 
 /// What the coupled integrator needs from a track: at each step, the rail deflection under

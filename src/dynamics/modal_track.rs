@@ -31,9 +31,8 @@
 
 use super::error::Result;
 use super::interaction::TrackStep;
-use crate::analysis::TrackModel2d;
-use crate::analysis::model2d::{Line, PointOperator};
-use crate::mesh::Dof;
+use crate::analysis::{Line, TrackModel};
+use crate::assembly::PointOperator;
 use crate::solve::modal::ModalBasis;
 use crate::solve::statics::StaticSolver;
 use faer::{Mat, c64};
@@ -41,24 +40,16 @@ use faer::{Mat, c64};
 /// R = K⁻¹ - Phi Omega^-2 Phiᵀ from every equation (rows) to every rail equation (columns),
 /// from one factorization and one solve per rail equation, and the column of each rail equation.
 fn residual_to_rail(
-    model: &TrackModel2d,
+    model: &dyn TrackModel,
     basis: &ModalBasis,
 ) -> Result<(Mat<f64>, std::collections::HashMap<usize, usize>)> {
-    let mesh = &model.mesh;
-    let mut eqs: Vec<usize> = Vec::new();
-    for &node in &mesh.rail_nodes {
-        for dof in [Dof::Uz, Dof::Ry] {
-            eqs.extend(mesh.dofs.terms(node, dof).iter().map(|&(eq, _)| eq));
-        }
-    }
-    eqs.sort_unstable();
-    eqs.dedup();
-    let n = model.system.n();
+    let eqs = model.contact_equations();
+    let n = model.system().n();
     let mut e = Mat::<f64>::zeros(n, eqs.len());
     for (j, &eq) in eqs.iter().enumerate() {
         e[(eq, j)] = 1.0;
     }
-    let u = StaticSolver::new(&model.system.stiffness).map_err(|e| model.at_dof(e))?.solve(&e);
+    let u = StaticSolver::new(&model.system().stiffness).map_err(|e| model.at_dof(e))?.solve(&e);
     let phi = &basis.real.vectors;
     let mut scaled = phi.clone();
     for (k, &l) in basis.real.values.iter().enumerate() {
@@ -70,7 +61,7 @@ fn residual_to_rail(
 }
 
 pub struct ModalTrack<'a> {
-    model: &'a TrackModel2d,
+    model: &'a dyn TrackModel,
     basis: &'a ModalBasis,
     /// Residual flexibility R = K⁻¹ - Phi Omega^-2 Phiᵀ from every equation to the rail equations
     /// (computed once: every contact operator lives on the rail), and the rail equations' columns.
@@ -114,12 +105,12 @@ pub enum ForceHold {
 }
 
 impl<'a> ModalTrack<'a> {
-    pub fn new(model: &'a TrackModel2d, basis: &'a ModalBasis, dt: f64, static_correction: bool) -> Result<Self> {
+    pub fn new(model: &'a dyn TrackModel, basis: &'a ModalBasis, dt: f64, static_correction: bool) -> Result<Self> {
         Self::with_hold(model, basis, dt, static_correction, ForceHold::Mean)
     }
 
     pub fn with_hold(
-        model: &'a TrackModel2d,
+        model: &'a dyn TrackModel,
         basis: &'a ModalBasis,
         dt: f64,
         static_correction: bool,
@@ -346,6 +337,7 @@ impl TrackStep for ModalTrack<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::TrackModel2d;
     use crate::analysis::modal::modal_basis;
     use crate::dynamics::fe_track::FeTrack;
     use crate::dynamics::interaction::{RunSettings, run};

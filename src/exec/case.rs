@@ -1,12 +1,11 @@
 //! One case: build the track, run the requested analyses, return summaries and long tables.
 
-use crate::analysis::TrackModel2d;
 use crate::analysis::modal::modal_basis;
 use crate::analysis::receptance::{self, ReceptanceCurve};
 use crate::analysis::resonance;
 use crate::analysis::slab::{Envelope, SlabProbe};
 use crate::analysis::stiffness::{self, TrackStiffness};
-use crate::assembly::track2d::bed_modulus_at_nodes;
+use crate::analysis::{TrackModel, TrackModel2d};
 use crate::dynamics::fe_track::FeTrack;
 use crate::dynamics::interaction::{History, LocalDeflection, RunSettings, TrackStep, run_with_wheels};
 use crate::dynamics::irregularity::{harmonic, interpolate, iso3095, iso3095_sources, wheel_flat};
@@ -93,12 +92,13 @@ pub struct ModalStore {
     computed: std::sync::atomic::AtomicUsize,
 }
 
-/// The key of a case's modal basis, if it needs one.
+/// The key of a case's modal basis, if it needs one: the canonical text of the parameters the
+/// model and the modal settings are made of ([`crate::study::plan::model_canonical`]).
 pub fn modal_key(config: &CaseConfig) -> Option<String> {
     let modal = config.analyses.modes
         || config.analyses.receptance.as_ref().is_some_and(|r| r.method == ReceptanceMethod::Modal)
         || config.analyses.contact.as_ref().is_some_and(|c| c.method == ContactMethod::Modal);
-    modal.then(|| format!("{:?}|{:?}", config.track, config.modes))
+    modal.then(|| crate::study::plan::model_canonical(config))
 }
 
 impl ModalStore {
@@ -116,7 +116,7 @@ impl ModalStore {
         self.computed.load(std::sync::atomic::Ordering::SeqCst)
     }
 
-    fn get(&self, config: &CaseConfig, model: &TrackModel2d) -> Result<Arc<ModalBasis>> {
+    fn get(&self, config: &CaseConfig, model: &dyn TrackModel) -> Result<Arc<ModalBasis>> {
         let key = modal_key(config).expect("only cases that need a basis ask for one");
         let shared = {
             let mut map = self.entries.lock().expect("modal store lock");
@@ -211,7 +211,7 @@ fn controlled(
 /// rate), their spectra over the evaluation window, and the summaries of each wheelset.
 fn contact_analysis(
     config: &CaseConfig,
-    model: &TrackModel2d,
+    model: &dyn TrackModel,
     basis: Option<&ModalBasis>,
     c: &ContactSettings,
     out: &mut CaseOutput,
@@ -245,7 +245,7 @@ fn contact_analysis(
     let (t0, t1) = (c.margin / bogie.speed, (c.distance - c.margin) / bogie.speed);
     let start = 0.5 * (length - c.distance);
     let reach = 0.5 * bogie.wheelset_spacing + SLAB_REACH;
-    let probe = c.slab_response.then(|| SlabProbe::new(model, start - reach, start + c.distance + reach));
+    let probe = c.slab_response.then(|| model.slab_probe(start - reach, start + c.distance + reach));
     let simulate = |dt: f64| -> Result<Run> {
         let inner: Box<dyn TrackStep + '_> = match (c.method, basis) {
             (ContactMethod::Modal, Some(b)) => Box::new(ModalTrack::new(model, b, dt, config.modes.static_correction)?),
@@ -355,18 +355,21 @@ pub const TABLES: &[&str] = &[
     "foundation_force",
 ];
 
+/// The case's track model, of the kind its study names.
+pub fn build_model(config: &CaseConfig) -> Result<Box<dyn TrackModel>> {
+    Ok(Box::new(TrackModel2d::new(&config.track)?))
+}
+
 /// Runs one case. Pure: the same configuration gives the same output (the store only shares
 /// work between cases with the same track).
 pub fn run_case(config: &CaseConfig, store: &ModalStore) -> Result<CaseOutput> {
-    let model = TrackModel2d::new(&config.track)?;
+    let model = build_model(config)?;
+    let model = model.as_ref();
     let mut out = CaseOutput::default();
-    let bed = bed_modulus_at_nodes(&config.track, &model.mesh);
-    out.tables.push((
-        "foundation".into(),
-        Table::default().f64("x_m", model.mesh.x.clone()).f64("bed_modulus_n_per_m3", bed),
-    ));
+    let (x, bed) = model.foundation();
+    out.tables.push(("foundation".into(), Table::default().f64("x_m", x).f64("bed_modulus_n_per_m3", bed)));
     let basis = match modal_key(config) {
-        Some(_) => Some(store.get(config, &model)?),
+        Some(_) => Some(store.get(config, model)?),
         None => None,
     };
     if let Some(b) = &basis {
@@ -382,7 +385,7 @@ pub fn run_case(config: &CaseConfig, store: &ModalStore) -> Result<CaseOutput> {
         }
     }
     if let Some(window) = &config.analyses.track_stiffness {
-        let s = stiffness::track_stiffness(&model, window)?;
+        let s = stiffness::track_stiffness(model, window)?;
         let sum = s.summary();
         put(&mut out, "stiffness_min_n_per_m", Some(sum.min));
         put(&mut out, "stiffness_min_x_m", Some(sum.x_min));
@@ -393,7 +396,7 @@ pub fn run_case(config: &CaseConfig, store: &ModalStore) -> Result<CaseOutput> {
     }
     if let Some(settings) = &config.analyses.receptance {
         let modal = basis.as_deref().map(|b| (b, config.modes.static_correction));
-        let r = receptance::Receptance::new(&model, settings, modal)?;
+        let r = receptance::Receptance::new(model, settings, modal)?;
         let curves = r.curves()?;
         let s = resonance::summarize(&r, &curves)?;
         for (name, found) in [
@@ -409,7 +412,7 @@ pub fn run_case(config: &CaseConfig, store: &ModalStore) -> Result<CaseOutput> {
         out.tables.push(("receptance".into(), receptance_table(&curves)));
     }
     if let Some(c) = &config.analyses.contact {
-        contact_analysis(config, &model, basis.as_deref(), c, &mut out)?;
+        contact_analysis(config, model, basis.as_deref(), c, &mut out)?;
     }
     Ok(out)
 }

@@ -38,17 +38,33 @@ pub fn canonical(config: &CaseConfig) -> String {
     s += &format!("analyses.modes={}\n", config.analyses.modes);
     s += &format!("analyses.contact={}\n", config.analyses.contact.is_some());
     for def in schema::PARAMS {
-        let v = (def.get)(config);
-        let text = match &v {
-            Value::Real(x) => format!("{x:?}"),
-            other => other.to_string(),
-        };
-        s += &format!("{}={}\n", def.path, text);
+        s += &format!("{}={}\n", def.path, canonical_value(&(def.get)(config)));
     }
     if let Some(p) = &config.irregularity.profile {
         s += &format!("irregularity.profile_sha256={}\n", p.sha256);
     }
     s
+}
+
+/// The parameter groups a track model and its modal basis are made of.
+const MODEL_GROUPS: &[&str] = &["geometry.", "rail.", "pads.", "slab.", "foundation.", "mesh.", "modes."];
+
+/// Canonical text of what a case's track model and modal settings are made of: the model kind
+/// and the parameters of [`MODEL_GROUPS`] (cases that differ only in the vehicle, the
+/// irregularity or the analyses' settings share one model and one modal basis).
+pub fn model_canonical(config: &CaseConfig) -> String {
+    let mut s = format!("engine={}\nmodel=track2d\n", crate::ENGINE_VERSION);
+    for def in schema::PARAMS.iter().filter(|d| MODEL_GROUPS.iter().any(|g| d.path.starts_with(g))) {
+        s += &format!("{}={}\n", def.path, canonical_value(&(def.get)(config)));
+    }
+    s
+}
+
+fn canonical_value(v: &Value) -> String {
+    match v {
+        Value::Real(x) => format!("{x:?}"),
+        other => other.to_string(),
+    }
 }
 
 /// The parameters that differ between two canonical texts, as (path, value in `a`, value in
