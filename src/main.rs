@@ -301,8 +301,27 @@ fn print_comparison(
     for (k, a, b) in &c.status {
         writeln!(o, "status {k}: {a} -> {b}")?;
     }
+    for p in &c.presence {
+        let why = p.reason.as_ref().map_or(String::new(), |r| format!(" ({r})"));
+        match (p.old, p.new) {
+            (Some(x), None) => {
+                writeln!(o, "summary {} for {}: {x:.6e} in the old run, missing in the new{why}", p.column, p.case)?
+            }
+            (None, Some(y)) => {
+                writeln!(o, "summary {} for {}: missing in the old run{why}, {y:.6e} in the new", p.column, p.case)?
+            }
+            _ => {}
+        }
+    }
+    for t in &c.text {
+        writeln!(o, "summary {} for {}: {} -> {}", t.column, t.case, t.old, t.new)?;
+    }
     if c.changes.is_empty() {
-        return writeln!(o, "no summary changed by more than {tolerance:e} (relative)");
+        return if c.presence.is_empty() && c.text.is_empty() {
+            writeln!(o, "no summary changed by more than {tolerance:e} (relative)")
+        } else {
+            writeln!(o, "no value present in both runs changed by more than {tolerance:e} (relative)")
+        };
     }
     let mut t = TextTable::new(
         &["summary", "max change", "old", "new", "case"],

@@ -1334,3 +1334,33 @@ fn summary_fits_the_width_and_logs_carry_time() {
     let ends: Vec<usize> = plan.lines().map(|l| l.trim_end().len()).collect();
     assert!(ends.windows(2).all(|w| w[0] == w[1]), "right-aligned last column ends in one place:\n{plan}");
 }
+
+/// `study compare` reports a resonance that is found in one run and not in the other as such,
+/// with the reason the other run gives (its `_status`), and text summaries that differ; not as
+/// an infinite relative change. Soft, lightly damped pads (10 MN/m, 5 kN s/m) leave no
+/// out-of-phase resonance in its window.
+#[test]
+fn compare_reports_summaries_that_appear_or_vanish_with_the_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let analyses = "analyses:\n  receptance: {seat: 30, f_max: 400 Hz, f_step: 1 Hz}\n";
+    let stiff = format!("study: fade\nbase:\n  geometry: {{bays: 60}}\n{analyses}");
+    let soft = format!(
+        "study: fade\nbase:\n  geometry: {{bays: 60}}\n  pads: {{stiffness: 10 MN/m, damping: 5 kN s/m}}\n{analyses}"
+    );
+    for (name, yaml) in [("a.yaml", &stiff), ("b.yaml", &soft)] {
+        let spec = write_spec(dir.path(), name, yaml);
+        let o = study(&["run", spec.to_str().unwrap(), "--out", name.trim_end_matches(".yaml"), "--quiet"], dir.path());
+        assert!(o.status.success(), "{}", text(&o));
+    }
+    let o = study(&["compare", "a", "b"], dir.path());
+    let msg = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{msg}");
+    assert!(!msg.contains("inf"), "{msg}");
+    let line = msg
+        .lines()
+        .find(|l| l.starts_with("summary receptance_peak2_hz for the case: "))
+        .unwrap_or_else(|| panic!("{msg}"));
+    assert!(line.ends_with("in the old run, missing in the new (none_in_window)"), "{line}");
+    assert!(msg.contains("summary receptance_peak2_status for the case: found -> none_in_window"), "{msg}");
+    assert!(msg.lines().any(|l| l.starts_with("receptance_peak1_hz ")), "the peak both runs have is compared: {msg}");
+}

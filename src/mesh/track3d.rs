@@ -151,8 +151,8 @@ mod tests {
             let volume: f64 = (0..m.elements.len()).map(|e| tet10::volume(&m.element_nodes(e))).sum();
             // One seat per bay: whole seats, or half seats at both ends of a section that ends at
             // seat centres.
-            let expected = bays as f64
-                * (p.seat_spacing * p.half_width * p.height + p.seat_length * p.seat_width * p.seat_height);
+            let expected =
+                bays as f64 * (p.seat_spacing * p.half_width * p.height + p.seat_length * p.seat_width * p.seat_height);
             assert!((volume - expected).abs() < 1e-12 * expected, "{bays} bays: {volume} vs {expected}");
             let mut faces: HashMap<[usize; 3], usize> = HashMap::new();
             for e in &m.elements {
@@ -174,7 +174,8 @@ mod tests {
                     let same = |d: usize| pts.iter().all(|q| (q[d] - pts[0][d]).abs() < 1e-12);
                     let seat_edge_x = |x: f64| {
                         let r = (x - first_seat).rem_euclid(p.seat_spacing);
-                        (r - 0.5 * p.seat_length).abs() < 1e-9 || (r - (p.seat_spacing - 0.5 * p.seat_length)).abs() < 1e-9
+                        (r - 0.5 * p.seat_length).abs() < 1e-9
+                            || (r - (p.seat_spacing - 0.5 * p.seat_length)).abs() < 1e-9
                     };
                     let seat_edge_y = |y: f64| (y - p.rail_y).abs() - 0.5 * p.seat_width;
                     let top = on(2, p.height)

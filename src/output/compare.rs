@@ -10,16 +10,38 @@ use crate::model::schema::PARAMS;
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
-/// The largest change of one summary column over the matched cases.
+/// The largest change of one summary column over the matched cases where both runs have a
+/// value (a value that appears or disappears is a [`Presence`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Change {
     pub column: String,
-    /// |new - old| / max(|old|, |new|); infinite where one side is missing.
+    /// |new - old| / max(|old|, |new|).
     pub relative: f64,
     /// The case where it is largest, by its varied parameters.
     pub case: String,
     pub old: Option<f64>,
     pub new: Option<f64>,
+}
+
+/// A numeric summary found in one run and missing (null) in the other for a case, with the
+/// reason the run that misses it gives (its `<summary>_status` column, e.g. a resonance not
+/// found in its window), if it has one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Presence {
+    pub column: String,
+    pub case: String,
+    pub old: Option<f64>,
+    pub new: Option<f64>,
+    pub reason: Option<String>,
+}
+
+/// A text summary (a status, the sources of a spectrum) that differs for a case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TextChange {
+    pub column: String,
+    pub case: String,
+    pub old: String,
+    pub new: String,
 }
 
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -34,6 +56,10 @@ pub struct Comparison {
     pub status: Vec<(String, String, String)>,
     /// Summaries changed beyond the tolerance, largest first.
     pub changes: Vec<Change>,
+    /// Numeric summaries present in one run and missing in the other, by column and case.
+    pub presence: Vec<Presence>,
+    /// Text summaries that differ, by column and case.
+    pub text: Vec<TextChange>,
 }
 
 impl Comparison {
@@ -43,6 +69,8 @@ impl Comparison {
             && self.parameters.is_empty()
             && self.status.is_empty()
             && self.changes.is_empty()
+            && self.presence.is_empty()
+            && self.text.is_empty()
     }
 }
 
@@ -104,6 +132,20 @@ pub fn compare(old_dir: &Path, new_dir: &Path, tolerance: f64) -> Result<Compari
     }
     for (name, b) in new.columns.iter().filter(|(n, _)| is_summary(n)) {
         let Some(a) = column(&old, name) else { continue };
+        if let (Column::Str(_), Column::Str(_)) = (&a, b) {
+            for &(k, o, n) in &pairs {
+                let (x, y) = (cell(&a, o), cell(b, n));
+                if x != y {
+                    out.text.push(TextChange { column: name.clone(), case: k.clone(), old: x, new: y });
+                }
+            }
+            continue;
+        }
+        let status = |t: &Table, row: usize| -> Option<String> {
+            // A resonance's `_hz` and `_m_per_n` share its `_status`.
+            let base = ["_hz", "_m_per_n"].iter().find_map(|unit| name.strip_suffix(unit))?;
+            column(t, &format!("{base}_status")).map(|c| cell(&c, row))
+        };
         let mut worst: Option<Change> = None;
         for &(k, o, n) in &pairs {
             let (Some(x), Some(y)) = (number(&a, o), number(b, n)) else { break };
@@ -111,7 +153,11 @@ pub fn compare(old_dir: &Path, new_dir: &Path, tolerance: f64) -> Result<Compari
                 (Some(x), Some(y)) if x == y => 0.0,
                 (Some(x), Some(y)) => (y - x).abs() / x.abs().max(y.abs()),
                 (None, None) => 0.0,
-                _ => f64::INFINITY,
+                (Some(_), None) | (None, Some(_)) => {
+                    let reason = if y.is_none() { status(&new, n) } else { status(&old, o) };
+                    out.presence.push(Presence { column: name.clone(), case: k.clone(), old: x, new: y, reason });
+                    continue;
+                }
             };
             if relative > tolerance && worst.as_ref().is_none_or(|w| relative > w.relative) {
                 worst = Some(Change { column: name.clone(), relative, case: k.clone(), old: x, new: y });
