@@ -23,3 +23,5 @@ mod solid_cantilever;
 mod timoshenko_simply_supported;
 #[path = "verification/track2d_properties.rs"]
 mod track2d_properties;
+#[path = "verification/track3d_beams.rs"]
+mod track3d_beams;

@@ -5,6 +5,7 @@
 pub mod error;
 pub mod modal;
 pub mod model2d;
+pub mod model3d;
 pub mod receptance;
 pub mod resonance;
 pub mod slab;
@@ -13,4 +14,5 @@ pub mod track_model;
 
 pub use error::{Error, Result};
 pub use model2d::TrackModel2d;
+pub use model3d::TrackModel3d;
 pub use track_model::{Line, TrackModel};

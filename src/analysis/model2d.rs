@@ -77,16 +77,7 @@ impl TrackModel2d {
     /// Names the node and DOF of a solver error that reports an equation (a non-positive or
     /// zero pivot, a singular pencil); other errors pass unchanged.
     pub fn at_dof(&self, e: solve::Error) -> Error {
-        let equation = match e {
-            solve::Error::NotPositiveDefinite { equation }
-            | solve::Error::ZeroPivot { equation }
-            | solve::Error::SingularPencil { equation, .. } => equation,
-            other => return Error::Solve(other),
-        };
-        match self.mesh.dofs.locate(equation) {
-            Some((node, dof)) => Error::AtDof { equation, node, dof, source: e },
-            None => Error::Solve(e),
-        }
+        super::track_model::locate_error(&self.mesh.dofs, e)
     }
 
     /// Local compliance of the rail element under a load at x (the deflection the nodal

@@ -32,18 +32,30 @@ impl SlabProbe {
     /// The slab nodes with from <= x <= to.
     pub fn new(t: &Track2d, mesh: &Track2dMesh, from: f64, to: f64) -> Self {
         let bed = bed_modulus_at_nodes(t, mesh);
-        let nodes: Vec<usize> = (0..mesh.x.len()).filter(|&i| mesh.x[i] >= from && mesh.x[i] <= to).collect();
-        let operators = nodes
-            .iter()
-            .flat_map(|&i| [Dof::Uz, Dof::Ry].map(|d| mesh.dofs.terms(mesh.slab_nodes[i], d).to_vec()))
-            .collect();
-        let node_x: Vec<f64> = nodes.iter().map(|&i| mesh.x[i]).collect();
+        Self::on_line(t, &mesh.x, &bed, mesh.element_length, from, to, |i| {
+            [Dof::Uz, Dof::Ry].map(|d| mesh.dofs.terms(mesh.slab_nodes[i], d).to_vec())
+        })
+    }
+
+    /// The nodes with from <= x <= to of a slab beam line with nodes at `x`, bed modulus `bed`
+    /// at them, and `operators(i)` = the operators of (w, psi) of node i.
+    pub fn on_line(
+        t: &Track2d,
+        x: &[f64],
+        bed: &[f64],
+        element_length: f64,
+        from: f64,
+        to: f64,
+        operators: impl Fn(usize) -> [PointOperator; 2],
+    ) -> Self {
+        let nodes: Vec<usize> = (0..x.len()).filter(|&i| x[i] >= from && x[i] <= to).collect();
+        let node_x: Vec<f64> = nodes.iter().map(|&i| x[i]).collect();
         SlabProbe {
             element_x: node_x.windows(2).map(|p| 0.5 * (p[0] + p[1])).collect(),
             node_x,
-            operators,
+            operators: nodes.iter().flat_map(|&i| operators(i)).collect(),
             bending_stiffness: t.slab.bending_stiffness,
-            element_length: mesh.element_length,
+            element_length,
             bed_stiffness_per_length: nodes.iter().map(|&i| bed[i] * t.slab.width).collect(),
             bed_damping_per_length: t.foundation.damping * t.slab.width,
         }

@@ -70,3 +70,18 @@ pub trait TrackModel: Sync {
         self.track().seat_x(seat)
     }
 }
+
+/// Names the node and DOF of a solver error that reports an equation (a non-positive or zero
+/// pivot, a singular pencil) through the model's DOF map; other errors pass unchanged.
+pub fn locate_error(dofs: &crate::mesh::DofMap, e: solve::Error) -> Error {
+    let equation = match e {
+        solve::Error::NotPositiveDefinite { equation }
+        | solve::Error::ZeroPivot { equation }
+        | solve::Error::SingularPencil { equation, .. } => equation,
+        other => return Error::Solve(other),
+    };
+    match dofs.locate(equation) {
+        Some((node, dof)) => Error::AtDof { equation, node, dof, source: e },
+        None => Error::Solve(e),
+    }
+}

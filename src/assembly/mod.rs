@@ -5,6 +5,7 @@ pub mod elements3d;
 pub mod error;
 pub mod operator;
 pub mod track2d;
+pub mod track3d;
 
 use crate::mesh::{Dof, DofMap, NodeId};
 pub use error::{Error, Matrix, Result};

@@ -50,6 +50,22 @@ pub fn consistent_bed_block(e: &BeamElement, s: &BeamSection, bed: &Bed) -> Bloc
         .with_damping(&timoshenko2d::weighted_nn(beta, e.length, [bed.damping_per_length; 4], 0.0))
 }
 
+/// Lumped Winkler bed: a spring k(x_i) l_i and a dashpot c l_i on the vertical DOF of each
+/// node of a uniform slab line, l_i its tributary length (half an element at the ends).
+pub fn lumped_bed_blocks(bed: &Bed, x: &[f64], element_length: f64, nodes: &[usize]) -> Vec<Block> {
+    let last = x.len() - 1;
+    nodes
+        .iter()
+        .enumerate()
+        .map(|(i, &node)| {
+            let tributary = if i == 0 || i == last { 0.5 * element_length } else { element_length };
+            let k = bed.stiffness_per_length * bed.factor.at(x[i]) * tributary;
+            let c = bed.damping_per_length * tributary;
+            Block::new(vec![(node, Dof::Uz)]).with_stiffness(&[[k]]).with_damping(&[[c]])
+        })
+        .collect()
+}
+
 /// All blocks of the 2D track.
 pub fn blocks(track: &Track2d, mesh: &Track2dMesh) -> Vec<Block> {
     let rail = &track.rail;
@@ -68,14 +84,7 @@ pub fn blocks(track: &Track2d, mesh: &Track2dMesh) -> Vec<Block> {
             out.extend(mesh.slab_elements.iter().map(|e| consistent_bed_block(e, &slab, &bed)));
         }
         FoundationFormulation::Lumped => {
-            let le = mesh.element_length;
-            let last = mesh.x.len() - 1;
-            for (i, &node) in mesh.slab_nodes.iter().enumerate() {
-                let tributary = if i == 0 || i == last { 0.5 * le } else { le };
-                let k = bed.stiffness_per_length * bed.factor.at(mesh.x[i]) * tributary;
-                let c = bed.damping_per_length * tributary;
-                out.push(Block::new(vec![(node, Dof::Uz)]).with_stiffness(&[[k]]).with_damping(&[[c]]));
-            }
+            out.extend(lumped_bed_blocks(&bed, &mesh.x, mesh.element_length, &mesh.slab_nodes))
         }
     }
     out

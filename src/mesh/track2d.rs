@@ -71,16 +71,22 @@ impl Track2dMesh {
 
     /// The element containing x (the left one at a node) and the local coordinate.
     pub fn locate(&self, x: f64) -> LinePoint {
-        let n = self.rail_elements.len();
-        let s = x / self.element_length;
-        let mut e = (s.floor() as isize).clamp(0, n as isize - 1) as usize;
-        // A point on a node within round-off belongs to the element on its right, unless last.
-        if (s - (e + 1) as f64).abs() < 1e-9 && e + 1 < n {
-            e += 1;
-        }
-        let local_x = (x - self.x[e]).clamp(0.0, self.element_length);
-        LinePoint { element: e, local_x }
+        locate_on_line(&self.x, self.element_length, x)
     }
+}
+
+/// The element of a uniform beam line with nodes at `nodes_x` (spacing `element_length`) that
+/// contains x, and the local coordinate in it.
+pub fn locate_on_line(nodes_x: &[f64], element_length: f64, x: f64) -> LinePoint {
+    let n = nodes_x.len() - 1;
+    let s = x / element_length;
+    let mut e = (s.floor() as isize).clamp(0, n as isize - 1) as usize;
+    // A point on a node within round-off belongs to the element on its right, unless last.
+    if (s - (e + 1) as f64).abs() < 1e-9 && e + 1 < n {
+        e += 1;
+    }
+    let local_x = (x - nodes_x[e]).clamp(0.0, element_length);
+    LinePoint { element: e, local_x }
 }
 
 #[cfg(test)]

@@ -15,7 +15,66 @@
 //! The four densities are the thesis's four edge parameters (Fig. 3.10): elements along the
 //! rail seat, across the panel, along the panel and through its height.
 
+use super::dofmap::kinds;
 use super::solid::SolidMesh;
+use super::{Dof, DofMap, DofMapBuilder, NodeId};
+
+/// The beam lines of the 3D half track: the rail (3D beam, six DOFs per node) and the panel's
+/// beam part on the symmetry plane y = 0, node to node at the same x as in 2D
+/// ([`super::Track2dMesh`]). On the symmetry plane the panel's lateral displacement and its
+/// rotations about x and z vanish (symmetric loading of the two rails); both lines are
+/// clamped at the track ends.
+#[derive(Debug, Clone)]
+pub struct Track3dMesh {
+    pub dofs: DofMap,
+    /// x of the i-th node of each line.
+    pub x: Vec<f64>,
+    pub rail_nodes: Vec<NodeId>,
+    pub panel_nodes: Vec<NodeId>,
+    /// Line index of each rail seat.
+    pub seat_index: Vec<usize>,
+    pub element_length: f64,
+}
+
+impl Track3dMesh {
+    /// Beam lines over the whole track (no solid section).
+    pub fn beams(bays: usize, seat_spacing: f64, elements_per_bay: usize) -> Self {
+        let n_el = bays * elements_per_bay;
+        let le = seat_spacing / elements_per_bay as f64;
+        let mut b = DofMapBuilder::default();
+        let mut rail_nodes = Vec::with_capacity(n_el + 1);
+        let mut panel_nodes = Vec::with_capacity(n_el + 1);
+        for _ in 0..=n_el {
+            rail_nodes.push(b.add_node(kinds::BEAM_3D));
+            panel_nodes.push(b.add_node(kinds::BEAM_3D));
+        }
+        for (i, &node) in panel_nodes.iter().enumerate() {
+            let fixed: &[Dof] = if i == 0 || i == n_el { kinds::BEAM_3D } else { &[Dof::Uy, Dof::Rx, Dof::Rz] };
+            for &dof in fixed {
+                b.fix(node, dof).expect("beam nodes carry six DOFs");
+            }
+        }
+        for end in [0, n_el] {
+            for &dof in kinds::BEAM_3D {
+                b.fix(rail_nodes[end], dof).expect("beam nodes carry six DOFs");
+            }
+        }
+        let dofs = b.build().expect("no ties among the beam lines");
+        Track3dMesh {
+            dofs,
+            x: (0..=n_el).map(|i| i as f64 * le).collect(),
+            rail_nodes,
+            panel_nodes,
+            seat_index: (0..=bays).map(|s| s * elements_per_bay).collect(),
+            element_length: le,
+        }
+    }
+
+    /// The element containing x and the local coordinate, as [`super::Track2dMesh::locate`].
+    pub fn locate(&self, x: f64) -> super::track2d::LinePoint {
+        super::track2d::locate_on_line(&self.x, self.element_length, x)
+    }
+}
 
 /// The panel's cross-section and seats [m].
 #[derive(Debug, Clone, Copy, PartialEq)]

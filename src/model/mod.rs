@@ -4,6 +4,7 @@ pub mod analyses;
 pub mod foundation;
 pub mod schema;
 pub mod track2d;
+pub mod track3d;
 pub mod units;
 pub mod vehicle;
 

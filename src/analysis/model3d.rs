@@ -1,0 +1,129 @@
+//! The assembled 3D half track (thesis section 3.2.2) behind the [`TrackModel`] seam. This
+//! first stage is the model without a solid section (`solid.length = 0`): the rail and the
+//! whole panel as 3D beams, the panel on the symmetry plane. Its vertical responses are the 2D
+//! model's (a verification test compares them to round-off).
+//!
+//! With z upwards, the vertical deflection the analyses use (positive downwards) is -u_z and
+//! the bending angle theta_y, so a point operator is the 2D interpolation (thesis eq. 2.9) with
+//! the sign of its u_z terms flipped.
+
+use super::error::{Error, Result};
+use super::slab::SlabProbe;
+use super::track_model::{Line, TrackModel};
+use crate::assembly::{self, PointOperator, System};
+use crate::fem::timoshenko2d;
+use crate::mesh::Dof;
+use crate::mesh::track3d::Track3dMesh;
+use crate::model::track2d::Track2d;
+use crate::model::track3d::Track3d;
+use crate::solve;
+
+pub struct TrackModel3d {
+    pub params: Track3d,
+    pub mesh: Track3dMesh,
+    pub system: System,
+}
+
+impl TrackModel3d {
+    pub fn new(params: &Track3d) -> Result<Self> {
+        let t = &params.track;
+        let equations = 2 * 6 * (t.geometry.bays * t.mesh.elements_per_bay + 1);
+        if equations > super::model2d::MAX_EQUATIONS {
+            return Err(Error::TooLarge { equations, limit: super::model2d::MAX_EQUATIONS });
+        }
+        let mesh = Track3dMesh::beams(t.geometry.bays, t.geometry.seat_spacing, t.mesh.elements_per_bay);
+        let blocks = assembly::track3d::blocks(params, &mesh);
+        let system = assembly::assemble(&mesh.dofs, &blocks)?;
+        Ok(TrackModel3d { params: params.clone(), mesh, system })
+    }
+
+    /// The operators of (w, psi) of node `node` (w positive downwards).
+    fn node_operators(&self, node: usize) -> [PointOperator; 2] {
+        let dofs = &self.mesh.dofs;
+        let w = dofs.terms(node, Dof::Uz).iter().map(|&(eq, c)| (eq, -c)).collect();
+        [w, dofs.terms(node, Dof::Ry).to_vec()]
+    }
+
+    fn interpolation(&self, line: Line, x: f64, derivative: bool) -> Result<PointOperator> {
+        let t = &self.params.track;
+        let length = t.length();
+        if !(0.0..=length).contains(&x) {
+            return Err(Error::OutsideTrack { line: line.name(), x_m: x, length_m: length });
+        }
+        let (nodes, section) = match line {
+            Line::Rail => (&self.mesh.rail_nodes, t.rail.clone()),
+            Line::Slab => (&self.mesh.panel_nodes, t.slab.section()),
+        };
+        let p = self.mesh.locate(x);
+        let le = self.mesh.element_length;
+        let beta = timoshenko2d::shear_parameter(section.bending_stiffness, section.shear_stiffness, le);
+        let shape = timoshenko2d::shape(beta, le, p.local_x);
+        let n = if derivative { shape.dw } else { shape.w };
+        let mut op = PointOperator::new();
+        for (k, node) in [nodes[p.element], nodes[p.element + 1]].into_iter().enumerate() {
+            let [w, psi] = self.node_operators(node);
+            for (terms, coefficient) in [(w, n[2 * k]), (psi, n[2 * k + 1])] {
+                if coefficient != 0.0 {
+                    op.extend(terms.iter().map(|&(eq, c)| (eq, c * coefficient)));
+                }
+            }
+        }
+        Ok(op)
+    }
+}
+
+impl TrackModel for TrackModel3d {
+    fn kind(&self) -> &'static str {
+        "track3d"
+    }
+    fn track(&self) -> &Track2d {
+        &self.params.track
+    }
+    fn system(&self) -> &System {
+        &self.system
+    }
+    fn point(&self, line: Line, x: f64) -> Result<PointOperator> {
+        self.interpolation(line, x, false)
+    }
+    fn slope(&self, line: Line, x: f64) -> Result<PointOperator> {
+        self.interpolation(line, x, true)
+    }
+    fn rail_nodes_between_seats(&self, first: usize, last: usize) -> Vec<f64> {
+        let m = &self.mesh;
+        m.x[m.seat_index[first - 1]..=m.seat_index[last - 1]].to_vec()
+    }
+    fn seat_loads(&self) -> Vec<PointOperator> {
+        let m = &self.mesh;
+        m.seat_index.iter().map(|&i| self.node_operators(m.rail_nodes[i])[0].clone()).collect()
+    }
+    fn contact_equations(&self) -> Vec<usize> {
+        let mut eqs: Vec<usize> = Vec::new();
+        for &node in &self.mesh.rail_nodes {
+            for dof in [Dof::Uz, Dof::Ry] {
+                eqs.extend(self.mesh.dofs.terms(node, dof).iter().map(|&(eq, _)| eq));
+            }
+        }
+        eqs.sort_unstable();
+        eqs.dedup();
+        eqs
+    }
+    fn rail_local_compliance(&self, x: f64) -> f64 {
+        let p = self.mesh.locate(x);
+        let r = &self.params.track.rail;
+        timoshenko2d::local_compliance(r.bending_stiffness, r.shear_stiffness, self.mesh.element_length, p.local_x)
+    }
+    fn foundation(&self) -> (Vec<f64>, Vec<f64>) {
+        let t = &self.params.track;
+        let field = crate::model::foundation::FactorField::new(&t.foundation, t.length());
+        (self.mesh.x.clone(), self.mesh.x.iter().map(|&x| t.foundation.stiffness * field.at(x)).collect())
+    }
+    fn slab_probe(&self, from: f64, to: f64) -> SlabProbe {
+        let (x, bed) = self.foundation();
+        SlabProbe::on_line(&self.params.track, &x, &bed, self.mesh.element_length, from, to, |i| {
+            self.node_operators(self.mesh.panel_nodes[i])
+        })
+    }
+    fn at_dof(&self, e: solve::Error) -> Error {
+        super::track_model::locate_error(&self.mesh.dofs, e)
+    }
+}

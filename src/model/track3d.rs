@@ -1,0 +1,98 @@
+//! Parameters the 3D slab track adds to the shared ones of [`super::Track2d`] (thesis section
+//! 3.2.2): the rail's out-of-plane section, the pads' horizontal and torsional stiffness, and
+//! the concrete panel's material and seats.
+
+use super::track2d::Track2d;
+
+/// The rail's axial, lateral and torsional section (60E1, EN 13674-1: A = 76.70 cm²,
+/// I_z = 512.3 cm⁴ about the vertical axis; steel E = 210 GPa, G = 81 GPa, rho = 7850 kg/m³;
+/// torsion constant J ≈ 213 cm⁴ from the literature, shear coefficient 0.4 laterally). Its
+/// vertical section is the 2D rail's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rail3d {
+    /// EA [N]
+    pub axial_stiffness: f64,
+    /// EI_z, bending about the vertical axis [N m²]
+    pub lateral_bending_stiffness: f64,
+    /// k GA for lateral shear [N]
+    pub lateral_shear_stiffness: f64,
+    /// GJ [N m²]
+    pub torsional_stiffness: f64,
+    /// rho I_z [kg m]
+    pub lateral_rotary_inertia: f64,
+    /// rho I_p [kg m]
+    pub polar_inertia: f64,
+}
+
+const STEEL_E: f64 = 210e9;
+const STEEL_G: f64 = 81e9;
+const STEEL_RHO: f64 = 7850.0;
+const RAIL_AREA: f64 = 76.70e-4;
+const RAIL_I_VERTICAL: f64 = 3038.3e-8;
+const RAIL_I_LATERAL: f64 = 512.3e-8;
+const RAIL_TORSION: f64 = 213e-8;
+
+impl Default for Rail3d {
+    fn default() -> Self {
+        Rail3d {
+            axial_stiffness: STEEL_E * RAIL_AREA,
+            lateral_bending_stiffness: STEEL_E * RAIL_I_LATERAL,
+            lateral_shear_stiffness: 0.4 * STEEL_G * RAIL_AREA,
+            torsional_stiffness: STEEL_G * RAIL_TORSION,
+            lateral_rotary_inertia: STEEL_RHO * RAIL_I_LATERAL,
+            polar_inertia: STEEL_RHO * (RAIL_I_VERTICAL + RAIL_I_LATERAL),
+        }
+    }
+}
+
+/// The pad's stiffness other than vertical (the vertical spring and dashpot are the 2D pad's).
+/// The thesis gives only the vertical pad; these are typical orders of magnitude for a
+/// fastening on a slab. With both rails loaded alike they do not change any vertical response
+/// (the rail's vertical bending is uncoupled from its lateral bending, torsion and extension).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pads3d {
+    /// Along the rail [N/m]
+    pub longitudinal: f64,
+    /// Across the rail [N/m]
+    pub lateral: f64,
+    /// About the rail's axis [N m/rad]
+    pub torsional: f64,
+}
+
+impl Default for Pads3d {
+    fn default() -> Self {
+        Pads3d { longitudinal: 20e6, lateral: 30e6, torsional: 50e3 }
+    }
+}
+
+/// The concrete panel of the 3D model: linear elastic concrete and the half track's geometry.
+/// The defaults give the solid section Table 3.1's properties: with the half width b = 1.2 m
+/// and height h = 0.2 m, EI = E b h³ / 12 = 30 MN m² needs E = 37.5 GPa, and 580 kg/m needs
+/// rho = 580 / (b h) = 2416.7 kg/m³.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Panel3d {
+    /// E [Pa]
+    pub young: f64,
+    /// nu [-]
+    pub poisson: f64,
+    /// rho [kg/m³]
+    pub density: f64,
+    /// Lateral position of the rail from the track centre line [m] (half the 1.435 m gauge).
+    pub rail_y: f64,
+}
+
+impl Default for Panel3d {
+    fn default() -> Self {
+        Panel3d { young: 37.5e9, poisson: 0.2, density: 580.0 / (1.2 * 0.2), rail_y: 0.7175 }
+    }
+}
+
+/// The 3D half track.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Track3d {
+    /// What every model kind shares (geometry, rail's vertical section, pads, slab, foundation).
+    pub track: Track2d,
+    pub rail: Rail3d,
+    pub pads: Pads3d,
+    pub panel: Panel3d,
+}
