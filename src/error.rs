@@ -66,7 +66,7 @@ fn solve_kind(e: &solve::Error) -> ErrorKind {
 
 fn analysis_kind(e: &analysis::Error) -> ErrorKind {
     match e {
-        analysis::Error::OutsideTrack { .. } => ErrorKind::Input,
+        analysis::Error::OutsideTrack { .. } | analysis::Error::NotAvailable { .. } => ErrorKind::Input,
         analysis::Error::Solve(e) => solve_kind(e),
         analysis::Error::TooLarge { .. }
         | analysis::Error::AtDof { .. }

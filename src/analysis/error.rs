@@ -15,6 +15,10 @@ pub enum Error {
     #[error("invalid parameter `x` = {x_m} (on the {line}): outside the track [0, {length_m}] m")]
     OutsideTrack { line: &'static str, x_m: f64, length_m: f64 },
 
+    /// Something the model kind does not provide (yet).
+    #[error("not available in this model: {what}")]
+    NotAvailable { what: &'static str },
+
     /// A solver failure at an equation, with the node and DOF of that equation.
     #[error("{source} (equation {equation} is node {node}, {dof:?})")]
     AtDof { equation: usize, node: NodeId, dof: Dof, source: crate::solve::Error },

@@ -131,8 +131,8 @@ impl super::track_model::TrackModel for TrackModel2d {
     fn foundation(&self) -> (Vec<f64>, Vec<f64>) {
         (self.mesh.x.clone(), crate::assembly::track2d::bed_modulus_at_nodes(&self.track, &self.mesh))
     }
-    fn slab_probe(&self, from: f64, to: f64) -> super::slab::SlabProbe {
-        super::slab::SlabProbe::new(&self.track, &self.mesh, from, to)
+    fn slab_probe(&self, from: f64, to: f64) -> Result<super::slab::SlabProbe> {
+        Ok(super::slab::SlabProbe::new(&self.track, &self.mesh, from, to))
     }
     fn at_dof(&self, e: solve::Error) -> Error {
         TrackModel2d::at_dof(self, e)

@@ -1,7 +1,8 @@
-//! The assembled 3D half track (thesis section 3.2.2) behind the [`TrackModel`] seam. This
-//! first stage is the model without a solid section (`solid.length = 0`): the rail and the
-//! whole panel as 3D beams, the panel on the symmetry plane. Its vertical responses are the 2D
-//! model's (a verification test compares them to round-off).
+//! The assembled 3D half track (thesis section 3.2.2) behind the [`TrackModel`] seam: the rail
+//! as 3D beams, the panel's central solid section as ten-node tetrahedra with elevated seats,
+//! tied to the panel's beam part on the symmetry plane by rigid links (MPC BEAM). Without a
+//! solid section its vertical responses are the 2D model's (a verification test compares them
+//! to round-off).
 //!
 //! With z upwards, the vertical deflection the analyses use (positive downwards) is -u_z and
 //! the bending angle theta_y, so a point operator is the 2D interpolation (thesis eq. 2.9) with
@@ -31,7 +32,9 @@ impl TrackModel3d {
         if equations > super::model2d::MAX_EQUATIONS {
             return Err(Error::TooLarge { equations, limit: super::model2d::MAX_EQUATIONS });
         }
-        let mesh = Track3dMesh::beams(t.geometry.bays, t.geometry.seat_spacing, t.mesh.elements_per_bay);
+        let solid = &params.solid;
+        let solid = (solid.bays > 0).then(|| (params.panel_shape(), solid.density, solid.bays));
+        let mesh = Track3dMesh::new(t.geometry.bays, t.geometry.seat_spacing, t.mesh.elements_per_bay, solid);
         let blocks = assembly::track3d::blocks(params, &mesh);
         let system = assembly::assemble(&mesh.dofs, &blocks)?;
         Ok(TrackModel3d { params: params.clone(), mesh, system })
@@ -50,22 +53,53 @@ impl TrackModel3d {
         if !(0.0..=length).contains(&x) {
             return Err(Error::OutsideTrack { line: line.name(), x_m: x, length_m: length });
         }
+        let p = self.mesh.locate(x);
+        let rail: Vec<Option<usize>>;
         let (nodes, section) = match line {
-            Line::Rail => (&self.mesh.rail_nodes, t.rail.clone()),
+            Line::Rail => {
+                rail = self.mesh.rail_nodes.iter().map(|&n| Some(n)).collect();
+                (&rail, t.rail.clone())
+            }
             Line::Slab => (&self.mesh.panel_nodes, t.slab.section()),
         };
-        let p = self.mesh.locate(x);
+        let (Some(a), Some(b)) = (nodes[p.element], nodes[p.element + 1]) else {
+            return self.solid_top(x, derivative);
+        };
         let le = self.mesh.element_length;
         let beta = timoshenko2d::shear_parameter(section.bending_stiffness, section.shear_stiffness, le);
         let shape = timoshenko2d::shape(beta, le, p.local_x);
         let n = if derivative { shape.dw } else { shape.w };
         let mut op = PointOperator::new();
-        for (k, node) in [nodes[p.element], nodes[p.element + 1]].into_iter().enumerate() {
+        for (k, node) in [a, b].into_iter().enumerate() {
             let [w, psi] = self.node_operators(node);
             for (terms, coefficient) in [(w, n[2 * k]), (psi, n[2 * k + 1])] {
                 if coefficient != 0.0 {
                     op.extend(terms.iter().map(|&(eq, c)| (eq, c * coefficient)));
                 }
+            }
+        }
+        Ok(op)
+    }
+}
+
+impl TrackModel3d {
+    /// The panel's vertical deflection (downwards) under the rail in the solid section: on the
+    /// top of the panel, or of the seat where one is, by the tetrahedron's shape functions.
+    fn solid_top(&self, x: f64, derivative: bool) -> Result<PointOperator> {
+        let solid = self.mesh.solid.as_ref().expect("panel beam nodes are missing only in the solid section");
+        if derivative {
+            return Err(Error::NotAvailable { what: "the slope of the panel in the solid section" });
+        }
+        let s = &solid.shape;
+        let on_seat = self.mesh.seat_index.iter().any(|&i| (x - self.mesh.x[i]).abs() <= 0.5 * s.seat_length + 1e-9);
+        let z = if on_seat { s.height + s.seat_height } else { s.height };
+        let (e, xi) =
+            solid.mesh.locate([x, s.rail_y, z]).ok_or(Error::NotAvailable { what: "a point off the solid mesh" })?;
+        let n = crate::fem::tet10::shape_values(xi);
+        let mut op = PointOperator::new();
+        for (k, &node) in solid.mesh.elements[e].iter().enumerate() {
+            if n[k] != 0.0 {
+                op.extend(self.mesh.dofs.terms(solid.ids[node], Dof::Uz).iter().map(|&(eq, c)| (eq, -c * n[k])));
             }
         }
         Ok(op)
@@ -117,11 +151,14 @@ impl TrackModel for TrackModel3d {
         let field = crate::model::foundation::FactorField::new(&t.foundation, t.length());
         (self.mesh.x.clone(), self.mesh.x.iter().map(|&x| t.foundation.stiffness * field.at(x)).collect())
     }
-    fn slab_probe(&self, from: f64, to: f64) -> SlabProbe {
+    fn slab_probe(&self, from: f64, to: f64) -> Result<SlabProbe> {
+        if self.mesh.solid.is_some() {
+            return Err(Error::NotAvailable { what: "slab moments and foundation forces with a solid section" });
+        }
         let (x, bed) = self.foundation();
-        SlabProbe::on_line(&self.params.track, &x, &bed, self.mesh.element_length, from, to, |i| {
-            self.node_operators(self.mesh.panel_nodes[i])
-        })
+        Ok(SlabProbe::on_line(&self.params.track, &x, &bed, self.mesh.element_length, from, to, |i| {
+            self.node_operators(self.mesh.panel_nodes[i].expect("every panel node without a solid section"))
+        }))
     }
     fn at_dof(&self, e: solve::Error) -> Error {
         super::track_model::locate_error(&self.mesh.dofs, e)

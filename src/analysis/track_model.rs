@@ -57,7 +57,7 @@ pub trait TrackModel: Sync {
     /// The bed modulus the foundation has at x of the slab's nodes: (x, k) [m, N/m^3].
     fn foundation(&self) -> (Vec<f64>, Vec<f64>);
     /// Slab moment and foundation force fields of the slab nodes in [from, to].
-    fn slab_probe(&self, from: f64, to: f64) -> SlabProbe;
+    fn slab_probe(&self, from: f64, to: f64) -> Result<SlabProbe>;
     /// Names the node and DOF of a solver error that reports an equation; others pass.
     fn at_dof(&self, e: solve::Error) -> Error;
 

@@ -51,17 +51,20 @@ pub fn consistent_bed_block(e: &BeamElement, s: &BeamSection, bed: &Bed) -> Bloc
 }
 
 /// Lumped Winkler bed: a spring k(x_i) l_i and a dashpot c l_i on the vertical DOF of each
-/// node of a uniform slab line, l_i its tributary length (half an element at the ends).
-pub fn lumped_bed_blocks(bed: &Bed, x: &[f64], element_length: f64, nodes: &[usize]) -> Vec<Block> {
-    let last = x.len() - 1;
+/// node of a uniform slab line, l_i its tributary length (half of each element it belongs to;
+/// a line may have gaps, `None`, where another part carries the slab).
+pub fn lumped_bed_blocks(bed: &Bed, x: &[f64], element_length: f64, nodes: &[Option<usize>]) -> Vec<Block> {
+    let exists = |i: Option<usize>| i.and_then(|i| nodes.get(i)).is_some_and(|n| n.is_some());
     nodes
         .iter()
         .enumerate()
-        .map(|(i, &node)| {
-            let tributary = if i == 0 || i == last { 0.5 * element_length } else { element_length };
+        .filter_map(|(i, node)| {
+            let node = (*node)?;
+            let elements = usize::from(exists(i.checked_sub(1))) + usize::from(exists(Some(i + 1)));
+            let tributary = 0.5 * element_length * elements as f64;
             let k = bed.stiffness_per_length * bed.factor.at(x[i]) * tributary;
             let c = bed.damping_per_length * tributary;
-            Block::new(vec![(node, Dof::Uz)]).with_stiffness(&[[k]]).with_damping(&[[c]])
+            Some(Block::new(vec![(node, Dof::Uz)]).with_stiffness(&[[k]]).with_damping(&[[c]]))
         })
         .collect()
 }
@@ -84,7 +87,8 @@ pub fn blocks(track: &Track2d, mesh: &Track2dMesh) -> Vec<Block> {
             out.extend(mesh.slab_elements.iter().map(|e| consistent_bed_block(e, &slab, &bed)));
         }
         FoundationFormulation::Lumped => {
-            out.extend(lumped_bed_blocks(&bed, &mesh.x, mesh.element_length, &mesh.slab_nodes))
+            let slab_nodes: Vec<Option<usize>> = mesh.slab_nodes.iter().map(|&n| Some(n)).collect();
+            out.extend(lumped_bed_blocks(&bed, &mesh.x, mesh.element_length, &slab_nodes))
         }
     }
     out

@@ -10,7 +10,7 @@
 use super::Block;
 use super::track2d::Bed;
 use crate::fem::beam3d::Section3d;
-use crate::fem::{quadrature::GAUSS4, spring, timoshenko2d};
+use crate::fem::{quadrature::GAUSS4, spring, tet10, timoshenko2d, tri6};
 use crate::mesh::track3d::Track3dMesh;
 use crate::mesh::{Dof, NodeId};
 use crate::model::track2d::FoundationFormulation;
@@ -53,36 +53,103 @@ pub fn panel_section(t: &Track3d) -> Section3d {
     }
 }
 
-fn beam_line(nodes: &[NodeId], mesh: &Track3dMesh, section: &Section3d, y: f64) -> Vec<Block> {
+/// Beams between consecutive nodes of a line that both exist.
+fn beam_line(nodes: &[Option<NodeId>], mesh: &Track3dMesh, section: &Section3d, y: f64) -> Vec<Block> {
     nodes
         .windows(2)
         .enumerate()
-        .map(|(e, pair)| {
+        .filter_map(|(e, pair)| {
+            let (a, b) = (pair[0]?, pair[1]?);
             let (xa, xb) = (mesh.x[e], mesh.x[e + 1]);
-            super::elements3d::beam3d_block(section, (pair[0], [xa, y, 0.0]), (pair[1], [xb, y, 0.0]), [0.0, 0.0, 1.0])
+            Some(super::elements3d::beam3d_block(section, (a, [xa, y, 0.0]), (b, [xb, y, 0.0]), [0.0, 0.0, 1.0]))
         })
         .collect()
 }
 
-/// All blocks of the beam lines.
+/// The pad at a seat between rail node `r` and seat node `s`: the vertical spring and dashpot
+/// and the longitudinal spring to the seat; the lateral and torsional springs to the seat, or,
+/// for a seat on the panel's beam part (held laterally and in torsion by the symmetry plane),
+/// against a fixed seat.
+fn pad(t: &Track3d, r: NodeId, s: NodeId, seat_held: bool) -> Vec<Block> {
+    let (vertical, other) = (&t.track.pads, &t.pads);
+    let mut out = vec![
+        Block::new(vec![(r, Dof::Uz), (s, Dof::Uz)])
+            .with_stiffness(&spring(vertical.stiffness))
+            .with_damping(&spring(vertical.damping)),
+        Block::new(vec![(r, Dof::Ux), (s, Dof::Ux)]).with_stiffness(&spring(other.longitudinal)),
+    ];
+    for (dof, k) in [(Dof::Uy, other.lateral), (Dof::Rx, other.torsional)] {
+        out.push(if seat_held {
+            Block::new(vec![(r, dof)]).with_stiffness(&[[k]])
+        } else {
+            Block::new(vec![(r, dof), (s, dof)]).with_stiffness(&spring(k))
+        });
+    }
+    out
+}
+
+/// The Winkler bed on the solid's bottom faces (z = 0): each face of a tetrahedron whose three
+/// corners lie there, a six-node triangle ([`tri6`]), consistent or HRZ-lumped as the 2D bed.
+fn solid_bed(t: &Track3d, solid: &crate::mesh::track3d::SolidPart, bed: &Bed) -> Vec<Block> {
+    let f = &t.track.foundation;
+    let mut out = Vec::new();
+    for element in &solid.mesh.elements {
+        for face in [[0, 1, 2], [0, 1, 3], [0, 2, 3], [1, 2, 3]] {
+            let corners = face.map(|c| element[c]);
+            if corners.iter().any(|&n| solid.mesh.nodes[n][2].abs() > 1e-12) {
+                continue;
+            }
+            let mid = |a: usize, b: usize| -> usize {
+                let k = tet10::EDGES.iter().position(|&e| e == (a, b) || e == (b, a)).expect("an edge");
+                element[4 + k]
+            };
+            let nodes = [
+                corners[0],
+                corners[1],
+                corners[2],
+                mid(face[0], face[1]),
+                mid(face[1], face[2]),
+                mid(face[2], face[0]),
+            ];
+            let points = [0, 1, 2].map(|c| solid.mesh.nodes[corners[c]]);
+            let dofs: Vec<(NodeId, Dof)> = nodes.iter().map(|&n| (solid.ids[n], Dof::Uz)).collect();
+            let k = tri6::winkler(&points, |p| f.stiffness * bed.factor.at(p[0]));
+            let c = tri6::winkler(&points, |_| f.damping);
+            out.push(match f.formulation {
+                FoundationFormulation::Consistent => Block::new(dofs).with_stiffness(&k).with_damping(&c),
+                FoundationFormulation::Lumped => {
+                    let (dk, dc) = (tri6::lumped(&k), tri6::lumped(&c));
+                    let diag = |d: [f64; 6]| -> [[f64; 6]; 6] {
+                        std::array::from_fn(|i| std::array::from_fn(|j| if i == j { d[i] } else { 0.0 }))
+                    };
+                    Block::new(dofs).with_stiffness(&diag(dk)).with_damping(&diag(dc))
+                }
+            });
+        }
+    }
+    out
+}
+
+/// All blocks of the 3D half track.
 pub fn blocks(t: &Track3d, mesh: &Track3dMesh) -> Vec<Block> {
     let track = &t.track;
-    let mut out = beam_line(&mesh.rail_nodes, mesh, &rail_section(t), t.panel.rail_y);
-    let panel = panel_section(t);
-    out.extend(beam_line(&mesh.panel_nodes, mesh, &panel, 0.0));
+    let rail: Vec<Option<NodeId>> = mesh.rail_nodes.iter().map(|&n| Some(n)).collect();
+    let mut out = beam_line(&rail, mesh, &rail_section(t), t.panel.rail_y);
+    out.extend(beam_line(&mesh.panel_nodes, mesh, &panel_section(t), 0.0));
     for &i in &mesh.seat_index {
-        let (r, p) = (mesh.rail_nodes[i], mesh.panel_nodes[i]);
-        let pad = &track.pads;
-        out.push(
-            Block::new(vec![(r, Dof::Uz), (p, Dof::Uz)])
-                .with_stiffness(&spring(pad.stiffness))
-                .with_damping(&spring(pad.damping)),
-        );
-        out.push(Block::new(vec![(r, Dof::Ux), (p, Dof::Ux)]).with_stiffness(&spring(t.pads.longitudinal)));
-        // The seat moves with the panel's node, which the symmetry plane holds laterally and
-        // in torsion: the rail's lateral and torsional pad springs act against a fixed seat.
-        out.push(Block::new(vec![(r, Dof::Uy)]).with_stiffness(&[[t.pads.lateral]]));
-        out.push(Block::new(vec![(r, Dof::Rx)]).with_stiffness(&[[t.pads.torsional]]));
+        let seat = match mesh.panel_nodes[i] {
+            Some(p) => Some((p, true)),
+            None => mesh.solid.as_ref().and_then(|s| s.seats.iter().find(|(j, _)| *j == i)).map(|&(_, r)| (r, false)),
+        };
+        if let Some((s, held)) = seat {
+            out.extend(pad(t, mesh.rail_nodes[i], s, held));
+        }
+    }
+    if let Some(solid) = &mesh.solid {
+        let concrete =
+            super::elements3d::Elastic { young: t.panel.young, poisson: t.panel.poisson, density: t.panel.density };
+        out.extend(super::elements3d::tet10_blocks(&solid.mesh, &solid.ids, &concrete));
+        out.extend(solid_bed(t, solid, &Bed::new(track)));
     }
     let bed = Bed::new(track);
     let le = mesh.element_length;
@@ -95,6 +162,8 @@ pub fn blocks(t: &Track3d, mesh: &Track3dMesh) -> Vec<Block> {
                 std::array::from_fn(|i| std::array::from_fn(|j| sign[i] * m[i][j] * sign[j]))
             };
             for (e, pair) in mesh.panel_nodes.windows(2).enumerate() {
+                let (Some(a), Some(b)) = (pair[0], pair[1]) else { continue };
+                let pair = [a, b];
                 let k_at = GAUSS4.0.map(|g| bed.stiffness_per_length * bed.factor.at(mesh.x[e] + g * le));
                 let dofs = vec![(pair[0], Dof::Uz), (pair[0], Dof::Ry), (pair[1], Dof::Uz), (pair[1], Dof::Ry)];
                 out.push(

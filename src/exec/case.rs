@@ -245,7 +245,7 @@ fn contact_analysis(
     let (t0, t1) = (c.margin / bogie.speed, (c.distance - c.margin) / bogie.speed);
     let start = 0.5 * (length - c.distance);
     let reach = 0.5 * bogie.wheelset_spacing + SLAB_REACH;
-    let probe = c.slab_response.then(|| model.slab_probe(start - reach, start + c.distance + reach));
+    let probe = c.slab_response.then(|| model.slab_probe(start - reach, start + c.distance + reach)).transpose()?;
     let simulate = |dt: f64| -> Result<Run> {
         let inner: Box<dyn TrackStep + '_> = match (c.method, basis) {
             (ContactMethod::Modal, Some(b)) => Box::new(ModalTrack::new(model, b, dt, config.modes.static_correction)?),

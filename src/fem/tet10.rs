@@ -19,6 +19,11 @@ pub type Mat30 = [[f64; 30]; 30];
 /// The corner pairs of the mid-edge nodes 4–9.
 pub const EDGES: [(usize, usize); 6] = [(0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3)];
 
+/// The shape functions at natural coordinates (ξ, η, ζ).
+pub fn shape_values(xi: [f64; 3]) -> [f64; 10] {
+    shape(xi).0
+}
+
 /// Shape functions and their derivatives with respect to (ξ, η, ζ) at a point.
 fn shape(xi: [f64; 3]) -> ([f64; 10], [[f64; 3]; 10]) {
     let l = [1.0 - xi[0] - xi[1] - xi[2], xi[0], xi[1], xi[2]];

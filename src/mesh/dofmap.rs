@@ -34,7 +34,9 @@ pub type NodeId = usize;
 enum Status {
     Free,
     Fixed,
-    Tied(Vec<(NodeId, Dof, f64)>),
+    /// Masters and whether a master that is itself prescribed (u = 0) is taken as zero
+    /// rather than rejected.
+    Tied(Vec<(NodeId, Dof, f64)>, bool),
 }
 
 /// Collects nodes, prescribed DOFs and constraints, then numbers the equations.
@@ -72,17 +74,32 @@ impl DofMapBuilder {
 
     /// Ties u(node, dof) = Σ c_i u(master_i); masters must stay free.
     pub fn tie(&mut self, node: NodeId, dof: Dof, masters: Vec<(NodeId, Dof, f64)>) -> Result<(), DofError> {
-        *self.slot(node, dof)? = Status::Tied(masters);
+        *self.slot(node, dof)? = Status::Tied(masters, false);
         Ok(())
     }
 
     /// Ties the translations of `node` to a rigid link from the 6-DOF `master` (ABAQUS
     /// MPC BEAM): u = u_m + θ_m × r, r = x_node - x_master.
     pub fn tie_rigid(&mut self, node: NodeId, master: NodeId, r: [f64; 3]) -> Result<(), DofError> {
+        self.rigid(node, master, r, false)
+    }
+
+    /// As [`Self::tie_rigid`], to a master some of whose DOFs are prescribed (a node on a
+    /// symmetry plane): those contribute nothing.
+    pub fn tie_rigid_to_held(&mut self, node: NodeId, master: NodeId, r: [f64; 3]) -> Result<(), DofError> {
+        self.rigid(node, master, r, true)
+    }
+
+    fn rigid(&mut self, node: NodeId, master: NodeId, r: [f64; 3], held: bool) -> Result<(), DofError> {
         use Dof::*;
-        self.tie(node, Ux, vec![(master, Ux, 1.0), (master, Ry, r[2]), (master, Rz, -r[1])])?;
-        self.tie(node, Uy, vec![(master, Uy, 1.0), (master, Rz, r[0]), (master, Rx, -r[2])])?;
-        self.tie(node, Uz, vec![(master, Uz, 1.0), (master, Rx, r[1]), (master, Ry, -r[0])])
+        for (dof, masters) in [
+            (Ux, vec![(master, Ux, 1.0), (master, Ry, r[2]), (master, Rz, -r[1])]),
+            (Uy, vec![(master, Uy, 1.0), (master, Rz, r[0]), (master, Rx, -r[2])]),
+            (Uz, vec![(master, Uz, 1.0), (master, Rx, r[1]), (master, Ry, -r[0])]),
+        ] {
+            *self.slot(node, dof)? = Status::Tied(masters, held);
+        }
+        Ok(())
     }
 
     pub fn build(self) -> Result<DofMap, DofError> {
@@ -107,16 +124,18 @@ impl DofMapBuilder {
                 let t = match s {
                     Status::Free => vec![(equation[offsets[node] + k].unwrap_or(usize::MAX), 1.0)],
                     Status::Fixed => Vec::new(),
-                    Status::Tied(masters) => {
+                    Status::Tied(masters, held) => {
                         let mut v = Vec::with_capacity(masters.len());
                         for &(m, d, c) in masters {
                             let i = self.node_dofs[m]
                                 .iter()
                                 .position(|&x| x == d)
                                 .ok_or(DofError::NoSuchDof { node: m, dof: d })?;
-                            let eq = equation[offsets[m] + i]
-                                .ok_or(DofError::ChainedConstraint { node, dof: self.node_dofs[node][k] })?;
-                            v.push((eq, c));
+                            match (equation[offsets[m] + i], &self.status[m][i]) {
+                                (Some(eq), _) => v.push((eq, c)),
+                                (None, Status::Fixed) if *held => {}
+                                _ => return Err(DofError::ChainedConstraint { node, dof: self.node_dofs[node][k] }),
+                            }
                         }
                         v
                     }
@@ -205,5 +224,32 @@ mod tests {
         b.fix(a, Dof::Uz).unwrap();
         b.tie(a, Dof::Ry, vec![(a, Dof::Uz, 1.0)]).unwrap();
         assert!(matches!(b.build(), Err(DofError::ChainedConstraint { .. })));
+    }
+
+    /// A rigid link to a master with prescribed DOFs: `tie_rigid` refuses it, `tie_rigid_to_held`
+    /// drops the prescribed masters (their contribution is zero) and keeps the free ones.
+    #[test]
+    fn rigid_links_to_held_masters_drop_the_prescribed_dofs() {
+        let build = |held: bool| {
+            let mut b = DofMapBuilder::default();
+            let m = b.add_node(kinds::BEAM_3D);
+            let s = b.add_node(kinds::SOLID);
+            for d in [Dof::Uy, Dof::Rx, Dof::Rz] {
+                b.fix(m, d).unwrap();
+            }
+            let r = [0.5, 0.2, 0.1];
+            if held {
+                b.tie_rigid_to_held(s, m, r).unwrap()
+            } else {
+                b.tie_rigid(s, m, r).unwrap()
+            }
+            b.build().map(|map| (map, m, s))
+        };
+        assert!(matches!(build(false), Err(DofError::ChainedConstraint { .. })));
+        let (map, m, s) = build(true).unwrap();
+        assert!(map.terms(s, Dof::Uy).is_empty(), "u_y = u_y,m + theta_z r_x - theta_x r_z, all held");
+        let eq = |d| map.terms(m, d)[0].0;
+        assert_eq!(map.terms(s, Dof::Ux), [(eq(Dof::Ux), 1.0), (eq(Dof::Ry), 0.1)]);
+        assert_eq!(map.terms(s, Dof::Uz), [(eq(Dof::Uz), 1.0), (eq(Dof::Ry), -0.5)]);
     }
 }

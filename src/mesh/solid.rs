@@ -67,6 +67,32 @@ impl SolidMesh {
         mesh
     }
 
+    /// An element containing `p` and the natural coordinates (ξ, η, ζ) of `p` in it (straight
+    /// edges: the affine map of the corners), if any.
+    pub fn locate(&self, p: Point) -> Option<(usize, [f64; 3])> {
+        const TOLERANCE: f64 = 1e-9;
+        self.elements.iter().enumerate().find_map(|(e, nodes)| {
+            let c = [0, 1, 2, 3].map(|i| self.nodes[nodes[i]]);
+            let a: [[f64; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|k| c[k + 1][r] - c[0][r]));
+            let b: [f64; 3] = std::array::from_fn(|r| p[r] - c[0][r]);
+            let det = |m: &[[f64; 3]; 3]| {
+                m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+                    + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+            };
+            let d = det(&a);
+            // Cramer's rule: column k replaced by b.
+            let xi: [f64; 3] = std::array::from_fn(|k| {
+                let mut m = a;
+                for r in 0..3 {
+                    m[r][k] = b[r];
+                }
+                det(&m) / d
+            });
+            let inside = xi.iter().all(|&v| v >= -TOLERANCE) && xi.iter().sum::<f64>() <= 1.0 + TOLERANCE;
+            inside.then_some((e, xi))
+        })
+    }
+
     /// Coordinates of an element's nodes.
     pub fn element_nodes(&self, e: usize) -> [Point; 10] {
         self.elements[e].map(|n| self.nodes[n])

@@ -19,36 +19,76 @@ use super::dofmap::kinds;
 use super::solid::SolidMesh;
 use super::{Dof, DofMap, DofMapBuilder, NodeId};
 
-/// The beam lines of the 3D half track: the rail (3D beam, six DOFs per node) and the panel's
-/// beam part on the symmetry plane y = 0, node to node at the same x as in 2D
-/// ([`super::Track2dMesh`]). On the symmetry plane the panel's lateral displacement and its
-/// rotations about x and z vanish (symmetric loading of the two rails); both lines are
-/// clamped at the track ends.
+/// The 3D half track's nodes and DOFs: the rail (3D beam, six DOFs per node) over the whole
+/// track; the panel as a 3D beam on the symmetry plane y = 0 outside the solid section, node to
+/// node at the same x as in 2D ([`super::Track2dMesh`]); and the solid section, if any. On the
+/// symmetry plane the panel's lateral displacement and its rotations about x and z vanish
+/// (symmetric loading of the two rails); rail and panel are clamped at the track ends.
 #[derive(Debug, Clone)]
 pub struct Track3dMesh {
     pub dofs: DofMap,
     /// x of the i-th node of each line.
     pub x: Vec<f64>,
     pub rail_nodes: Vec<NodeId>,
-    pub panel_nodes: Vec<NodeId>,
+    /// The panel's beam node at line index i (none inside the solid section).
+    pub panel_nodes: Vec<Option<NodeId>>,
     /// Line index of each rail seat.
     pub seat_index: Vec<usize>,
     pub element_length: f64,
+    pub solid: Option<SolidPart>,
 }
+
+/// The solid section: its tetrahedra, their DOF-map nodes, where it ends and its seats.
+#[derive(Debug, Clone)]
+pub struct SolidPart {
+    pub shape: PanelShape,
+    pub mesh: SolidMesh,
+    /// DOF-map node of each mesh node.
+    pub ids: Vec<NodeId>,
+    /// Line indices of its ends: the panel's beam nodes there carry the solid's end faces by
+    /// rigid links (thesis Fig. 3.13, ABAQUS MPC BEAM), at the section's mid-height.
+    pub ends: (usize, usize),
+    /// (line index, reference node) of each seat inside: the node at the middle of the seat's
+    /// top, to which the top's nodes are tied rigidly and the pad connects (thesis Fig. 3.11).
+    pub seats: Vec<(usize, NodeId)>,
+}
+
+/// Coordinates are equal within this [m].
+const SAME: f64 = 1e-9;
 
 impl Track3dMesh {
     /// Beam lines over the whole track (no solid section).
     pub fn beams(bays: usize, seat_spacing: f64, elements_per_bay: usize) -> Self {
+        Self::new(bays, seat_spacing, elements_per_bay, None)
+    }
+
+    /// The track with `solid` = (panel shape, densities, bays) of solid section centred on the
+    /// middle seat (bays even: its ends at seats; odd: at mid-spans, which needs an even number
+    /// of elements per bay; the caller checks).
+    pub fn new(
+        bays: usize,
+        seat_spacing: f64,
+        elements_per_bay: usize,
+        solid: Option<(PanelShape, PanelDensity, usize)>,
+    ) -> Self {
         let n_el = bays * elements_per_bay;
         let le = seat_spacing / elements_per_bay as f64;
+        let x: Vec<f64> = (0..=n_el).map(|i| i as f64 * le).collect();
+        let solid = solid.filter(|s| s.2 > 0);
+        let ends = solid.map(|(_, _, n)| {
+            let (mid, half) = ((bays / 2) * elements_per_bay, n * elements_per_bay / 2);
+            (mid - half, mid + half)
+        });
+        let inside = |i: usize| ends.is_some_and(|(a, b)| i > a && i < b);
         let mut b = DofMapBuilder::default();
         let mut rail_nodes = Vec::with_capacity(n_el + 1);
         let mut panel_nodes = Vec::with_capacity(n_el + 1);
-        for _ in 0..=n_el {
+        for i in 0..=n_el {
             rail_nodes.push(b.add_node(kinds::BEAM_3D));
-            panel_nodes.push(b.add_node(kinds::BEAM_3D));
+            panel_nodes.push((!inside(i)).then(|| b.add_node(kinds::BEAM_3D)));
         }
-        for (i, &node) in panel_nodes.iter().enumerate() {
+        for (i, node) in panel_nodes.iter().enumerate() {
+            let Some(node) = *node else { continue };
             let fixed: &[Dof] = if i == 0 || i == n_el { kinds::BEAM_3D } else { &[Dof::Uy, Dof::Rx, Dof::Rz] };
             for &dof in fixed {
                 b.fix(node, dof).expect("beam nodes carry six DOFs");
@@ -59,15 +99,35 @@ impl Track3dMesh {
                 b.fix(rail_nodes[end], dof).expect("beam nodes carry six DOFs");
             }
         }
-        let dofs = b.build().expect("no ties among the beam lines");
-        Track3dMesh {
-            dofs,
-            x: (0..=n_el).map(|i| i as f64 * le).collect(),
-            rail_nodes,
-            panel_nodes,
-            seat_index: (0..=bays).map(|s| s * elements_per_bay).collect(),
-            element_length: le,
-        }
+        let seat_index: Vec<usize> = (0..=bays).map(|s| s * elements_per_bay).collect();
+        let solid = solid.zip(ends).map(|((shape, density, n), (i0, i1))| {
+            let mesh = shape.mesh(&density, x[i0], n, n % 2 == 0);
+            let ids: Vec<NodeId> = mesh.nodes.iter().map(|_| b.add_node(kinds::SOLID)).collect();
+            let (top, z_mid) = (shape.height + shape.seat_height, 0.5 * shape.height);
+            let seats: Vec<(usize, NodeId)> =
+                seat_index.iter().filter(|&&i| i > i0 && i < i1).map(|&i| (i, b.add_node(kinds::BEAM_3D))).collect();
+            for (k, p) in mesh.nodes.iter().enumerate() {
+                let end = [i0, i1].into_iter().find(|&i| (p[0] - x[i]).abs() < SAME);
+                if let Some(i) = end {
+                    let master = panel_nodes[i].expect("beam nodes at the section's ends");
+                    b.tie_rigid_to_held(ids[k], master, [p[0] - x[i], p[1], p[2] - z_mid]).expect("a solid node");
+                    continue;
+                }
+                let seat = seats.iter().find(|(i, _)| {
+                    (p[2] - top).abs() < SAME
+                        && (p[0] - x[*i]).abs() <= 0.5 * shape.seat_length + SAME
+                        && (p[1] - shape.rail_y).abs() <= 0.5 * shape.seat_width + SAME
+                });
+                if let Some(&(i, r)) = seat {
+                    b.tie_rigid(ids[k], r, [p[0] - x[i], p[1] - shape.rail_y, 0.0]).expect("a solid node");
+                } else if p[1].abs() < SAME {
+                    b.fix(ids[k], Dof::Uy).expect("a solid node");
+                }
+            }
+            SolidPart { shape, mesh, ids, ends: (i0, i1), seats }
+        });
+        let dofs = b.build().expect("ties only to free DOFs or to DOFs held by symmetry");
+        Track3dMesh { dofs, x, rail_nodes, panel_nodes, seat_index, element_length: le, solid }
     }
 
     /// The element containing x and the local coordinate, as [`super::Track2dMesh::locate`].

@@ -3,6 +3,7 @@
 //! the concrete panel's material and seats.
 
 use super::track2d::Track2d;
+use crate::mesh::track3d::PanelDensity;
 
 /// The rail's axial, lateral and torsional section (60E1, EN 13674-1: A = 76.70 cm²,
 /// I_z = 512.3 cm⁴ about the vertical axis; steel E = 210 GPa, G = 81 GPa, rho = 7850 kg/m³;
@@ -79,11 +80,37 @@ pub struct Panel3d {
     pub density: f64,
     /// Lateral position of the rail from the track centre line [m] (half the 1.435 m gauge).
     pub rail_y: f64,
+    /// Length (along the track) and width of an elevated rail seat, and its height [m].
+    pub seat_length: f64,
+    pub seat_width: f64,
+    pub seat_height: f64,
 }
 
 impl Default for Panel3d {
     fn default() -> Self {
-        Panel3d { young: 37.5e9, poisson: 0.2, density: 580.0 / (1.2 * 0.2), rail_y: 0.7175 }
+        Panel3d {
+            young: 37.5e9,
+            poisson: 0.2,
+            density: 580.0 / (1.2 * 0.2),
+            rail_y: 0.7175,
+            seat_length: 0.3,
+            seat_width: 0.3,
+            seat_height: 0.04,
+        }
+    }
+}
+
+/// The solid section: `bays` bays of the panel in the middle of the track as ten-node
+/// tetrahedra (0: none), meshed with `density`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolidSection {
+    pub bays: usize,
+    pub density: PanelDensity,
+}
+
+impl Default for SolidSection {
+    fn default() -> Self {
+        SolidSection { bays: 10, density: PanelDensity::MEDIUM }
     }
 }
 
@@ -95,4 +122,21 @@ pub struct Track3d {
     pub rail: Rail3d,
     pub pads: Pads3d,
     pub panel: Panel3d,
+    pub solid: SolidSection,
+}
+
+impl Track3d {
+    /// The shape of the panel's solid section.
+    pub fn panel_shape(&self) -> crate::mesh::track3d::PanelShape {
+        let (t, p) = (&self.track, &self.panel);
+        crate::mesh::track3d::PanelShape {
+            seat_spacing: t.geometry.seat_spacing,
+            half_width: t.slab.width,
+            height: t.slab.height,
+            rail_y: p.rail_y,
+            seat_length: p.seat_length,
+            seat_width: p.seat_width,
+            seat_height: p.seat_height,
+        }
+    }
 }

@@ -1,6 +1,6 @@
 //! Shared helpers of the verification tests.
 
-use slabtrack::analysis::TrackModel2d;
+use slabtrack::analysis::TrackModel;
 use slabtrack::analysis::receptance::{Receptance, ReceptanceCurve};
 use slabtrack::analysis::resonance::{self, ReceptanceSummary};
 use slabtrack::model::CaseConfig;
@@ -20,7 +20,7 @@ pub fn default_case() -> CaseConfig {
 
 /// The receptance curves of `model` and their summaries (direct method).
 pub fn receptance_summary(
-    model: &TrackModel2d,
+    model: &dyn TrackModel,
     settings: &ReceptanceSettings,
 ) -> (Vec<ReceptanceCurve>, ReceptanceSummary) {
     let r = Receptance::new(model, settings, None).unwrap();

@@ -39,7 +39,7 @@ fn static_slab_fields_satisfy_equilibrium() {
     let model = TrackModel2d::new(&t).unwrap();
     let q = Bogie::default().static_wheel_load();
     let u = static_state(&model, q);
-    let probe = model.slab_probe(0.0, t.length());
+    let probe = model.slab_probe(0.0, t.length()).unwrap();
     let values: Vec<f64> = probe.operators().iter().map(|op| apply(op, |eq| u[eq])).collect();
     let (moment, force) = probe.fields(&values, &vec![0.0; values.len()]);
     // Foundation reaction along the slab, sampled 16 times per element (Simpson).
@@ -99,7 +99,7 @@ fn modal_slab_state_at_low_speed_is_static() {
     let dt = 5e-4;
     let mut track = ModalTrack::new(&model, &basis, dt, true).unwrap();
     let s = RunSettings { speed: 0.5, start: 39.0 - 0.65, distance: 0.65, dt, hertz_constant: 93e9 };
-    let probe = model.slab_probe(30.0, 48.0);
+    let probe = model.slab_probe(30.0, 48.0).unwrap();
     let end = s.distance / s.speed;
     let mut last = Vec::new();
     run_with_wheels(&mut track, &bogie, &s, &|_| 0.0, &|_, _| 0.0, &mut |t, tr: &dyn TrackStep| {

@@ -21,10 +21,14 @@ use slabtrack::dynamics::vehicle::Bogie;
 use slabtrack::model::analyses::ModalSettings;
 use slabtrack::model::analyses::{Excitation, ReceptanceSettings, StiffnessWindow};
 use slabtrack::model::track2d::{FoundationFormulation, Track2d};
-use slabtrack::model::track3d::Track3d;
+use slabtrack::model::track3d::{SolidSection, Track3d};
 use slabtrack::solve::lanczos::{EigenOptions, modes_below};
 
 const TOLERANCE: f64 = 1e-9;
+
+fn beams_only() -> SolidSection {
+    SolidSection { bays: 0, ..Default::default() }
+}
 
 fn settings() -> ReceptanceSettings {
     ReceptanceSettings {
@@ -36,7 +40,7 @@ fn settings() -> ReceptanceSettings {
 }
 
 fn models(track: &Track2d) -> (TrackModel2d, TrackModel3d) {
-    let t3 = Track3d { track: track.clone(), ..Default::default() };
+    let t3 = Track3d { track: track.clone(), solid: beams_only(), ..Default::default() };
     (TrackModel2d::new(track).unwrap(), TrackModel3d::new(&t3).unwrap())
 }
 
@@ -88,7 +92,7 @@ fn track3d_without_solid_section_has_every_2d_eigenfrequency() {
 #[test]
 fn horizontal_pad_springs_do_not_change_vertical_responses() {
     let track = Track2d::default();
-    let base = Track3d { track: track.clone(), ..Default::default() };
+    let base = Track3d { track: track.clone(), solid: beams_only(), ..Default::default() };
     let mut stiff = base.clone();
     stiff.pads.longitudinal *= 2.0;
     stiff.pads.lateral *= 2.0;
@@ -125,5 +129,80 @@ fn track3d_without_solid_section_gives_the_2d_contact_forces() {
             let spread = a.force[w].iter().fold(0.0f64, |m, f| m.max((f - q).abs()));
             assert!(spread > 1e-3 * q, "{method}: the irregularity excites the track ({spread} N)");
         }
+    }
+}
+
+/// With a solid section (10 bays of ten-node tetrahedra, elevated seats, rigid links to the
+/// beam part): the track stiffness along the window (seats 55–67, across both solid/beam
+/// boundaries) agrees with the 2D model within 0.5 % on the low and the medium mesh (the
+/// issue's bound; the thesis finds the solid part "marginally stiffer"), and changes by less
+/// than 0.1 % between them. Through the solid, the harmonic response is reciprocal (rail force
+/// → panel deflection = panel force → rail deflection, 1e-9) and its static limit is the
+/// static stiffness (1e-9).
+#[test]
+fn track3d_solid_section_against_2d() {
+    use slabtrack::analysis::receptance::transfer;
+    use slabtrack::analysis::track_model::Line;
+    use slabtrack::mesh::track3d::PanelDensity;
+    let track = Track2d::default();
+    let m2 = TrackModel2d::new(&track).unwrap();
+    let s2 = track_stiffness(&m2, &StiffnessWindow::default()).unwrap();
+    let mut means = Vec::new();
+    for (name, density) in [("low", PanelDensity::LOW), ("medium", PanelDensity::MEDIUM)] {
+        let solid = SolidSection { bays: 10, density };
+        let m3 = TrackModel3d::new(&Track3d { track: track.clone(), solid, ..Default::default() }).unwrap();
+        let s3 = track_stiffness(&m3, &StiffnessWindow::default()).unwrap();
+        let d: Vec<f64> = s2.stiffness.iter().zip(&s3.stiffness).map(|(a, b)| b / a - 1.0).collect();
+        let worst = d.iter().cloned().fold(0.0f64, |m, v| if v.abs() > m.abs() { v } else { m });
+        let mean = d.iter().sum::<f64>() / d.len() as f64;
+        println!(
+            "3D solid ({name}, {} equations) against 2D: largest {:.3} %, mean {:.3} %",
+            m3.system().n(),
+            100.0 * worst,
+            100.0 * mean
+        );
+        assert!(worst.abs() < 0.005, "{name}: largest stiffness difference {worst:e}");
+        means.push(s3.stiffness.iter().sum::<f64>() / s3.stiffness.len() as f64);
+        if name == "low" {
+            let x = m3.seat_x(61);
+            let (rail, slab) = (m3.point(Line::Rail, x).unwrap(), m3.point(Line::Slab, x + 0.325).unwrap());
+            let there = transfer(&m3, std::slice::from_ref(&rail), std::slice::from_ref(&slab), &[0.0, 120.0]).unwrap();
+            let back = transfer(&m3, std::slice::from_ref(&slab), std::slice::from_ref(&rail), &[0.0, 120.0]).unwrap();
+            for f in 0..2 {
+                let (a, b) = (there[f][0][0], back[f][0][0]);
+                assert!((a - b).norm() < 1e-9 * a.norm(), "reciprocity: {a} vs {b}");
+            }
+            let direct = transfer(&m3, std::slice::from_ref(&rail), std::slice::from_ref(&rail), &[0.0]).unwrap();
+            let k = s3.stiffness[s3.x.iter().position(|&xi| (xi - x).abs() < 1e-9).unwrap()];
+            assert!(rel(1.0 / direct[0][0][0].re, k) < 1e-9, "static limit {} vs {k}", 1.0 / direct[0][0][0].re);
+        }
+    }
+    assert!(rel(means[0], means[1]) < 1e-3, "low {} vs medium {}", means[0], means[1]);
+}
+
+/// The receptance resonances of the 3D model with 10 solid bays (low mesh): the in-phase and
+/// out-of-phase resonances over the middle seat within 2 % of the 2D model's, in frequency and
+/// magnitude (the bound). Measured: 62.51 against 63.17 Hz and 164.99 against
+/// 167.30 Hz (the solid section's mass and seat elevation lower them by 1.0 and 1.4 %); the
+/// pinned–pinned resonance (rail-dominated, a 0–1200 Hz sweep) is 952.74 Hz in both. The sweep
+/// here stops at 300 Hz: a direct 3D frequency (18 609 equations) costs about 1 s on two cores.
+#[test]
+fn track3d_solid_section_resonances_against_2d() {
+    use super::common::receptance_summary;
+    use slabtrack::mesh::track3d::PanelDensity;
+    let track = Track2d::default();
+    let solid = SolidSection { bays: 10, density: PanelDensity::LOW };
+    let m3 = TrackModel3d::new(&Track3d { track: track.clone(), solid, ..Default::default() }).unwrap();
+    let m2 = TrackModel2d::new(&track).unwrap();
+    let settings = ReceptanceSettings { f_max: 300.0, f_step: 4.0, ..Default::default() };
+    let ((_, a), (_, b)) = (receptance_summary(&m2, &settings), receptance_summary(&m3, &settings));
+    for (name, x, y) in [("in phase", a.in_phase, b.in_phase), ("out of phase", a.out_of_phase, b.out_of_phase)] {
+        let (x, y) = (x.unwrap(), y.unwrap());
+        println!(
+            "{name}: 2D {:.2} Hz {:.4e} m/N, 3D {:.2} Hz {:.4e} m/N",
+            x.frequency, x.magnitude, y.frequency, y.magnitude
+        );
+        assert!(rel(y.frequency, x.frequency) < 0.02, "{name}: {y:?} vs {x:?}");
+        assert!(rel(y.magnitude, x.magnitude) < 0.02, "{name}: {y:?} vs {x:?}");
     }
 }
