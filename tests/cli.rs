@@ -276,6 +276,24 @@ fn results_do_not_depend_on_the_number_of_threads() {
 }
 
 /// The tables of two result folders are identical (but for the cases' run times).
+/// The smoke study run once into `single` and as one shard (0/1) into `sharded`; its path.
+fn smoke_single_and_sharded(dir: &Path) -> String {
+    let spec = repo("studies/smoke.yaml").to_str().unwrap().to_string();
+    for args in [&["--out", "single"][..], &["--out", "sharded", "--shard", "0/1"]] {
+        let o = study(&[&["run", spec.as_str(), "--quiet"][..], args].concat(), dir);
+        assert!(o.status.success(), "{}", text(&o));
+    }
+    spec
+}
+
+/// `collect` of the shards run into `sharded` succeeds and gives the tables of the single run
+/// into `single`.
+fn collect_equals_single_run(dir: &Path, spec: &str) {
+    let o = study(&["collect", spec, "--out", "sharded"], dir);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_same_tables(&dir.join("single"), &dir.join("sharded"));
+}
+
 fn assert_same_tables(a: &Path, b: &Path) {
     for table in ["receptance", "track_stiffness", "foundation"] {
         let (ta, tb) = (read(&a.join(format!("{table}.parquet"))), read(&b.join(format!("{table}.parquet"))));
@@ -606,9 +624,7 @@ fn sharded_run_and_collect_equal_a_single_run() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", text(&o));
-    let o = study(&["collect", spec, "--out", "sharded"], dir.path());
-    assert!(o.status.success(), "{}", text(&o));
-    assert_same_tables(&dir.path().join("single"), &dir.path().join("sharded"));
+    collect_equals_single_run(dir.path(), spec);
     let bad = study(&["run", spec, "--shard", "3/3"], dir.path());
     assert_eq!(bad.status.code(), Some(2));
     assert!(text(&bad).contains("0 <= I < N"), "{}", text(&bad));
@@ -911,12 +927,8 @@ fn damaged_cache_entries_are_recomputed_with_a_warning() {
 #[test]
 fn collect_reports_damaged_entries_as_not_run() {
     let dir = tempfile::tempdir().unwrap();
-    let spec = repo("studies/smoke.yaml");
-    let spec = spec.to_str().unwrap();
-    let o = study(&["run", spec, "--out", "single", "--quiet"], dir.path());
-    assert!(o.status.success(), "{}", text(&o));
-    let o = study(&["run", spec, "--out", "sharded", "--shard", "0/1", "--quiet"], dir.path());
-    assert!(o.status.success(), "{}", text(&o));
+    let spec = smoke_single_and_sharded(dir.path());
+    let spec = spec.as_str();
     let ids = case_ids(&dir.path().join("single"));
     let table = dir.path().join("sharded/cache").join(&ids[1]).join("track_stiffness.parquet");
     let bytes = std::fs::read(&table).unwrap();
@@ -930,9 +942,7 @@ fn collect_reports_damaged_entries_as_not_run() {
     assert_eq!((status.get(0), status.get(1)), (Some("ok"), Some("not_run")));
     let o = study(&["run", spec, "--out", "sharded", "--shard", "0/1", "--quiet"], dir.path());
     assert!(o.status.success() && stderr(&o).contains("recomputing it"), "{}", text(&o));
-    let o = study(&["collect", spec, "--out", "sharded"], dir.path());
-    assert!(o.status.success(), "{}", text(&o));
-    assert_same_tables(&dir.path().join("single"), &dir.path().join("sharded"));
+    collect_equals_single_run(dir.path(), spec);
 }
 
 /// The tables of a rerun replace the last run's: turning `slab_response` off removes
@@ -1038,12 +1048,8 @@ fn at_once(args: &[&str], dir: &Path, count: usize) -> Vec<Output> {
 #[test]
 fn concurrent_collects_are_serialized_by_the_lock() {
     let dir = tempfile::tempdir().unwrap();
-    let spec = repo("studies/smoke.yaml");
-    let spec = spec.to_str().unwrap();
-    let o = study(&["run", spec, "--out", "single", "--quiet"], dir.path());
-    assert!(o.status.success(), "{}", text(&o));
-    let o = study(&["run", spec, "--out", "sharded", "--shard", "0/1", "--quiet"], dir.path());
-    assert!(o.status.success(), "{}", text(&o));
+    let spec = smoke_single_and_sharded(dir.path());
+    let spec = spec.as_str();
     let (mut done, mut refused) = (0, 0);
     for _ in 0..5 {
         for o in at_once(&["collect", spec, "--out", "sharded"], dir.path(), 4) {
@@ -1077,9 +1083,7 @@ fn concurrent_shards_storing_the_same_cases() {
         let leftovers = temporaries(&dir.path().join("sharded"));
         assert!(leftovers.is_empty(), "{leftovers:?}");
     }
-    let o = study(&["collect", spec, "--out", "sharded"], dir.path());
-    assert!(o.status.success(), "{}", text(&o));
-    assert_same_tables(&dir.path().join("single"), &dir.path().join("sharded"));
+    collect_equals_single_run(dir.path(), spec);
 }
 
 /// The folder lock: while another process holds it exclusively, `run`, `collect` and shards

@@ -54,15 +54,12 @@ impl TrackModel3d {
             return Err(Error::OutsideTrack { line: line.name(), x_m: x, length_m: length });
         }
         let p = self.mesh.locate(x);
-        let rail: Vec<Option<usize>>;
-        let (nodes, section) = match line {
-            Line::Rail => {
-                rail = self.mesh.rail_nodes.iter().map(|&n| Some(n)).collect();
-                (&rail, t.rail.clone())
-            }
-            Line::Slab => (&self.mesh.panel_nodes, t.slab.section()),
+        let (e, m) = (p.element, &self.mesh);
+        let (ends, section) = match line {
+            Line::Rail => ((Some(m.rail_nodes[e]), Some(m.rail_nodes[e + 1])), t.rail.clone()),
+            Line::Slab => ((m.panel_nodes[e], m.panel_nodes[e + 1]), t.slab.section()),
         };
-        let (Some(a), Some(b)) = (nodes[p.element], nodes[p.element + 1]) else {
+        let (Some(a), Some(b)) = ends else {
             return self.solid_top(x, derivative);
         };
         let le = self.mesh.element_length;
