@@ -316,8 +316,15 @@ impl Cache {
                     self.clear_failure(id)?;
                     return Ok(Stored::Written);
                 }
-                // Another process stored the case between our look and our rename.
-                Err(e) if std::fs::symlink_metadata(&dest).is_ok() => {
+                // Another process stored the case between our look and our rename (it may
+                // already be moving that entry aside again, so the folder need not be there
+                // when we look: the error says it was).
+                Err(e)
+                    if matches!(
+                        e.kind(),
+                        std::io::ErrorKind::DirectoryNotEmpty | std::io::ErrorKind::AlreadyExists
+                    ) || std::fs::symlink_metadata(&dest).is_ok() =>
+                {
                     replace = false;
                     last_error = Some(e);
                 }
