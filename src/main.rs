@@ -9,7 +9,7 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use slabtrack::error::ErrorKind;
 use slabtrack::exec::{Event, RunOptions, Shard, StudyReport, collect, run_study};
-use slabtrack::model::{CaseConfig, schema};
+use slabtrack::model::{CaseConfig, ModelKind, schema};
 use slabtrack::output::text::{Align, TextTable};
 use slabtrack::study::Plan;
 use std::io::{IsTerminal, Write};
@@ -336,11 +336,13 @@ fn print_comparison(
 
 fn print_params(o: &mut dyn Write) -> std::io::Result<()> {
     let defaults = CaseConfig::default();
-    let mut t = TextTable::new(&["path", "unit", "default", "allowed", "meaning"], &[Align::Left; 5]);
+    let mut t = TextTable::new(&["path", "model", "unit", "default", "allowed", "meaning"], &[Align::Left; 6]);
     for def in schema::PARAMS {
         let (unit, range) = def.kind.describe();
+        let model = if schema::applies(def.path, ModelKind::Track2d) { "both" } else { "track3d" };
         t.push(vec![
             def.path.to_string(),
+            model.to_string(),
             unit.to_string(),
             (def.get)(&defaults).to_string(),
             range,

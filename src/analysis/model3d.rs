@@ -25,6 +25,39 @@ pub struct TrackModel3d {
     pub system: System,
 }
 
+/// The size of a 3D model, known from its mesh before anything is assembled.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Size {
+    /// Free equations (DOFs left after the supports, symmetry and rigid ties).
+    pub equations: usize,
+    /// Nodes of one module of the solid section (0 without one).
+    pub solid_nodes_per_bay: usize,
+    /// Nodes of the solid section.
+    pub solid_nodes: usize,
+}
+
+/// Meshes the 3D track (no elements are computed) and counts it.
+pub fn size(params: &Track3d) -> Size {
+    let mesh = mesh_of(params);
+    let per_bay = if params.solid.bays > 0 {
+        params.panel_shape().mesh(&params.solid.density, 0.0, 1, true).nodes.len()
+    } else {
+        0
+    };
+    Size {
+        equations: mesh.dofs.n_equations(),
+        solid_nodes_per_bay: per_bay,
+        solid_nodes: mesh.solid.as_ref().map_or(0, |s| s.mesh.nodes.len()),
+    }
+}
+
+fn mesh_of(params: &Track3d) -> Track3dMesh {
+    let t = &params.track;
+    let solid = &params.solid;
+    let solid = (solid.bays > 0).then(|| (params.panel_shape(), solid.density, solid.bays));
+    Track3dMesh::new(t.geometry.bays, t.geometry.seat_spacing, t.mesh.elements_per_bay, solid)
+}
+
 impl TrackModel3d {
     pub fn new(params: &Track3d) -> Result<Self> {
         let t = &params.track;
@@ -32,9 +65,7 @@ impl TrackModel3d {
         if equations > super::model2d::MAX_EQUATIONS {
             return Err(Error::TooLarge { equations, limit: super::model2d::MAX_EQUATIONS });
         }
-        let solid = &params.solid;
-        let solid = (solid.bays > 0).then(|| (params.panel_shape(), solid.density, solid.bays));
-        let mesh = Track3dMesh::new(t.geometry.bays, t.geometry.seat_spacing, t.mesh.elements_per_bay, solid);
+        let mesh = mesh_of(params);
         let blocks = assembly::track3d::blocks(params, &mesh);
         let system = assembly::assemble(&mesh.dofs, &blocks)?;
         Ok(TrackModel3d { params: params.clone(), mesh, system })
@@ -159,5 +190,8 @@ impl TrackModel for TrackModel3d {
     }
     fn at_dof(&self, e: solve::Error) -> Error {
         super::track_model::locate_error(&self.mesh.dofs, e)
+    }
+    fn solid_nodes_per_bay(&self) -> Option<usize> {
+        self.mesh.solid.as_ref().map(|s| s.shape.mesh(&self.params.solid.density, 0.0, 1, true).nodes.len())
     }
 }

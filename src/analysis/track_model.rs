@@ -62,6 +62,10 @@ pub trait TrackModel: Sync {
     fn at_dof(&self, e: solve::Error) -> Error;
 
     /// Track length [m].
+    /// Nodes of one module of the panel's solid section, if the model has one.
+    fn solid_nodes_per_bay(&self) -> Option<usize> {
+        None
+    }
     fn length(&self) -> f64 {
         self.track().length()
     }

@@ -1,6 +1,7 @@
 //! One case: build the track, run the requested analyses, return summaries and long tables.
 
 use crate::analysis::modal::modal_basis;
+use crate::analysis::model3d::TrackModel3d;
 use crate::analysis::receptance::{self, ReceptanceCurve};
 use crate::analysis::resonance;
 use crate::analysis::slab::{Envelope, SlabProbe};
@@ -12,9 +13,9 @@ use crate::dynamics::irregularity::{harmonic, interpolate, iso3095, iso3095_sour
 use crate::dynamics::modal_track::ModalTrack;
 use crate::dynamics::spectrum::{dft, lowpass};
 use crate::error::{Error, Result};
-use crate::model::CaseConfig;
 use crate::model::analyses::{ContactMethod, ContactSettings, ReceptanceMethod};
 use crate::model::vehicle::IrregularityKind;
+use crate::model::{CaseConfig, ModelKind};
 pub use crate::output::CaseOutput;
 use crate::output::{Scalar, Table};
 use crate::solve::modal::ModalBasis;
@@ -357,7 +358,10 @@ pub const TABLES: &[&str] = &[
 
 /// The case's track model, of the kind its study names.
 pub fn build_model(config: &CaseConfig) -> Result<Box<dyn TrackModel>> {
-    Ok(Box::new(TrackModel2d::new(&config.track)?))
+    Ok(match config.model {
+        ModelKind::Track2d => Box::new(TrackModel2d::new(&config.track)?),
+        ModelKind::Track3d => Box::new(TrackModel3d::new(&config.track3d())?),
+    })
 }
 
 /// Runs one case. Pure: the same configuration gives the same output (the store only shares
@@ -366,6 +370,10 @@ pub fn run_case(config: &CaseConfig, store: &ModalStore) -> Result<CaseOutput> {
     let model = build_model(config)?;
     let model = model.as_ref();
     let mut out = CaseOutput::default();
+    out.summaries.push(("model_equations".into(), Scalar::I64(model.system().n() as i64)));
+    if let Some(n) = model.solid_nodes_per_bay() {
+        out.summaries.push(("solid_nodes_per_bay".into(), Scalar::I64(n as i64)));
+    }
     let (x, bed) = model.foundation();
     out.tables.push(("foundation".into(), Table::default().f64("x_m", x).f64("bed_modulus_n_per_m3", bed)));
     let basis = match modal_key(config) {

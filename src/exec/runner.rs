@@ -506,7 +506,8 @@ fn case_record(case: &Case, result: &CaseResult) -> Vec<(String, Scalar)> {
         ("case_id".to_string(), Scalar::Str(case.id.clone())),
         ("case_index".to_string(), Scalar::I64(case.index as i64)),
     ];
-    for def in schema::PARAMS {
+    rec.push(("model".to_string(), Scalar::Str(case.config.model.name().to_string())));
+    for def in schema::case_params(&case.config).filter(|d| d.path != "model") {
         rec.push((def.path.to_string(), scalar(&(def.get)(&case.config))));
     }
     rec.push(("status".into(), Scalar::Str(result.outcome.status().into())));
@@ -549,8 +550,7 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
         .iter()
         .zip(results)
         .map(|(c, r)| {
-            let params: serde_json::Map<String, serde_json::Value> = schema::PARAMS
-                .iter()
+            let params: serde_json::Map<String, serde_json::Value> = schema::case_params(&c.config)
                 .map(|d| (d.path.to_string(), serde_json::Value::String((d.get)(&c.config).to_string())))
                 .collect();
             serde_json::json!({

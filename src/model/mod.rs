@@ -11,12 +11,54 @@ pub mod vehicle;
 pub use analyses::Analyses;
 pub use track2d::Track2d;
 
+/// The model kinds a study can choose (`model:`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ModelKind {
+    /// Thesis section 3.2.1: rail and slab as beams.
+    #[default]
+    Track2d,
+    /// Thesis section 3.2.2: the half track with the panel's solid section.
+    Track3d,
+}
+
+impl ModelKind {
+    pub const NAMES: &'static [&'static str] = &["track2d", "track3d"];
+    pub const ALL: &'static [ModelKind] = &[ModelKind::Track2d, ModelKind::Track3d];
+
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+}
+
 /// Everything one case needs: the track and the analyses to run on it.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct CaseConfig {
+    pub model: ModelKind,
+    /// The parameters every model kind shares (all of the 2D model's).
     pub track: Track2d,
+    /// What the 3D model adds (read by `track3d` only).
+    pub rail3d: track3d::Rail3d,
+    pub pads3d: track3d::Pads3d,
+    pub panel3d: track3d::Panel3d,
+    pub solid: track3d::SolidSettings,
     pub modes: analyses::ModalSettings,
     pub vehicle: vehicle::Bogie,
     pub irregularity: vehicle::Irregularity,
     pub analyses: Analyses,
+}
+
+impl CaseConfig {
+    /// The 3D track of this case; the solid length must be a whole number of bays (the study
+    /// reader checks it), else it is rounded.
+    pub fn track3d(&self) -> track3d::Track3d {
+        let spacing = self.track.geometry.seat_spacing;
+        let bays = self.solid.bays(spacing).unwrap_or((self.solid.length / spacing).round().max(0.0) as usize);
+        track3d::Track3d {
+            track: self.track.clone(),
+            rail: self.rail3d.clone(),
+            pads: self.pads3d.clone(),
+            panel: self.panel3d.clone(),
+            solid: track3d::SolidSection { bays, density: self.solid.density() },
+        }
+    }
 }

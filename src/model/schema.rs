@@ -3,10 +3,12 @@
 //! reader checks against it, and grids vary any entry by its path.
 
 use super::CaseConfig;
+use super::ModelKind;
 use super::analyses::{
     ContactMethod, ContactSettings, Excitation, ReceptanceMethod, ReceptanceSettings, StiffnessWindow,
 };
 use super::track2d::{FoundationFormulation, VariationKind, Zone};
+use super::track3d::MeshPreset;
 use super::units::Dimension;
 use super::vehicle::IrregularityKind;
 
@@ -201,6 +203,23 @@ macro_rules! real {
     };
 }
 
+/// One of the four densities of the solid section's mesh: the preset's unless set.
+macro_rules! density {
+    ($path:literal, $min:literal, $doc:literal, $field:ident) => {
+        ParamDef {
+            path: $path,
+            kind: Kind::Int { range: Range { min: Bound::Inclusive($min), max: Bound::Inclusive(MAX_DENSITY) } },
+            doc: $doc,
+            get: |c| Value::Int(c.solid.density().$field as i64),
+            set: |c, v| c.solid.$field = Some(int(v)),
+        }
+    };
+}
+
+/// Largest density of the solid section's mesh a study may ask for (the memory estimate
+/// refuses most cases long before).
+const MAX_DENSITY: f64 = 64.0;
+
 /// A real setting of the contact analysis (setting it requests the analysis).
 macro_rules! contact_real {
     ($path:literal, $kind:expr, $doc:literal, $field:ident) => {
@@ -229,6 +248,13 @@ macro_rules! contact_switch {
 
 /// Every parameter. Paths under `analyses.` belong to an analysis; setting one requests it.
 pub static PARAMS: &[ParamDef] = &[
+    ParamDef {
+        path: "model",
+        kind: Kind::Choice(ModelKind::NAMES),
+        doc: "track2d: rail and slab as beams (thesis 3.2.1); track3d: the half track with the panel's solid section as ten-node tetrahedra (thesis 3.2.2)",
+        get: |c| Value::Text(c.model.name().into()),
+        set: |c, v| c.model = pick(v, ModelKind::NAMES, ModelKind::ALL),
+    },
     real!("vehicle.speed", pos(Dimension::SPEED), "running speed of the bogie", vehicle.speed),
     real!(
         "vehicle.axle_load",
@@ -460,13 +486,99 @@ pub static PARAMS: &[ParamDef] = &[
         "rotary inertia per metre rho I (default 60 kg/m x I/A of a 60E1 rail)",
         track.rail.rotary_inertia
     ),
+    real!("rail.axial_stiffness", pos(Dimension::FORCE), "EA of the rail (60E1)", rail3d.axial_stiffness),
+    real!(
+        "rail.lateral_bending_stiffness",
+        pos(Dimension::BENDING_STIFFNESS),
+        "EI about the vertical axis (60E1: 210 GPa x 512.3 cm^4)",
+        rail3d.lateral_bending_stiffness
+    ),
+    real!(
+        "rail.lateral_shear_stiffness",
+        pos(Dimension::FORCE),
+        "k GA for lateral shear (0.4 x 81 GPa x 76.70 cm^2)",
+        rail3d.lateral_shear_stiffness
+    ),
+    real!(
+        "rail.torsional_stiffness",
+        pos(Dimension::BENDING_STIFFNESS),
+        "GJ of the rail (81 GPa x 213 cm^4)",
+        rail3d.torsional_stiffness
+    ),
+    real!(
+        "rail.lateral_rotary_inertia",
+        nonneg(Dimension::ROTARY_INERTIA_PER_LENGTH),
+        "rho I about the vertical axis per metre",
+        rail3d.lateral_rotary_inertia
+    ),
+    real!(
+        "rail.polar_inertia",
+        pos(Dimension::ROTARY_INERTIA_PER_LENGTH),
+        "rho I_p per metre (torsional inertia)",
+        rail3d.polar_inertia
+    ),
+    real!(
+        "rail.lateral_position",
+        pos(Dimension::LENGTH),
+        "distance of the rail from the track centre line (half the 1.435 m gauge)",
+        panel3d.rail_y
+    ),
     real!("slab.bending_stiffness", pos(Dimension::BENDING_STIFFNESS), "EI of the slab", track.slab.bending_stiffness),
     real!("slab.shear_stiffness", pos(Dimension::FORCE), "k'GA of the slab", track.slab.shear_stiffness),
     real!("slab.mass_per_length", pos(Dimension::MASS_PER_LENGTH), "slab mass per metre", track.slab.mass_per_length),
     real!("slab.width", pos(Dimension::LENGTH), "slab width b_s; multiplies the bed modulus", track.slab.width),
     real!("slab.height", pos(Dimension::LENGTH), "slab height h_s; rotary inertia is m h^2/12", track.slab.height),
+    real!(
+        "slab.elastic_modulus",
+        pos(Dimension::PRESSURE),
+        "E of the solid section's concrete (37.5 GPa gives E b h^3/12 = slab.bending_stiffness on the default panel)",
+        panel3d.young
+    ),
+    real!(
+        "slab.poisson_ratio",
+        Kind::Real { dim: Dimension::NONE, range: Range { min: Bound::Inclusive(0.0), max: Bound::Exclusive(0.5) } },
+        "Poisson's ratio of the concrete",
+        panel3d.poisson
+    ),
+    real!(
+        "slab.density",
+        pos(Dimension::DENSITY),
+        "density of the concrete (2416.7 kg/m^3 gives slab.mass_per_length on the default panel)",
+        panel3d.density
+    ),
+    real!(
+        "slab.seat_length",
+        pos(Dimension::LENGTH),
+        "length of an elevated rail seat along the track",
+        panel3d.seat_length
+    ),
+    real!("slab.seat_width", pos(Dimension::LENGTH), "width of an elevated rail seat", panel3d.seat_width),
+    real!(
+        "slab.seat_height",
+        pos(Dimension::LENGTH),
+        "height of an elevated rail seat above the panel",
+        panel3d.seat_height
+    ),
     real!("pads.stiffness", pos(Dimension::STIFFNESS), "rail pad stiffness per rail seat", track.pads.stiffness),
     real!("pads.damping", nonneg(Dimension::DAMPING), "rail pad viscous damping per rail seat", track.pads.damping),
+    real!(
+        "pads.longitudinal_stiffness",
+        pos(Dimension::STIFFNESS),
+        "pad stiffness along the rail (an assumed 20 MN/m; the thesis gives the vertical pad only)",
+        pads3d.longitudinal
+    ),
+    real!(
+        "pads.lateral_stiffness",
+        pos(Dimension::STIFFNESS),
+        "pad stiffness across the rail (an assumed 30 MN/m)",
+        pads3d.lateral
+    ),
+    real!(
+        "pads.torsional_stiffness",
+        pos(Dimension::TORSIONAL_STIFFNESS),
+        "pad stiffness about the rail's axis (an assumed 50 kN m/rad)",
+        pads3d.torsional
+    ),
     real!(
         "foundation.stiffness",
         pos(Dimension::BED_MODULUS),
@@ -549,6 +661,38 @@ pub static PARAMS: &[ParamDef] = &[
         get: |c| Value::Int(c.track.mesh.elements_per_bay as i64),
         set: |c, v| c.track.mesh.elements_per_bay = int(v),
     },
+    real!(
+        "solid.length",
+        nonneg(Dimension::LENGTH),
+        "length of the panel's solid section, a whole number of bays centred on the middle seat (0: all beams)",
+        solid.length
+    ),
+    ParamDef {
+        path: "mesh.preset",
+        kind: Kind::Choice(MeshPreset::NAMES),
+        doc: "the solid section's mesh (thesis 4.2.3): low, medium, high = 518, 1362, 2262 nodes per bay (the thesis's 532, 1374, 2284)",
+        get: |c| Value::Text(c.solid.preset.name().into()),
+        set: |c, v| c.solid.preset = pick(v, MeshPreset::NAMES, MeshPreset::ALL),
+    },
+    density!(
+        "mesh.rail_seat",
+        1.0,
+        "elements along half a rail seat, in x and in y (thesis Fig. 3.10; overrides the preset)",
+        rail_seat
+    ),
+    density!(
+        "mesh.lateral",
+        2.0,
+        "elements across the panel beside the seat, both sides together (overrides the preset)",
+        lateral
+    ),
+    density!(
+        "mesh.longitudinal",
+        1.0,
+        "elements along the panel between a seat's edge and mid-span (overrides the preset)",
+        longitudinal
+    ),
+    density!("mesh.vertical", 1.0, "elements through the panel's height (overrides the preset)", vertical),
     ParamDef {
         path: "analyses.track_stiffness.first_seat",
         kind: SEAT,
@@ -614,6 +758,44 @@ pub static PARAMS: &[ParamDef] = &[
         set: |c, v| receptance(c).f_step = real(v),
     },
 ];
+
+/// The parameters only the 3D model reads; every other one is read by both model kinds (the
+/// panel's beam part in 3D is the 2D slab).
+pub const ONLY_3D: &[&str] = &[
+    "rail.axial_stiffness",
+    "rail.lateral_bending_stiffness",
+    "rail.lateral_shear_stiffness",
+    "rail.torsional_stiffness",
+    "rail.lateral_rotary_inertia",
+    "rail.polar_inertia",
+    "rail.lateral_position",
+    "slab.elastic_modulus",
+    "slab.poisson_ratio",
+    "slab.density",
+    "slab.seat_length",
+    "slab.seat_width",
+    "slab.seat_height",
+    "pads.longitudinal_stiffness",
+    "pads.lateral_stiffness",
+    "pads.torsional_stiffness",
+    "solid.length",
+    "mesh.preset",
+    "mesh.rail_seat",
+    "mesh.lateral",
+    "mesh.longitudinal",
+    "mesh.vertical",
+];
+
+/// Whether a model of `kind` reads the parameter at `path` (`model` itself belongs to both).
+pub fn applies(path: &str, kind: ModelKind) -> bool {
+    kind == ModelKind::Track3d || !ONLY_3D.contains(&path)
+}
+
+/// The parameters of a case: those its model kind reads. A 2D case lists neither `model` nor
+/// the 3D parameters, so its canonical text and id are those of the 2D-only engine.
+pub fn case_params(c: &CaseConfig) -> impl Iterator<Item = &'static ParamDef> + '_ {
+    PARAMS.iter().filter(move |d| applies(d.path, c.model) && (d.path != "model" || c.model != ModelKind::Track2d))
+}
 
 pub fn find(path: &str) -> Option<&'static ParamDef> {
     PARAMS.iter().find(|p| p.path == path)
@@ -690,7 +872,14 @@ pub fn used_by_analyses(c: &CaseConfig, path: &str) -> bool {
     let modal = a.modes
         || a.receptance.as_ref().is_some_and(|r| r.method == super::analyses::ReceptanceMethod::Modal)
         || a.contact.as_ref().is_some_and(|r| r.method == ContactMethod::Modal);
-    if path.starts_with("vehicle.") || path.starts_with("irregularity.") || path.starts_with("analyses.contact.") {
+    let solid_only = path.starts_with("solid.")
+        || path.starts_with("slab.seat_")
+        || ["slab.elastic_modulus", "slab.poisson_ratio", "slab.density"].contains(&path)
+        || (path.starts_with("mesh.") && path != "mesh.elements_per_bay");
+    if !applies(path, c.model) || (solid_only && path != "solid.length" && c.solid.length == 0.0) {
+        false
+    } else if path.starts_with("vehicle.") || path.starts_with("irregularity.") || path.starts_with("analyses.contact.")
+    {
         a.contact.is_some()
     } else if path.starts_with("modes.") {
         modal
@@ -860,6 +1049,9 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
     if f.variation == VariationKind::Zones && f.zones.is_empty() {
         out.push(("foundation.zones", "variation is `zones` but no zones are given".to_string()));
     }
+    if c.model == ModelKind::Track3d {
+        out.extend(cross_check_3d(c));
+    }
     let length = c.track.length();
     for (i, z) in f.zones.iter().enumerate() {
         if z.to <= 0.0 || z.from >= length {
@@ -868,6 +1060,60 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
                 format!("zone {i} ({} to {} m) lies outside the track [0, {length}] m", z.from, z.to),
             ));
         }
+    }
+    out
+}
+
+/// The 3D model's own checks (thesis section 3.2.2): the solid section a whole number of bays
+/// that leaves at least a bay of beams at each end, a mid-span end only with a node there, and
+/// the seats inside the panel.
+fn cross_check_3d(c: &CaseConfig) -> Vec<(&'static str, String)> {
+    let mut out = Vec::new();
+    let (g, s, p) = (&c.track.geometry, &c.solid, &c.panel3d);
+    match s.bays(g.seat_spacing) {
+        None => out.push((
+            "solid.length",
+            format!(
+                "{} m is not a whole number of bays of {} m (e.g. {} m or {} m)",
+                s.length,
+                g.seat_spacing,
+                (s.length / g.seat_spacing).floor() * g.seat_spacing,
+                (s.length / g.seat_spacing).ceil() * g.seat_spacing
+            ),
+        )),
+        Some(n) if n + 2 > g.bays => out.push((
+            "solid.length",
+            format!(
+                "{} m ({n} bays) leaves less than a bay of beams at each end of the {}-bay track; at most {} m",
+                s.length,
+                g.bays,
+                (g.bays.saturating_sub(2)) as f64 * g.seat_spacing
+            ),
+        )),
+        Some(n) if n % 2 == 1 && c.track.mesh.elements_per_bay % 2 == 1 => out.push((
+            "solid.length",
+            format!(
+                "{n} bays (odd) end at mid-spans, where the beams need a node: mesh.elements_per_bay must be even, not {}",
+                c.track.mesh.elements_per_bay
+            ),
+        )),
+        Some(_) => {}
+    }
+    let w = &c.track.slab.width;
+    if p.rail_y - 0.5 * p.seat_width <= 0.0 || p.rail_y + 0.5 * p.seat_width >= *w {
+        out.push((
+            "rail.lateral_position",
+            format!(
+                "the seat ({} m wide) at {} m from the centre line does not lie inside the half panel (0 to {w} m)",
+                p.seat_width, p.rail_y
+            ),
+        ));
+    }
+    if p.seat_length >= g.seat_spacing {
+        out.push((
+            "slab.seat_length",
+            format!("{} m leaves no panel between seats {} m apart", p.seat_length, g.seat_spacing),
+        ));
     }
     out
 }

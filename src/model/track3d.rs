@@ -140,3 +140,75 @@ impl Track3d {
         }
     }
 }
+
+/// The thesis's three meshes of the solid section (section 4.2.3), as named in studies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MeshPreset {
+    Low,
+    Medium,
+    High,
+}
+
+impl MeshPreset {
+    pub const NAMES: &'static [&'static str] = &["low", "medium", "high"];
+    pub const ALL: &'static [MeshPreset] = &[MeshPreset::Low, MeshPreset::Medium, MeshPreset::High];
+
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+    pub fn density(self) -> PanelDensity {
+        match self {
+            MeshPreset::Low => PanelDensity::LOW,
+            MeshPreset::Medium => PanelDensity::MEDIUM,
+            MeshPreset::High => PanelDensity::HIGH,
+        }
+    }
+}
+
+/// The solid section as a study sets it: its length (metres, a whole number of bays centred on
+/// the middle seat; checked by the study reader) and its mesh, a preset with any of the four
+/// densities of thesis Fig. 3.10 overridden.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolidSettings {
+    /// [m]; 0: no solid section.
+    pub length: f64,
+    pub preset: MeshPreset,
+    pub rail_seat: Option<usize>,
+    pub lateral: Option<usize>,
+    pub longitudinal: Option<usize>,
+    pub vertical: Option<usize>,
+}
+
+impl Default for SolidSettings {
+    /// Ten bays (6.5 m on the default track) on the medium mesh.
+    fn default() -> Self {
+        SolidSettings {
+            length: 6.5,
+            preset: MeshPreset::Medium,
+            rail_seat: None,
+            lateral: None,
+            longitudinal: None,
+            vertical: None,
+        }
+    }
+}
+
+impl SolidSettings {
+    /// The preset's densities with the overrides.
+    pub fn density(&self) -> PanelDensity {
+        let p = self.preset.density();
+        PanelDensity {
+            rail_seat: self.rail_seat.unwrap_or(p.rail_seat),
+            lateral: self.lateral.unwrap_or(p.lateral),
+            longitudinal: self.longitudinal.unwrap_or(p.longitudinal),
+            vertical: self.vertical.unwrap_or(p.vertical),
+        }
+    }
+
+    /// The number of bays `length` spans on seats `spacing` apart, if it is a whole number
+    /// (within 1e-6 of a bay).
+    pub fn bays(&self, spacing: f64) -> Option<usize> {
+        let n = self.length / spacing;
+        (n >= 0.0 && (n - n.round()).abs() <= 1e-6).then_some(n.round() as usize)
+    }
+}

@@ -40,6 +40,12 @@ impl Dimension {
     pub const ROTARY_INERTIA_PER_LENGTH: Dimension = Dimension::new(1, 1, 0);
     /// kg m^2
     pub const MOMENT_OF_INERTIA: Dimension = Dimension::new(1, 2, 0);
+    /// Pa (elastic modulus)
+    pub const PRESSURE: Dimension = Dimension::new(1, -1, -2);
+    /// kg/m^3
+    pub const DENSITY: Dimension = Dimension::new(1, -3, 0);
+    /// N m per radian (torsional spring)
+    pub const TORSIONAL_STIFFNESS: Dimension = Dimension::new(1, 2, -2);
     /// N/m^1.5 (Hertz constant)
     pub const HERTZ_CONSTANT: Dimension = Dimension { kg2: 2, m2: -1, s2: -4 };
 
@@ -71,6 +77,9 @@ impl Dimension {
             (Dimension::ROTARY_INERTIA_PER_LENGTH, "kg m"),
             (Dimension::MOMENT_OF_INERTIA, "kg m^2"),
             (Dimension::HERTZ_CONSTANT, "N/m^1.5"),
+            (Dimension::PRESSURE, "Pa"),
+            (Dimension::DENSITY, "kg/m^3"),
+            (Dimension::TORSIONAL_STIFFNESS, "N m/rad"),
         ];
         NAMED.iter().find(|(d, _)| *d == self).map(|(_, s)| *s).unwrap_or("(derived SI unit)")
     }
@@ -215,6 +224,9 @@ mod tests {
             ("17 t", Dimension::MASS, 17e3),
             ("2.5e7", Dimension::STIFFNESS, 2.5e7),
             ("1e-3 m", Dimension::LENGTH, 1e-3),
+            ("37.5 GPa", Dimension::PRESSURE, 37.5e9),
+            ("2416.7 kg/m^3", Dimension::DENSITY, 2416.7),
+            ("50 kN m/rad", Dimension::TORSIONAL_STIFFNESS, 50e3),
         ];
         for (text, dim, si) in cases {
             let v = parse_quantity(text, dim).unwrap_or_else(|e| panic!("{text}: {e}"));

@@ -37,7 +37,7 @@ pub fn canonical(config: &CaseConfig) -> String {
     s += &format!("analyses.receptance={}\n", config.analyses.receptance.is_some());
     s += &format!("analyses.modes={}\n", config.analyses.modes);
     s += &format!("analyses.contact={}\n", config.analyses.contact.is_some());
-    for def in schema::PARAMS {
+    for def in schema::case_params(config) {
         s += &format!("{}={}\n", def.path, canonical_value(&(def.get)(config)));
     }
     if let Some(p) = &config.irregularity.profile {
@@ -47,14 +47,16 @@ pub fn canonical(config: &CaseConfig) -> String {
 }
 
 /// The parameter groups a track model and its modal basis are made of.
-const MODEL_GROUPS: &[&str] = &["geometry.", "rail.", "pads.", "slab.", "foundation.", "mesh.", "modes."];
+const MODEL_GROUPS: &[&str] = &["geometry.", "rail.", "pads.", "slab.", "foundation.", "mesh.", "solid.", "modes."];
 
 /// Canonical text of what a case's track model and modal settings are made of: the model kind
 /// and the parameters of [`MODEL_GROUPS`] (cases that differ only in the vehicle, the
 /// irregularity or the analyses' settings share one model and one modal basis).
 pub fn model_canonical(config: &CaseConfig) -> String {
-    let mut s = format!("engine={}\nmodel=track2d\n", crate::ENGINE_VERSION);
-    for def in schema::PARAMS.iter().filter(|d| MODEL_GROUPS.iter().any(|g| d.path.starts_with(g))) {
+    let mut s = format!("engine={}\nmodel={}\n", crate::ENGINE_VERSION, config.model.name());
+    for def in
+        schema::case_params(config).filter(|d| d.path != "model" && MODEL_GROUPS.iter().any(|g| d.path.starts_with(g)))
+    {
         s += &format!("{}={}\n", def.path, canonical_value(&(def.get)(config)));
     }
     s
@@ -157,6 +159,18 @@ pub fn plan(spec: &StudySpec, files: &FileReader) -> Result<Plan, Vec<SpecIssue>
                     let path = "irregularity.profile_file";
                     per_case.push(SpecIssue { span: span_of(path), path: path.to_string(), message });
                 }
+            }
+        }
+        for s in settings.iter().copied().chain(spec.base.iter()) {
+            if !schema::applies(s.path, config.model) {
+                per_case.push(SpecIssue {
+                    span: s.span,
+                    path: s.path.to_string(),
+                    message: format!(
+                        "is a parameter of model track3d; this case's model is {} (choose it with `model: track3d`)",
+                        config.model.name()
+                    ),
+                });
             }
         }
         for (path, message) in schema::cross_check(&config) {

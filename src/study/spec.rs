@@ -41,7 +41,6 @@ pub struct Axis {
 #[derive(Debug, Clone, PartialEq)]
 pub struct StudySpec {
     pub name: String,
-    pub model: String,
     pub base: Vec<Setting>,
     /// Analyses requested under `analyses:`.
     pub analyses: Vec<&'static str>,
@@ -49,7 +48,6 @@ pub struct StudySpec {
     pub span: Span,
 }
 
-pub const MODELS: &[&str] = &["track2d"];
 const TOP_KEYS: &[&str] = &["study", "description", "model", "base", "analyses", "grid", "zip", "cases"];
 
 /// Collects issues while reading.
@@ -458,14 +456,8 @@ pub fn read(doc: &Node) -> Result<StudySpec, Vec<SpecIssue>> {
 /// kept so that the planner's checks can run too and report their problems at the same time.
 pub fn read_partial(doc: &Node) -> (StudySpec, Vec<SpecIssue>) {
     let mut r = Reader { issues: Vec::new() };
-    let mut spec = StudySpec {
-        name: String::new(),
-        model: "track2d".into(),
-        base: Vec::new(),
-        analyses: Vec::new(),
-        axes: Vec::new(),
-        span: doc.span,
-    };
+    let mut spec =
+        StudySpec { name: String::new(), base: Vec::new(), analyses: Vec::new(), axes: Vec::new(), span: doc.span };
     let entries = r.map(doc, "").unwrap_or(&[]);
     let mut seen_study = false;
     for (key, child) in entries {
@@ -486,20 +478,11 @@ pub fn read_partial(doc: &Node) -> (StudySpec, Vec<SpecIssue>) {
             "description" => {
                 r.text(child, "description");
             }
+            // The model kind is a parameter (`model`), so that `cases:` may also compare them.
             "model" => {
-                if let Some(m) = r.text(child, "model") {
-                    if !MODELS.contains(&m.as_str()) {
-                        r.issue(
-                            child.span,
-                            "model",
-                            format!(
-                                "unknown model `{m}`{}; available: {}",
-                                suggestion(&m, MODELS.iter().copied()),
-                                MODELS.join(", ")
-                            ),
-                        );
-                    }
-                    spec.model = m;
+                let def = schema::find("model").expect("`model` is in the registry");
+                if let Some(value) = r.value(def, child, "model") {
+                    spec.base.push(Setting { path: def.path, value, span: child.span });
                 }
             }
             "base" => {

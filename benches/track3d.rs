@@ -1,0 +1,82 @@
+//! The 3D half track (thesis section 3.2.2) with the default solid section (10 bays, medium
+//! mesh unless `SLABTRACK_PRESET` says otherwise), on the machine's threads: each phase timed
+//! `SLABTRACK_RUNS` times (default 3), medians printed. A one-off driver, not criterion: the
+//! phases take seconds to minutes.
+
+use slabtrack::analysis::modal::modal_basis;
+use slabtrack::analysis::model3d::TrackModel3d;
+use slabtrack::analysis::{TrackModel, receptance, stiffness};
+use slabtrack::dynamics::interaction::{RunSettings, run};
+use slabtrack::dynamics::modal_track::ModalTrack;
+use slabtrack::dynamics::vehicle::Bogie;
+use slabtrack::model::CaseConfig;
+use slabtrack::model::analyses::{ModalSettings, ReceptanceMethod, ReceptanceSettings, StiffnessWindow};
+use slabtrack::model::track3d::MeshPreset;
+use slabtrack::solve::lanczos::{self, EigenOptions};
+use std::time::Instant;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn time<T>(name: &str, runs: usize, mut f: impl FnMut() -> T) -> T {
+    let mut times = Vec::new();
+    let mut last = None;
+    for _ in 0..runs {
+        let t = Instant::now();
+        last = Some(f());
+        times.push(t.elapsed().as_secs_f64());
+    }
+    println!("{name:<45} median {:>9.3} s  (runs: {times:.3?})", median(times.clone()));
+    last.expect("at least one run")
+}
+
+fn main() {
+    let runs: usize = std::env::var("SLABTRACK_RUNS").ok().and_then(|s| s.parse().ok()).unwrap_or(3);
+    let only: Option<String> = std::env::var("SLABTRACK_ONLY").ok();
+    let want = |name: &str| only.as_deref().is_none_or(|o| o.split(',').any(|p| name.starts_with(p)));
+    let mut config = CaseConfig { model: slabtrack::model::ModelKind::Track3d, ..Default::default() };
+    if let Ok(p) = std::env::var("SLABTRACK_PRESET") {
+        config.solid.preset = MeshPreset::ALL[MeshPreset::NAMES.iter().position(|n| *n == p).expect("low|medium|high")];
+    }
+    let params = config.track3d();
+    let model = time("assembly", runs, || TrackModel3d::new(&params).unwrap());
+    println!("equations {}, solid nodes per bay {:?}", model.system().n(), model.solid_nodes_per_bay());
+    if want("stiffness") {
+        time("stiffness window 55-67", runs, || {
+            stiffness::track_stiffness(&model, &StiffnessWindow::default()).unwrap()
+        });
+    }
+    let s = model.system();
+    let lambda_max = (2.0 * std::f64::consts::PI * 1500.0f64).powi(2);
+    if want("modes") {
+        let m = time("real modes below 1500 Hz", runs, || {
+            lanczos::modes_below(&s.stiffness, &s.mass, lambda_max, &EigenOptions::default()).unwrap()
+        });
+        println!("  {} modes", m.values.len());
+    }
+    if !want("basis") && !want("modal_receptance") && !want("contact") {
+        return;
+    }
+    let basis =
+        time("modal basis with complex modes", runs.min(1), || modal_basis(&model, &ModalSettings::default()).unwrap());
+    if want("modal_receptance") {
+        let settings = ReceptanceSettings { method: ReceptanceMethod::Modal, ..Default::default() };
+        time("modal receptance 0-1500 Hz by 1 Hz", runs, || {
+            receptance::receptance(&model, &settings, Some((&basis, true))).unwrap()
+        });
+    }
+    if want("direct_receptance") {
+        let settings = ReceptanceSettings { f_min: 100.0, f_max: 101.0, f_step: 1.0, ..Default::default() };
+        time("direct receptance, 2 frequencies", runs, || receptance::receptance(&model, &settings, None).unwrap());
+    }
+    if want("contact") {
+        let bogie = Bogie::default();
+        let dt = 2e-5;
+        let run40 = RunSettings { speed: 250.0 / 3.6, start: 19.0, distance: 40.0, dt, hertz_constant: 93e9 };
+        time("bogie 40 m at 250 km/h, modal", runs, || {
+            run(&mut ModalTrack::new(&model, &basis, dt, true).unwrap(), &bogie, &run40, &|_| 0.0).unwrap()
+        });
+    }
+}
