@@ -22,6 +22,7 @@ fn study(c: &mut Criterion) {
         STUDY,
         std::path::Path::new("bench54.yaml"),
         &slabtrack::output::profile::read_profile_csv,
+        None,
     )
     .unwrap();
     assert_eq!(plan.cases.len(), 54);

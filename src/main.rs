@@ -212,7 +212,8 @@ enum Command {
 
 fn load(spec: &Path) -> Result<(Plan, String)> {
     let (text, hash) = slabtrack::output::files::read_spec(spec)?;
-    let plan = slabtrack::study::load_str(&text, spec, &slabtrack::output::profile::read_profile_csv)?;
+    let memory = slabtrack::output::files::memory_limit();
+    let plan = slabtrack::study::load_str(&text, spec, &slabtrack::output::profile::read_profile_csv, memory)?;
     for warning in &plan.warnings {
         eprintln!("warning: {}: {warning}", spec.display());
     }

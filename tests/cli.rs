@@ -159,6 +159,74 @@ fn params_lists_every_parameter_with_unit_and_range() {
             && l.contains("(0, inf)")),
         "{out}"
     );
+    // Which model reads each parameter.
+    assert!(out.lines().any(|l| l.starts_with("solid.length") && l.contains("track3d") && l.contains("6.5")), "{out}");
+    assert!(out.lines().any(|l| l.starts_with("pads.stiffness") && l.contains("both")), "{out}");
+}
+
+/// The 3D model's settings are checked before anything runs: its parameters in a 2D case, a
+/// solid section that is not a whole number of bays, too long for the track, or ending at
+/// mid-spans without a node there, seats off the panel, and a mesh over the equation limit or
+/// the machine's memory, each named with its line and the allowed values.
+#[test]
+fn track3d_settings_are_checked_before_anything_runs() {
+    let msg = bad(&format!("{HEAD}base:\n  solid: {{length: 2 m}}\n"));
+    assert!(msg.contains("line 6") && msg.contains("`solid.length`") && msg.contains("model track3d"), "{msg}");
+    let head3 = "study: t\nmodel: track3d\nanalyses:\n  track_stiffness: {}\n";
+    let msg = bad(&format!(
+        "{head3}cases:\n  - {{solid.length: 3 m}}\n  - {{solid.length: 78 m}}\n  - {{solid.length: 3.25 m, mesh.elements_per_bay: 3}}\n  \
+         - {{rail.lateral_position: 1.1 m}}\n  - {{mesh.vertical: 60, mesh.lateral: 60}}\n  - {{mesh: {{vertical: 8, lateral: 12, rail_seat: 4}}, analyses.receptance.method: modal}}\n  \
+         - {{mesh.lateral: 1}}\n"
+    ));
+    assert!(msg.contains("7 problem(s)"), "{msg}");
+    assert!(
+        msg.contains("line 6") && msg.contains("not a whole number of bays") && msg.contains("2.6 m or 3.25 m"),
+        "{msg}"
+    );
+    assert!(msg.contains("line 7") && msg.contains("at most 76.7 m"), "{msg}");
+    assert!(msg.contains("line 8") && msg.contains("mesh.elements_per_bay must be even"), "{msg}");
+    assert!(msg.contains("line 9") && msg.contains("does not lie inside the half panel"), "{msg}");
+    assert!(
+        msg.contains("line 10") && msg.contains("`mesh.vertical (case 4)`") && msg.contains("limit of 4000000"),
+        "{msg}"
+    );
+    assert!(msg.contains("line 11") && msg.contains("GiB with its modal basis"), "{msg}");
+    assert!(msg.contains("line 12") && msg.contains("[2, 64]"), "{msg}");
+}
+
+/// One study with a 2D and a 3D case (thesis section 3.2.2 against 3.2.1): both run; `cases`
+/// records the model kind, the equation count (the 3D one as the model counts it from its
+/// mesh) and the solid section's nodes per bay (518 on the low preset), with the 3D-only
+/// parameters null for the 2D case; and the two track stiffnesses over the window agree within
+/// 0.5 % (the library's verification tests bound it more tightly on the full track).
+#[test]
+fn study_with_2d_and_3d_cases_records_each_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        dir.path(),
+        "both.yaml",
+        "study: both\nbase: {geometry: {bays: 20}, mesh: {elements_per_bay: 2}}\nanalyses:\n  track_stiffness: {}\n\
+         cases:\n  - {model: track2d}\n  - {model: track3d, solid.length: 2.6 m, mesh.preset: low}\n",
+    );
+    let o = study(&["run", spec.to_str().unwrap(), "--out", "out", "--quiet"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let cases = read(&dir.path().join("out/cases.parquet"));
+    let model: Vec<_> = {
+        let m = cases.column("model").unwrap().str().unwrap();
+        (0..m.len()).map(|i| m.get(i).unwrap().to_string()).collect()
+    };
+    assert_eq!(model, ["track2d", "track3d"]);
+    let eq = cases.column("model_equations").unwrap().i64().unwrap();
+    // 2D: 2 lines x 41 nodes x 2 DOFs less 8 clamped.
+    assert_eq!(eq.get(0), Some(2 * 41 * 2 - 8));
+    assert!(eq.get(1).unwrap() > 5000, "{:?}", eq.get(1));
+    let per_bay = cases.column("solid_nodes_per_bay").unwrap().i64().unwrap();
+    assert_eq!((per_bay.get(0), per_bay.get(1)), (None, Some(518)));
+    let length = cases.column("solid.length").unwrap().f64().unwrap();
+    assert_eq!((length.get(0), length.get(1)), (None, Some(2.6)));
+    let mean = cases.column("stiffness_mean_n_per_m").unwrap().f64().unwrap();
+    let (k2, k3) = (mean.get(0).unwrap(), mean.get(1).unwrap());
+    assert!((k3 / k2 - 1.0).abs() < 5e-3, "2D {k2} N/m, 3D {k3} N/m");
 }
 
 fn write_spec(dir: &Path, name: &str, text: &str) -> PathBuf {

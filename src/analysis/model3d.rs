@@ -36,18 +36,65 @@ pub struct Size {
     pub solid_nodes: usize,
 }
 
-/// Meshes the 3D track (no elements are computed) and counts it.
+/// Nodes one module adds to a long solid section (a module less its shared end face), as the
+/// thesis counts its meshes (section 4.2.3).
+fn nodes_per_bay(params: &Track3d) -> usize {
+    let (shape, d) = (params.panel_shape(), &params.solid.density);
+    let (px, ny, nz) = (shape.bay_x_lines(d).len() - 1, shape.y_lines(d).0.len() - 1, d.vertical);
+    let seat = 4 * d.rail_seat + 1;
+    2 * px * (2 * ny + 1) * (2 * nz + 1) + 2 * seat * seat
+}
+
+/// Counts the 3D track's nodes and equations from its mesh parameters, without meshing (a
+/// study checks every case's size before anything runs). The solid section is a lattice of
+/// quadratic nodes, (2X + 1)(2Y + 1)(2Z + 1) for X, Y, Z cells along, across and through the
+/// body, plus two layers of (4 r + 1) lines across each seat's r + r cells; its end faces are
+/// tied to the beam nodes (no equations of their own), each inner seat's top to a 6-DOF node,
+/// u_y = 0 on the symmetry plane; beams carry 6 DOFs per rail node and 3 per panel node (u_x,
+/// u_z, theta_y), both ends clamped. A test checks it against the meshed model.
 pub fn size(params: &Track3d) -> Size {
-    let mesh = mesh_of(params);
-    let per_bay = if params.solid.bays > 0 {
-        params.panel_shape().mesh(&params.solid.density, 0.0, 1, true).nodes.len()
-    } else {
-        0
-    };
-    Size {
-        equations: mesh.dofs.n_equations(),
-        solid_nodes_per_bay: per_bay,
-        solid_nodes: mesh.solid.as_ref().map_or(0, |s| s.mesh.nodes.len()),
+    let t = &params.track;
+    let n_el = t.geometry.bays * t.mesh.elements_per_bay;
+    let n = params.solid.bays;
+    let rail = 6 * (n_el + 1) - 12;
+    if n == 0 {
+        return Size { equations: rail + 3 * (n_el + 1) - 6, solid_nodes_per_bay: 0, solid_nodes: 0 };
+    }
+    let (shape, d) = (params.panel_shape(), &params.solid.density);
+    let (px, ny, nz) = (shape.bay_x_lines(d).len() - 1, shape.y_lines(d).0.len() - 1, d.vertical);
+    let (cx, cy, cz) = (2 * n * px + 1, 2 * ny + 1, 2 * nz + 1);
+    let seat = 4 * d.rail_seat + 1;
+    let half = 2 * d.rail_seat + 1;
+    // A section of an even number of bays ends at seat centres (half seats at both ends, tied
+    // with the end faces), an odd one at mid-spans.
+    let (x_lines_of_seats, inner_seats, end_seat_nodes) =
+        if n.is_multiple_of(2) { (2 * half + (n - 1) * seat, n - 1, 2 * 2 * seat) } else { (n * seat, n, 0) };
+    let solid_nodes = cx * cy * cz + 2 * seat * x_lines_of_seats;
+    let end_faces = 2 * cy * cz + end_seat_nodes;
+    let seat_tops = inner_seats * seat * seat;
+    let symmetry = (cx - 2) * cz;
+    let solid = 3 * (solid_nodes - end_faces - seat_tops) - symmetry + 6 * inner_seats;
+    let panel_beam_nodes = (n_el + 1) - (n * t.mesh.elements_per_bay - 1);
+    Size { equations: rail + 3 * panel_beam_nodes - 6 + solid, solid_nodes_per_bay: nodes_per_bay(params), solid_nodes }
+}
+
+/// Peak memory per equation of a 3D case without a modal basis (assembled matrices, the sparse
+/// Cholesky factor of the stiffness window, one complex sparse LU per thread of a direct
+/// receptance), measured on the medium preset (see BENCHMARKS.md) with a margin [bytes].
+pub const BYTES_PER_EQUATION: f64 = 16e3;
+/// What a modal basis below 1500 Hz adds per equation: the real modes (963 on the default
+/// track), the Lanczos vectors of the slices being computed side by side and the complex mode
+/// shapes; the number of modes grows about as the square root of the top frequency (bending
+/// waves) [bytes].
+pub const MODAL_BYTES_PER_EQUATION: f64 = 40e3;
+
+impl Size {
+    /// The estimated peak memory of a case [bytes], with a modal basis up to `modal_f_max` [Hz]
+    /// if it needs one. Calibrated on the default track (BENCHMARKS.md); an estimate that
+    /// scales with the equations, not a bound.
+    pub fn memory_estimate(&self, modal_f_max: Option<f64>) -> f64 {
+        let modal = modal_f_max.map_or(0.0, |f| MODAL_BYTES_PER_EQUATION * (f / 1500.0).sqrt());
+        self.equations as f64 * (BYTES_PER_EQUATION + modal)
     }
 }
 
@@ -192,6 +239,38 @@ impl TrackModel for TrackModel3d {
         super::track_model::locate_error(&self.mesh.dofs, e)
     }
     fn solid_nodes_per_bay(&self) -> Option<usize> {
-        self.mesh.solid.as_ref().map(|s| s.shape.mesh(&self.params.solid.density, 0.0, 1, true).nodes.len())
+        self.mesh.solid.as_ref().map(|_| nodes_per_bay(&self.params))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::track3d::PanelDensity;
+    use crate::model::track3d::SolidSection;
+
+    /// The counted size is the meshed model's, exactly: equations of the DOF map and nodes of
+    /// the solid mesh, for sections of even and odd bays on each preset and a custom mesh, and
+    /// without a solid section; a module of a long section adds the nodes per bay the presets
+    /// document (518, 1362, 2262).
+    #[test]
+    fn counted_size_is_the_meshed_one() {
+        let custom = PanelDensity { rail_seat: 1, lateral: 5, longitudinal: 3, vertical: 2 };
+        for (density, per_bay) in
+            [(PanelDensity::LOW, 518), (PanelDensity::MEDIUM, 1362), (PanelDensity::HIGH, 2262), (custom, 0)]
+        {
+            for bays in [0, 1, 2, 5, 6] {
+                let mut p = Track3d { solid: SolidSection { bays, density }, ..Default::default() };
+                p.track.geometry.bays = 16;
+                p.track.mesh.elements_per_bay = 2;
+                let size = size(&p);
+                let mesh = mesh_of(&p);
+                assert_eq!(size.equations, mesh.dofs.n_equations(), "{density:?}, {bays} bays");
+                assert_eq!(size.solid_nodes, mesh.solid.as_ref().map_or(0, |s| s.mesh.nodes.len()));
+                if bays > 0 && per_bay > 0 {
+                    assert_eq!(size.solid_nodes_per_bay, per_bay);
+                }
+            }
+        }
     }
 }

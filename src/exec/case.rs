@@ -13,7 +13,7 @@ use crate::dynamics::irregularity::{harmonic, interpolate, iso3095, iso3095_sour
 use crate::dynamics::modal_track::ModalTrack;
 use crate::dynamics::spectrum::{dft, lowpass};
 use crate::error::{Error, Result};
-use crate::model::analyses::{ContactMethod, ContactSettings, ReceptanceMethod};
+use crate::model::analyses::{ContactMethod, ContactSettings};
 use crate::model::vehicle::IrregularityKind;
 use crate::model::{CaseConfig, ModelKind};
 pub use crate::output::CaseOutput;
@@ -96,10 +96,7 @@ pub struct ModalStore {
 /// The key of a case's modal basis, if it needs one: the canonical text of the parameters the
 /// model and the modal settings are made of ([`crate::study::plan::model_canonical`]).
 pub fn modal_key(config: &CaseConfig) -> Option<String> {
-    let modal = config.analyses.modes
-        || config.analyses.receptance.as_ref().is_some_and(|r| r.method == ReceptanceMethod::Modal)
-        || config.analyses.contact.as_ref().is_some_and(|c| c.method == ContactMethod::Modal);
-    modal.then(|| crate::study::plan::model_canonical(config))
+    config.needs_modal_basis().then(|| crate::study::plan::model_canonical(config))
 }
 
 impl ModalStore {
@@ -428,7 +425,7 @@ pub fn run_case(config: &CaseConfig, store: &ModalStore) -> Result<CaseOutput> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::analyses::ReceptanceSettings;
+    use crate::model::analyses::{ReceptanceMethod, ReceptanceSettings};
 
     /// Cases that differ only outside the track (here the receptance seat) share one modal
     /// basis; a case on another track gets its own; the entries are dropped when done.

@@ -48,6 +48,15 @@ pub struct CaseConfig {
 }
 
 impl CaseConfig {
+    /// Whether an analysis of this case needs the modal basis: `modes`, or a modal receptance
+    /// or contact run.
+    pub fn needs_modal_basis(&self) -> bool {
+        let a = &self.analyses;
+        a.modes
+            || a.receptance.as_ref().is_some_and(|r| r.method == analyses::ReceptanceMethod::Modal)
+            || a.contact.as_ref().is_some_and(|c| c.method == analyses::ContactMethod::Modal)
+    }
+
     /// The 3D track of this case; the solid length must be a whole number of bays (the study
     /// reader checks it), else it is rounded.
     pub fn track3d(&self) -> track3d::Track3d {

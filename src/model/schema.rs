@@ -1064,6 +1064,11 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
     out
 }
 
+/// A length for a message, to a nanometre (80.60000000000001 m prints as 80.6 m).
+fn tidy(x: f64) -> f64 {
+    (x * 1e9).round() / 1e9
+}
+
 /// The 3D model's own checks (thesis section 3.2.2): the solid section a whole number of bays
 /// that leaves at least a bay of beams at each end, a mid-span end only with a node there, and
 /// the seats inside the panel.
@@ -1077,8 +1082,8 @@ fn cross_check_3d(c: &CaseConfig) -> Vec<(&'static str, String)> {
                 "{} m is not a whole number of bays of {} m (e.g. {} m or {} m)",
                 s.length,
                 g.seat_spacing,
-                (s.length / g.seat_spacing).floor() * g.seat_spacing,
-                (s.length / g.seat_spacing).ceil() * g.seat_spacing
+                tidy((s.length / g.seat_spacing).floor() * g.seat_spacing),
+                tidy((s.length / g.seat_spacing).ceil() * g.seat_spacing)
             ),
         )),
         Some(n) if n + 2 > g.bays => out.push((
@@ -1087,10 +1092,10 @@ fn cross_check_3d(c: &CaseConfig) -> Vec<(&'static str, String)> {
                 "{} m ({n} bays) leaves less than a bay of beams at each end of the {}-bay track; at most {} m",
                 s.length,
                 g.bays,
-                (g.bays.saturating_sub(2)) as f64 * g.seat_spacing
+                tidy(g.bays.saturating_sub(2) as f64 * g.seat_spacing)
             ),
         )),
-        Some(n) if n % 2 == 1 && c.track.mesh.elements_per_bay % 2 == 1 => out.push((
+        Some(n) if !n.is_multiple_of(2) && !c.track.mesh.elements_per_bay.is_multiple_of(2) => out.push((
             "solid.length",
             format!(
                 "{n} bays (odd) end at mid-spans, where the beams need a node: mesh.elements_per_bay must be even, not {}",

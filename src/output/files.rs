@@ -39,6 +39,21 @@ pub fn host_name() -> &'static str {
 /// A name no other writer uses at the same time: host, process id, a counter of this process
 /// and a random number (processes of a Slurm job array run on different hosts and may reuse
 /// process ids; threads of one process differ by the counter).
+/// The memory this process may use [bytes]: the machine's (MemTotal of /proc/meminfo), less if
+/// a cgroup limit (cgroup v2 `memory.max`, as Slurm's task/cgroup plugin sets it) or a Slurm
+/// allocation (`SLURM_MEM_PER_NODE`, MB) says so. None where none of these can be read.
+pub fn memory_limit() -> Option<u64> {
+    let total = std::fs::read_to_string("/proc/meminfo").ok().and_then(|t| {
+        t.lines()
+            .find_map(|l| l.strip_prefix("MemTotal:"))
+            .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
+            .map(|kb| kb * 1024)
+    });
+    let cgroup = std::fs::read_to_string("/sys/fs/cgroup/memory.max").ok().and_then(|t| t.trim().parse::<u64>().ok());
+    let slurm = std::env::var("SLURM_MEM_PER_NODE").ok().and_then(|v| v.parse::<u64>().ok()).map(|mb| mb << 20);
+    [total, cgroup, slurm].into_iter().flatten().min()
+}
+
 pub fn unique_suffix() -> String {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let count = COUNTER.fetch_add(1, Ordering::Relaxed);

@@ -15,11 +15,13 @@ use std::path::Path;
 use std::sync::Arc;
 
 /// Reads, checks and expands a study given as text; `file` names it in messages, and files the
-/// study refers to are resolved against its directory and read by `read` (once each).
+/// study refers to are resolved against its directory and read by `read` (once each); a 3D
+/// case whose estimated memory exceeds `memory_bytes` is refused.
 pub fn load_str(
     text: &str,
     file: &Path,
     read: &dyn Fn(&Path) -> std::result::Result<MeasuredProfile, String>,
+    memory_bytes: Option<u64>,
 ) -> Result<Plan> {
     let doc = yaml::parse(text).map_err(|message| Error::Yaml { file: file.to_path_buf(), message })?;
     let (spec, mut issues) = spec::read_partial(&doc);
@@ -38,7 +40,7 @@ pub fn load_str(
     // every problem is reported at once (but not duplicate cases: a dropped value can make two
     // cases alike).
     let read_cleanly = issues.is_empty();
-    match plan::plan(&spec, &files) {
+    match plan::plan(&spec, &files, memory_bytes) {
         Ok(plan) if read_cleanly => Ok(plan),
         Ok(_) => Err(Error::Spec { file: file.to_path_buf(), issues }),
         Err(more) => {

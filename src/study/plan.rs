@@ -3,10 +3,13 @@
 
 use super::error::SpecIssue;
 use super::spec::{Setting, StudySpec};
-use crate::model::CaseConfig;
+use crate::analysis::model2d::MAX_EQUATIONS;
+use crate::analysis::model3d::{self, Size};
 use crate::model::schema::{self, Value};
 use crate::model::vehicle::{IrregularityKind, MeasuredProfile};
+use crate::model::{CaseConfig, ModelKind};
 use sha2::{Digest, Sha256};
+use std::collections::HashMap;
 use std::sync::Arc;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -105,10 +108,53 @@ fn apply(config: &mut CaseConfig, settings: &[&Setting]) {
     }
 }
 
+/// The settings that make a 3D model large, the finest first: a size problem is reported at the
+/// first of them the study sets.
+const SIZE_PATHS: &[&str] = &[
+    "mesh.vertical",
+    "mesh.longitudinal",
+    "mesh.lateral",
+    "mesh.rail_seat",
+    "mesh.preset",
+    "solid.length",
+    "mesh.elements_per_bay",
+    "geometry.bays",
+];
+
+/// Why a 3D case is too large to run, from its mesh before anything is assembled: over the
+/// equation limit, or an estimated peak memory over `memory_bytes` (the machine's or the job's).
+fn too_large(config: &CaseConfig, size: &Size, memory_bytes: Option<u64>) -> Option<(&'static str, String)> {
+    if size.equations > MAX_EQUATIONS {
+        return Some((
+            "mesh.preset",
+            format!("the 3D model would have {} equations, more than the limit of {MAX_EQUATIONS}", size.equations),
+        ));
+    }
+    let modal = config.needs_modal_basis().then_some(config.modes.f_max);
+    let estimate = size.memory_estimate(modal);
+    let limit = memory_bytes? as f64;
+    (estimate > limit).then(|| {
+        (
+            "mesh.preset",
+            format!(
+                "the 3D model would have {} equations ({} solid nodes per bay) and need about {:.1} GiB{}, more than the {:.1} GiB this machine or job allows: choose a coarser mesh or a shorter solid section",
+                size.equations,
+                size.solid_nodes_per_bay,
+                estimate / GIB,
+                if modal.is_some() { " with its modal basis" } else { "" },
+                limit / GIB
+            ),
+        )
+    })
+}
+
+const GIB: f64 = 1024.0 * 1024.0 * 1024.0;
+
 /// Expands and checks the study; measured profiles are read by `files`. `Err` holds every
 /// problem found.
-pub fn plan(spec: &StudySpec, files: &FileReader) -> Result<Plan, Vec<SpecIssue>> {
+pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> Result<Plan, Vec<SpecIssue>> {
     let mut issues = Vec::new();
+    let mut sizes: HashMap<String, Size> = HashMap::new();
     let mut base = CaseConfig::default();
     for name in &spec.analyses {
         schema::enable_analysis(&mut base, name);
@@ -175,6 +221,14 @@ pub fn plan(spec: &StudySpec, files: &FileReader) -> Result<Plan, Vec<SpecIssue>
         }
         for (path, message) in schema::cross_check(&config) {
             per_case.push(SpecIssue { span: span_of(path), path: path.to_string(), message });
+        }
+        if config.model == ModelKind::Track3d && per_case.is_empty() {
+            let key = model_canonical(&config);
+            let size = *sizes.entry(key).or_insert_with(|| model3d::size(&config.track3d()));
+            if let Some((path, message)) = too_large(&config, &size, memory_bytes) {
+                let path = SIZE_PATHS.iter().copied().find(|p| given(p)).unwrap_or(path);
+                per_case.push(SpecIssue { span: span_of(path), path: path.to_string(), message });
+            }
         }
         // The same problem in many cases is one problem: merged, listing its cases.
         for issue in per_case {

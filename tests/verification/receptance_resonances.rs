@@ -284,7 +284,8 @@ fn bundled_study_cases_of_the_ripple_report() {
     let case = |study: &str, index: usize| {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies").join(study);
         let text = std::fs::read_to_string(&path).unwrap();
-        let plan = slabtrack::study::load_str(&text, &path, &slabtrack::output::profile::read_profile_csv).unwrap();
+        let plan =
+            slabtrack::study::load_str(&text, &path, &slabtrack::output::profile::read_profile_csv, None).unwrap();
         run_case(&plan.cases[index].config, &ModalStore::default()).unwrap()
     };
     let foundation12 = case("foundation.yaml", 12);
