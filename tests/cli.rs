@@ -227,6 +227,25 @@ fn study_with_2d_and_3d_cases_records_each_model() {
     let mean = cases.column("stiffness_mean_n_per_m").unwrap().f64().unwrap();
     let (k2, k3) = (mean.get(0).unwrap(), mean.get(1).unwrap());
     assert!((k3 / k2 - 1.0).abs() < 5e-3, "2D {k2} N/m, 3D {k3} N/m");
+    // The 3D case's drawing, and only its; gone once the study has no 3D case.
+    let ids = cases.column("case_id").unwrap().str().unwrap();
+    let drawings = |d: &Path| -> Vec<String> {
+        std::fs::read_dir(d.join("out/vtk"))
+            .map(|r| r.flatten().map(|e| e.file_name().to_string_lossy().to_string()).collect())
+            .unwrap_or_default()
+    };
+    assert_eq!(drawings(dir.path()), [format!("{}.vtu", ids.get(1).unwrap())]);
+    let vtu = std::fs::read_to_string(dir.path().join("out/vtk").join(format!("{}.vtu", ids.get(1).unwrap()))).unwrap();
+    let points = cases.column("vtk_points").unwrap().i64().unwrap().get(1).unwrap();
+    assert!(vtu.starts_with("<?xml") && vtu.contains(&format!("NumberOfPoints=\"{points}\"")), "{}", &vtu[..300]);
+    let spec = write_spec(
+        dir.path(),
+        "both.yaml",
+        "study: both\nbase: {geometry: {bays: 20}, mesh: {elements_per_bay: 2}}\nanalyses:\n  track_stiffness: {}\n",
+    );
+    let o = study(&["run", spec.to_str().unwrap(), "--out", "out", "--quiet"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(drawings(dir.path()).is_empty() && !dir.path().join("out/vtk").exists());
 }
 
 fn write_spec(dir: &Path, name: &str, text: &str) -> PathBuf {

@@ -11,6 +11,7 @@ pub mod resonance;
 pub mod slab;
 pub mod stiffness;
 pub mod track_model;
+pub mod visual;
 
 pub use error::{Error, Result};
 pub use model2d::TrackModel2d;

@@ -11,6 +11,7 @@
 use super::error::{Error, Result};
 use super::slab::SlabProbe;
 use super::track_model::{Line, TrackModel};
+use super::visual::{CellKind, Part, Visual};
 use crate::assembly::{self, PointOperator, System};
 use crate::fem::timoshenko2d;
 use crate::mesh::Dof;
@@ -237,6 +238,50 @@ impl TrackModel for TrackModel3d {
     }
     fn at_dof(&self, e: solve::Error) -> Error {
         super::track_model::locate_error(&self.mesh.dofs, e)
+    }
+    fn visual(&self) -> Option<Visual> {
+        let (m, p, t) = (&self.mesh, &self.params.panel, &self.params.track);
+        let (h, top) = (t.slab.height, t.slab.height + p.seat_height);
+        let mut v = Visual::default();
+        let dofs = &m.dofs;
+        let add = |v: &mut Visual, point: [f64; 3], node: crate::mesh::NodeId| {
+            v.points.push(point);
+            v.displacement.push([Dof::Ux, Dof::Uy, Dof::Uz].map(|d| dofs.terms(node, d).to_vec()));
+            v.points.len() - 1
+        };
+        // The rail drawn at its centroid, 81 mm above its foot on the seat (60E1).
+        let rail: Vec<usize> =
+            m.rail_nodes.iter().zip(&m.x).map(|(&n, &x)| add(&mut v, [x, p.rail_y, top + 0.081], n)).collect();
+        let panel: Vec<Option<usize>> =
+            m.panel_nodes.iter().zip(&m.x).map(|(n, &x)| n.map(|n| add(&mut v, [x, 0.0, 0.5 * h], n))).collect();
+        for w in rail.windows(2) {
+            v.cells.push((CellKind::Line, w.to_vec(), Part::Rail));
+        }
+        for w in panel.windows(2) {
+            if let (Some(a), Some(b)) = (w[0], w[1]) {
+                v.cells.push((CellKind::Line, vec![a, b], Part::PanelBeam));
+            }
+        }
+        let mut seat_points = Vec::new();
+        if let Some(solid) = &m.solid {
+            for &(i, r) in &solid.seats {
+                seat_points.push((i, add(&mut v, [m.x[i], p.rail_y, top], r)));
+            }
+            let first = v.points.len();
+            for (k, q) in solid.mesh.nodes.iter().enumerate() {
+                add(&mut v, *q, solid.ids[k]);
+            }
+            for e in &solid.mesh.elements {
+                v.cells.push((CellKind::QuadraticTetra, e.iter().map(|&n| first + n).collect(), Part::Solid));
+            }
+        }
+        for &i in &m.seat_index {
+            let below = panel[i].or_else(|| seat_points.iter().find(|(j, _)| *j == i).map(|&(_, q)| q));
+            if let Some(q) = below {
+                v.cells.push((CellKind::Line, vec![rail[i], q], Part::Pad));
+            }
+        }
+        Some(v)
     }
     fn solid_nodes_per_bay(&self) -> Option<usize> {
         self.mesh.solid.as_ref().map(|_| nodes_per_bay(&self.params))

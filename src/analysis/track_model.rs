@@ -61,11 +61,16 @@ pub trait TrackModel: Sync {
     /// Names the node and DOF of a solver error that reports an equation; others pass.
     fn at_dof(&self, e: solve::Error) -> Error;
 
-    /// Track length [m].
     /// Nodes of one module of the panel's solid section, if the model has one.
     fn solid_nodes_per_bay(&self) -> Option<usize> {
         None
     }
+    /// The model's points and cells as drawn in a viewer, with the operators that give each
+    /// point's displacement; models without a drawing (the 2D one) have none.
+    fn visual(&self) -> Option<super::visual::Visual> {
+        None
+    }
+    /// Track length [m].
     fn length(&self) -> f64 {
         self.track().length()
     }

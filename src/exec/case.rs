@@ -353,6 +353,9 @@ pub const TABLES: &[&str] = &[
     "foundation_force",
 ];
 
+/// The case's drawing for ParaView (a 3D case), written as `vtk/<case id>.vtu`.
+pub const DRAWING: &str = "drawing.vtu";
+
 /// The case's track model, of the kind its study names.
 pub fn build_model(config: &CaseConfig) -> Result<Box<dyn TrackModel>> {
     Ok(match config.model {
@@ -388,6 +391,12 @@ pub fn run_case(config: &CaseConfig, store: &ModalStore) -> Result<CaseOutput> {
         if config.analyses.modes {
             out.tables.push(("modes".into(), modes_table(b)));
         }
+    }
+    if let Some(snap) = crate::analysis::visual::snapshot(model, basis.as_deref())? {
+        out.summaries.push(("vtk_points".into(), Scalar::I64(snap.points.len() as i64)));
+        out.summaries.push(("vtk_cells".into(), Scalar::I64(snap.cells.len() as i64)));
+        put(&mut out, "vtk_static_max_m_per_n", Some(snap.static_max_m_per_n));
+        out.files.push((DRAWING.into(), crate::output::vtk::encode_vtu(&snap)));
     }
     if let Some(window) = &config.analyses.track_stiffness {
         let s = stiffness::track_stiffness(model, window)?;

@@ -542,6 +542,15 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
     for (name, table) in &long {
         output::parquet::write(&dir.join(format!("{name}.parquet")), table, &meta)?;
     }
+    let mut drawings = Vec::new();
+    for r in results {
+        let Outcome::Done(out) = &r.outcome else { continue };
+        for (_, bytes) in out.files.iter().filter(|(n, _)| n == super::case::DRAWING) {
+            drawings.push(format!("{}.vtu", r.id));
+            output::folder::write_drawing(dir, &format!("{}.vtu", r.id), bytes)?;
+        }
+    }
+    folder::remove_stale_drawings(dir, &drawings)?;
     let written: Vec<String> = std::iter::once("cases").chain(long.iter().map(|(n, _)| *n)).map(String::from).collect();
     let known: Vec<&str> = std::iter::once("cases").chain(TABLES.iter().copied()).collect();
     folder::remove_stale_tables(dir, &written, &known)?;
@@ -565,7 +574,7 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
         meta.iter().map(|(k, v)| (k.clone(), serde_json::Value::String(v.clone()))).collect();
     let manifest = serde_json::json!({
         "tool": "slabtrack", "study": plan.name, "provenance": provenance, "varied": plan.varied_paths,
-        "tables": written, "cases": cases,
+        "tables": written, "drawings": drawings, "cases": cases,
     });
     Ok(output::files::write_json(&dir.join("manifest.json"), &manifest)?)
 }

@@ -24,6 +24,8 @@ use std::path::{Path, PathBuf};
 pub struct CaseOutput {
     pub summaries: Vec<(String, Scalar)>,
     pub tables: Vec<(String, Table)>,
+    /// Other files of the case, by name and contents (a 3D case's `.vtu` drawing).
+    pub files: Vec<(String, Vec<u8>)>,
 }
 
 pub struct Cache {
@@ -74,6 +76,8 @@ const PARAMETERS: &str = "parameters.txt";
 /// Version of the entry layout, recorded in `entry.json`.
 const FORMAT: u64 = 1;
 const TMP_PREFIX: &str = ".tmp-";
+/// Entry files holding a case's other files ([`CaseOutput::files`]).
+const FILE_PREFIX: &str = "file-";
 
 fn to_json(s: &Scalar) -> serde_json::Value {
     match s {
@@ -284,7 +288,12 @@ impl Cache {
         let summaries: Vec<serde_json::Value> =
             output.summaries.iter().map(|(k, v)| serde_json::json!([k, to_json(v)])).collect();
         let order: Vec<&str> = output.tables.iter().map(|(n, _)| n.as_str()).collect();
-        let summary = serde_json::json!({ "summaries": summaries, "tables": order, "elapsed_s": elapsed_s });
+        for (name, bytes) in &output.files {
+            put(&format!("{FILE_PREFIX}{name}"), bytes)?;
+        }
+        let names: Vec<&str> = output.files.iter().map(|(n, _)| n.as_str()).collect();
+        let summary =
+            serde_json::json!({ "summaries": summaries, "tables": order, "files": names, "elapsed_s": elapsed_s });
         put(SUMMARY, &files::json_bytes(&summary))?;
         if !parameters.is_empty() {
             put(PARAMETERS, parameters.as_bytes())?;
@@ -370,7 +379,14 @@ impl Cache {
                 parquet::decode(&self.dir.join(id).join(&file), bytes).map_err(|e| damage(&file, e.to_string()))?;
             tables.push((name.to_string(), table));
         }
-        Ok((CaseOutput { summaries, tables }, json["elapsed_s"].as_f64().unwrap_or(0.0)))
+        let mut files = Vec::new();
+        for name in json["files"].as_array().into_iter().flatten() {
+            let name = name.as_str().ok_or_else(|| bad("bad file name"))?;
+            let file = format!("{FILE_PREFIX}{name}");
+            let bytes = contents.remove(&file).ok_or_else(|| damage(&file, "not in the entry"))?;
+            files.push((name.to_string(), bytes));
+        }
+        Ok((CaseOutput { summaries, tables, files }, json["elapsed_s"].as_f64().unwrap_or(0.0)))
     }
 }
 
@@ -392,6 +408,7 @@ mod tests {
                 ("t".into(), Table::default().f64("x_m", vec![1.0 / 3.0, -2.5]).str("s", vec!["p".into(), "q".into()])),
                 ("u".into(), Table::default().i64("k", vec![1, 2, 3])),
             ],
+            files: vec![("drawing.vtu".into(), b"<VTKFile/>\n".to_vec())],
         }
     }
 

@@ -167,6 +167,33 @@ pub fn remove_stale_tables(dir: &Path, written: &[String], known: &[&str]) -> Re
     Ok(removed)
 }
 
+/// The folder of the results folder that holds the cases' ParaView drawings.
+pub const DRAWINGS: &str = "vtk";
+
+/// Writes `<dir>/vtk/<name>` atomically (a reader never sees half a file).
+pub fn write_drawing(dir: &Path, name: &str, bytes: &[u8]) -> Result<()> {
+    let folder = dir.join(DRAWINGS);
+    super::files::create_dir(&folder, "create the drawings folder")?;
+    super::files::write_atomic(&folder.join(name), bytes)
+}
+
+/// Removes the `.vtu` files of `<dir>/vtk` that this run did not write (cases no longer in the
+/// study, or 2D now); the folder too when it is left empty.
+pub fn remove_stale_drawings(dir: &Path, written: &[String]) -> Result<()> {
+    let folder = dir.join(DRAWINGS);
+    let Ok(entries) = std::fs::read_dir(&folder) else { return Ok(()) };
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().to_string();
+        if name.ends_with(".vtu") && !written.contains(&name) {
+            std::fs::remove_file(entry.path()).map_err(io("remove the stale drawing", &entry.path()))?;
+        }
+    }
+    if written.is_empty() {
+        let _ = std::fs::remove_dir(&folder);
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

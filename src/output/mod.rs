@@ -11,6 +11,7 @@ pub mod profile;
 pub mod summary;
 pub mod table;
 pub mod text;
+pub mod vtk;
 
 pub use cache::CaseOutput;
 pub use error::{Error, Result, TableCause};
