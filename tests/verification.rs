@@ -25,3 +25,5 @@ mod timoshenko_simply_supported;
 mod track2d_properties;
 #[path = "verification/track3d_beams.rs"]
 mod track3d_beams;
+#[path = "verification/track3d_solid.rs"]
+mod track3d_solid;

@@ -15,7 +15,7 @@ use super::visual::{CellKind, Part, Visual};
 use crate::assembly::{self, PointOperator, System};
 use crate::fem::timoshenko2d;
 use crate::mesh::Dof;
-use crate::mesh::track3d::Track3dMesh;
+use crate::mesh::track3d::{SAME, Track3dMesh};
 use crate::model::track2d::Track2d;
 use crate::model::track3d::Track3d;
 use crate::solve;
@@ -182,6 +182,148 @@ impl TrackModel3d {
     }
 }
 
+/// A cross-section's x, the moment operators of the elements before and beyond it, and which
+/// of the two it has.
+type SectionSides = (f64, [std::collections::BTreeMap<usize, f64>; 2], [bool; 2]);
+
+/// Adds `c` times `op` to the sparse accumulator `acc`.
+fn accumulate(acc: &mut std::collections::BTreeMap<usize, f64>, op: &[(usize, f64)], c: f64) {
+    for &(eq, v) in op {
+        *acc.entry(eq).or_default() += c * v;
+    }
+}
+
+impl TrackModel3d {
+    /// The slab fields of a panel with a solid section (thesis section 5's design quantities):
+    /// in the beam part as in 2D; in the solid part, at every cross-section through corner
+    /// nodes, the bending moment M = -∫ sigma_xx (z - h/2) dA (sagging positive, about the
+    /// body's mid-height where the beams are tied) as the moment of the section's nodal
+    /// forces: the elastic forces K_e u of the elements on one side at the nodes of the
+    /// section, M = Σ_a f_x,a (z_a - h/2) (the free body's equilibrium, exact for the
+    /// discretisation where sampled stresses of tetrahedra are not), averaged over the two
+    /// sides (a section through a seat's rigidly tied top is left out: the tie carries part
+    /// of its moment); and along each line of
+    /// bottom nodes across the panel the foundation force per length q = ∫ (k w + c w') dy
+    /// (Simpson's rule over the quadratic lines, exact for the quadratic w) and the largest
+    /// pressure k w + c w' across the width.
+    fn probe_with_solid(&self, solid: &crate::mesh::track3d::SolidPart, from: f64, to: f64) -> SlabProbe {
+        use super::slab::Station;
+        use std::collections::BTreeMap;
+        let (m, t, p) = (&self.mesh, &self.params.track, &self.params.panel);
+        let field = crate::model::foundation::FactorField::new(&t.foundation, t.length());
+        let modulus = |x: f64| t.foundation.stiffness * field.at(x);
+        let inside = |x: f64| x >= from - SAME && x <= to + SAME;
+        let (x_start, x_end) = (m.x[solid.ends.0], m.x[solid.ends.1]);
+        let mut stations = Vec::new();
+        let ei = t.slab.bending_stiffness;
+        let le = m.element_length;
+        for e in 0..m.x.len() - 1 {
+            if let (Some(a), Some(b)) = (m.panel_nodes[e], m.panel_nodes[e + 1])
+                && inside(m.x[e])
+                && inside(m.x[e + 1])
+            {
+                let mut op = BTreeMap::new();
+                accumulate(&mut op, &self.node_operators(b)[1], -ei / le);
+                accumulate(&mut op, &self.node_operators(a)[1], ei / le);
+                stations.push(Station::Moment(0.5 * (m.x[e] + m.x[e + 1]), op.into_iter().collect()));
+            }
+        }
+        for (i, node) in m.panel_nodes.iter().enumerate() {
+            let x = m.x[i];
+            let at_joint = (x - x_start).abs() < SAME || (x - x_end).abs() < SAME;
+            if let Some(node) = node
+                && inside(x)
+                && !at_joint
+            {
+                let [w, _] = self.node_operators(*node);
+                stations.push(Station::Foundation(x, vec![(w, t.slab.width, modulus(x))]));
+            }
+        }
+        // Cross-sections at the corner planes: the moment of the elastic nodal forces K_e u of
+        // the elements on each side at the section's nodes (side 1: elements beyond it).
+        let key = |x: f64| (x * 1e9).round() as i64;
+        let mut sides: BTreeMap<i64, SectionSides> = BTreeMap::new();
+        let mesh = &solid.mesh;
+        let z_mid = 0.5 * t.slab.height;
+        for element in &mesh.elements {
+            let nodes: [[f64; 3]; 10] = std::array::from_fn(|k| mesh.nodes[element[k]]);
+            let (lo, hi) = nodes[..4].iter().fold((f64::MAX, f64::MIN), |(a, b), q| (a.min(q[0]), b.max(q[0])));
+            let k_e = crate::fem::tet10::stiffness(&nodes, p.young, p.poisson);
+            for (xs, side, sign) in [(lo, 1, 1.0), (hi, 0, -1.0)] {
+                if !inside(xs) {
+                    continue;
+                }
+                let entry = sides.entry(key(xs)).or_insert_with(|| (xs, Default::default(), [false; 2]));
+                entry.2[side] = true;
+                for (a, q) in nodes.iter().enumerate() {
+                    if (q[0] - xs).abs() > SAME {
+                        continue;
+                    }
+                    let arm = sign * (q[2] - z_mid);
+                    for (j, &node) in element.iter().enumerate() {
+                        for (c, dof) in [Dof::Ux, Dof::Uy, Dof::Uz].into_iter().enumerate() {
+                            let kij = k_e[3 * a][3 * j + c];
+                            if kij != 0.0 {
+                                accumulate(&mut entry.1[side], m.dofs.terms(solid.ids[node], dof), arm * kij);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // A rigidly tied seat top carries moment across a section through it, beside the
+        // elements: such sections are left out, and at a seat's edge only the side without
+        // the seat counts (its free body holds no tie).
+        let half_seat = 0.5 * p.seat_length;
+        let seats: Vec<f64> = solid.seats.iter().map(|&(i, _)| m.x[i]).collect();
+        for (_, (xs, ops, mut present)) in sides {
+            if seats.iter().any(|&x| (xs - x).abs() < half_seat - SAME) {
+                continue;
+            }
+            if let Some(&x) = seats.iter().find(|&&x| ((xs - x).abs() - half_seat).abs() <= SAME) {
+                present[usize::from(xs < x)] = false;
+            }
+            let share = if present[0] && present[1] { 0.5 } else { 1.0 };
+            let mut op = BTreeMap::new();
+            for (side, o) in ops.iter().enumerate() {
+                if present[side] {
+                    accumulate(&mut op, &o.iter().map(|(&k, &v)| (k, v)).collect::<Vec<_>>(), share);
+                }
+            }
+            stations.push(Station::Moment(xs, op.into_iter().collect()));
+        }
+        // Bottom lines of nodes across the panel at the corner planes.
+        let mut lines: BTreeMap<i64, (f64, Vec<(f64, usize)>)> = BTreeMap::new();
+        let corner_x: std::collections::BTreeSet<i64> =
+            mesh.elements.iter().flat_map(|e| (0..4).map(|k| key(mesh.nodes[e[k]][0]))).collect();
+        for (k, q) in mesh.nodes.iter().enumerate() {
+            if q[2].abs() < SAME && corner_x.contains(&key(q[0])) && inside(q[0]) {
+                lines.entry(key(q[0])).or_insert_with(|| (q[0], Vec::new())).1.push((q[1], k));
+            }
+        }
+        for (_, (x, mut nodes)) in lines {
+            nodes.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let mut weights = vec![0.0; nodes.len()];
+            for j in (0..nodes.len().saturating_sub(2)).step_by(2) {
+                let h = nodes[j + 2].0 - nodes[j].0;
+                weights[j] += h / 6.0;
+                weights[j + 1] += 4.0 * h / 6.0;
+                weights[j + 2] += h / 6.0;
+            }
+            let points = nodes
+                .iter()
+                .zip(&weights)
+                .map(|(&(_, k), &w)| {
+                    let op = m.dofs.terms(solid.ids[k], Dof::Uz).iter().map(|&(eq, c)| (eq, -c)).collect();
+                    (op, w, modulus(x))
+                })
+                .collect();
+            stations.push(Station::Foundation(x, points));
+        }
+        SlabProbe::stations(stations, t.foundation.damping)
+    }
+}
+
 impl TrackModel for TrackModel3d {
     fn kind(&self) -> &'static str {
         "track3d"
@@ -228,8 +370,8 @@ impl TrackModel for TrackModel3d {
         (self.mesh.x.clone(), self.mesh.x.iter().map(|&x| t.foundation.stiffness * field.at(x)).collect())
     }
     fn slab_probe(&self, from: f64, to: f64) -> Result<SlabProbe> {
-        if self.mesh.solid.is_some() {
-            return Err(Error::NotAvailable { what: "slab moments and foundation forces with a solid section" });
+        if let Some(solid) = &self.mesh.solid {
+            return Ok(self.probe_with_solid(solid, from, to));
         }
         let (x, bed) = self.foundation();
         Ok(SlabProbe::on_line(&self.params.track, &x, &bed, self.mesh.element_length, from, to, |i| {

@@ -141,33 +141,41 @@ impl ModalStore {
 /// One run of the bogie: the histories and, if asked for, the slab envelopes (moment, force).
 struct Run {
     history: History,
-    slab: Option<(Envelope, Envelope)>,
+    slab: Option<SlabEnvelopes>,
+}
+
+/// Envelopes of the slab moment, the foundation force per length and the foundation pressure.
+#[derive(Default)]
+struct SlabEnvelopes {
+    moment: Envelope,
+    force: Envelope,
+    pressure: Envelope,
 }
 
 /// Metres of slab beyond the wheels at the ends of the run whose envelopes are recorded.
 const SLAB_REACH: f64 = 5.0;
 
 /// Tables `slab_moment` and `foundation_force` and their extreme values in `cases`.
-fn slab_tables(p: &SlabProbe, moment: &Envelope, force: &Envelope, width: f64, out: &mut CaseOutput) {
+fn slab_tables(p: &SlabProbe, e: &SlabEnvelopes, out: &mut CaseOutput) {
     let extreme = |v: &[f64], f: fn(f64, f64) -> f64| v.iter().cloned().reduce(f);
-    put(out, "slab_moment_max_nm", extreme(&moment.max, f64::max));
-    put(out, "slab_moment_min_nm", extreme(&moment.min, f64::min));
-    put(out, "foundation_force_max_n_per_m", extreme(&force.max, f64::max));
-    put(out, "foundation_pressure_max_pa", extreme(&force.max, f64::max).map(|f| f / width));
+    put(out, "slab_moment_max_nm", extreme(&e.moment.max, f64::max));
+    put(out, "slab_moment_min_nm", extreme(&e.moment.min, f64::min));
+    put(out, "foundation_force_max_n_per_m", extreme(&e.force.max, f64::max));
+    put(out, "foundation_pressure_max_pa", extreme(&e.pressure.max, f64::max));
     out.tables.push((
         "slab_moment".into(),
         Table::default()
             .f64("x_m", p.element_x.clone())
-            .f64("moment_max_nm", moment.max.clone())
-            .f64("moment_min_nm", moment.min.clone()),
+            .f64("moment_max_nm", e.moment.max.clone())
+            .f64("moment_min_nm", e.moment.min.clone()),
     ));
     out.tables.push((
         "foundation_force".into(),
         Table::default()
             .f64("x_m", p.node_x.clone())
-            .f64("force_max_n_per_m", force.max.clone())
-            .f64("force_min_n_per_m", force.min.clone())
-            .f64("pressure_max_pa", force.max.iter().map(|f| f / width).collect()),
+            .f64("force_max_n_per_m", e.force.max.clone())
+            .f64("force_min_n_per_m", e.force.min.clone())
+            .f64("pressure_max_pa", e.pressure.max.clone()),
     ));
 }
 
@@ -257,25 +265,26 @@ fn contact_analysis(
         let settings =
             RunSettings { speed: bogie.speed, start, distance: c.distance, dt, hertz_constant: bogie.hertz_constant };
         let every = ((1.0 / (dt * c.slab_rate)).round() as usize).max(1);
-        let mut slab = probe.as_ref().map(|_| (Envelope::default(), Envelope::default()));
+        let mut slab = probe.as_ref().map(|_| SlabEnvelopes::default());
         let mut observe = |t: f64, track: &dyn TrackStep| {
-            if let (Some(p), Some((moment, force))) = (&probe, slab.as_mut())
+            if let (Some(p), Some(e)) = (&probe, slab.as_mut())
                 && t >= t0
                 && t <= t1
                 && ((t / dt).round() as usize).is_multiple_of(every)
             {
                 let (u, v) = track.state(p.operators());
-                let (m, f) = p.fields(&u, &v);
-                moment.add(&m);
-                force.add(&f);
+                let (m, f, pressure) = p.fields(&u, &v);
+                e.moment.add(&m);
+                e.force.add(&f);
+                e.pressure.add(&pressure);
             }
         };
         let history = run_with_wheels(track.as_mut(), bogie, &settings, &irregularity, &wheel, &mut observe)?;
         Ok(Run { history, slab })
     };
     let (run, dt) = controlled(&simulate, c, q, (t0, t1), out)?;
-    if let (Some(p), Some((moment, force))) = (&probe, &run.slab) {
-        slab_tables(p, moment, force, config.track.slab.width, out);
+    if let (Some(p), Some(e)) = (&probe, &run.slab) {
+        slab_tables(p, e, out);
     }
     let h = run.history;
     put(out, "contact_static_load_n", Some(q));

@@ -101,6 +101,21 @@ pub fn elasticity(young: f64, poisson: f64) -> [[f64; 6]; 6] {
     d
 }
 
+/// The axial stress sigma_xx = D_0 B u at natural coordinates `xi`, as coefficients of the 30
+/// element DOFs (node a's u_x, u_y, u_z at 3a, 3a + 1, 3a + 2): (lambda + 2 mu) du_x/dx +
+/// lambda (du_y/dy + du_z/dz) for isotropic elasticity.
+pub fn axial_stress_row(nodes: &[Point; 10], xi: [f64; 3], young: f64, poisson: f64) -> [f64; 30] {
+    let d = elasticity(young, poisson);
+    let (_, g, _) = geometry(nodes, xi);
+    let mut row = [0.0; 30];
+    for (a, ga) in g.iter().enumerate() {
+        for c in 0..3 {
+            row[3 * a + c] = d[0][c] * ga[c];
+        }
+    }
+    row
+}
+
 /// The four-point rule on the reference tetrahedron (degree 2; weights sum to its volume 1/6).
 const TET4: ([[f64; 3]; 4], f64) = {
     const A: f64 = 0.585_410_196_624_968_5;

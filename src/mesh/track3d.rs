@@ -54,7 +54,7 @@ pub struct SolidPart {
 }
 
 /// Coordinates are equal within this [m].
-const SAME: f64 = 1e-9;
+pub const SAME: f64 = 1e-9;
 
 impl Track3dMesh {
     /// Beam lines over the whole track (no solid section).

@@ -41,7 +41,7 @@ fn static_slab_fields_satisfy_equilibrium() {
     let u = static_state(&model, q);
     let probe = model.slab_probe(0.0, t.length()).unwrap();
     let values: Vec<f64> = probe.operators().iter().map(|op| apply(op, |eq| u[eq])).collect();
-    let (moment, force) = probe.fields(&values, &vec![0.0; values.len()]);
+    let (moment, force, _) = probe.fields(&values, &vec![0.0; values.len()]);
     // Foundation reaction along the slab, sampled 16 times per element (Simpson).
     let k_bed = t.foundation.stiffness * t.slab.width;
     let bed = |s: f64| k_bed * apply(&model.point(Line::Slab, s).unwrap(), |eq| u[eq]);
@@ -111,7 +111,7 @@ fn modal_slab_state_at_low_speed_is_static() {
     let u = static_state(&model, bogie.static_wheel_load());
     let exact: Vec<f64> = probe.operators().iter().map(|op| apply(op, |eq| u[eq])).collect();
     let zero = vec![0.0; exact.len()];
-    let ((m_modal, f_modal), (m_static, f_static)) = (probe.fields(&last, &zero), probe.fields(&exact, &zero));
+    let ((m_modal, f_modal, _), (m_static, f_static, _)) = (probe.fields(&last, &zero), probe.fields(&exact, &zero));
     let worst = |a: &[f64], b: &[f64]| {
         let peak = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         a.iter().zip(b).map(|(x, y)| (x - y).abs() / peak).fold(0.0, f64::max)
