@@ -113,3 +113,105 @@ fn track3d_slab_fields_with_solid_section_against_statics_and_2d() {
     let pressure_mid = at(&p3.node_x, &pr3, mid);
     assert!(pressure_mid >= q3_mid / track.slab.width * 0.999, "peak pressure {pressure_mid} below the mean");
 }
+
+/// The rigid beam-to-solid joint leaves no reflection (thesis Fig. 3.12): under a unit rail
+/// force over the first seat inside the solid section (0.65 m from the joint), the panel's
+/// deflection under the rail on the beam side of the joint (3 m) is the all-beam panel's within
+/// 1 % of its peak (measured 0.72 %), and inside the solid within 3 % (measured 1.87 %, where
+/// the solid also bends across its width under the rail 0.72 m off the centre line, which a
+/// beam cannot).
+#[test]
+fn track3d_solid_joint_deflects_as_the_all_beam_panel() {
+    let beams =
+        TrackModel3d::new(&Track3d { solid: SolidSection { bays: 0, ..Default::default() }, ..Default::default() })
+            .unwrap();
+    let solid = TrackModel3d::new(&solid_track(PanelDensity::LOW)).unwrap();
+    let track = Track2d::default();
+    let joint = track.seat_x(56);
+    let (ub, us) = (static_under_seat(&beams, 57), static_under_seat(&solid, 57));
+    let w = |m: &TrackModel3d, u: &[f64], x: f64| {
+        m.point(Line::Slab, x).unwrap().iter().map(|&(eq, c)| c * u[eq]).sum::<f64>()
+    };
+    let xs: Vec<f64> = (0..=120).map(|i| joint - 3.0 + 0.05 * i as f64).collect();
+    let peak = xs.iter().map(|&x| w(&beams, &ub, x).abs()).fold(0.0, f64::max);
+    let diff = |x: f64| (w(&solid, &us, x) - w(&beams, &ub, x)).abs() / peak;
+    let beam_side = xs.iter().filter(|&&x| x <= joint).map(|&x| diff(x)).fold(0.0, f64::max);
+    let solid_side = xs.iter().filter(|&&x| x > joint).map(|&x| diff(x)).fold(0.0, f64::max);
+    println!(
+        "panel deflection across the joint: largest difference {:.3} % (beam side), {:.3} % (solid side) of the peak {peak:.4e} m/N",
+        100.0 * beam_side,
+        100.0 * solid_side
+    );
+    assert!(beam_side < 0.01, "{beam_side}");
+    assert!(solid_side < 0.03, "{solid_side}");
+}
+
+/// The modal receptance of the 3D model with the solid section (low mesh; every real mode
+/// below 600 Hz with the static correction) against its direct receptance, rail and panel
+/// over the middle seat, 10–150 Hz: within 0.5 % of the peak magnitude, as in 2D (where the
+/// bound is 0.2 % with modes to 1500 Hz).
+#[test]
+fn track3d_modal_receptance_against_direct() {
+    use slabtrack::analysis::modal::modal_basis;
+    use slabtrack::analysis::receptance::receptance;
+    use slabtrack::model::analyses::{ModalSettings, ReceptanceMethod, ReceptanceSettings};
+    let m = TrackModel3d::new(&solid_track(PanelDensity::LOW)).unwrap();
+    let basis = modal_basis(&m, &ModalSettings { f_max: 600.0, ..Default::default() }).unwrap();
+    let settings = ReceptanceSettings { f_min: 10.0, f_max: 150.0, f_step: 20.0, ..Default::default() };
+    let direct = receptance(&m, &settings, None).unwrap();
+    let modal = receptance(
+        &m,
+        &ReceptanceSettings { method: ReceptanceMethod::Modal, ..settings.clone() },
+        Some((&basis, true)),
+    )
+    .unwrap();
+    for (d, md) in direct.iter().zip(&modal) {
+        let peak = d.value.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let worst = d.value.iter().zip(&md.value).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max) / peak;
+        println!(
+            "{:?}: modal ({} modes) against direct within {:.4} % of the peak",
+            d.response,
+            basis.eigenpairs(),
+            100.0 * worst
+        );
+        assert!(worst < 5e-3, "{:?}: {worst}", d.response);
+    }
+}
+
+/// The bogie on a smooth rail over the 3D track with the solid section (low mesh), direct
+/// Newmark integration, against the 2D track (thesis section 4.2.3: "good agreement", the
+/// solid/beam transitions visible but small): 8 m at 100 km/h centred on the solid section
+/// (the wheels cross both joints), dt 0.1 ms. The force's mean over the run is the static load
+/// within 0.5 % in both; the 3D force stays within 1 % of Q of the 2D force at every step.
+#[test]
+fn track3d_contact_on_a_smooth_rail_against_2d() {
+    use slabtrack::dynamics::fe_track::FeTrack;
+    use slabtrack::dynamics::interaction::{RunSettings, run};
+    use slabtrack::dynamics::vehicle::Bogie;
+    let track = Track2d::default();
+    let m2 = TrackModel2d::new(&track).unwrap();
+    let m3 = TrackModel3d::new(&solid_track(PanelDensity::LOW)).unwrap();
+    let bogie = Bogie::default();
+    let q = bogie.static_wheel_load();
+    let s = RunSettings {
+        speed: 100.0 / 3.6,
+        start: track.length() / 2.0 - 4.0,
+        distance: 8.0,
+        dt: 1e-4,
+        hertz_constant: bogie.hertz_constant,
+    };
+    let h2 = run(&mut FeTrack::new(&m2, s.dt, 0.0).unwrap(), &bogie, &s, &|_| 0.0).unwrap();
+    let h3 = run(&mut FeTrack::new(&m3, s.dt, 0.0).unwrap(), &bogie, &s, &|_| 0.0).unwrap();
+    for w in 0..2 {
+        let mean = |f: &[f64]| f.iter().sum::<f64>() / f.len() as f64;
+        let (a, b) = (mean(&h2.force[w]), mean(&h3.force[w]));
+        let worst = h2.force[w].iter().zip(&h3.force[w]).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        println!(
+            "wheelset {}: mean 2D {a:.1} N, 3D {b:.1} N; largest difference {:.3} % of Q",
+            w + 1,
+            100.0 * worst / q
+        );
+        assert!(rel(a, q) < 5e-3 && rel(b, q) < 5e-3, "{a} {b} {q}");
+        assert!(worst < 0.01 * q, "wheelset {w}: {worst} N");
+    }
+}
