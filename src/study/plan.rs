@@ -207,7 +207,7 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
                 }
             }
         }
-        for s in settings.iter().copied().chain(spec.base.iter()) {
+        for s in settings.iter().copied() {
             if !schema::applies(s.path, config.model) {
                 per_case.push(SpecIssue {
                     span: s.span,
@@ -237,8 +237,18 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
                 None => repeated.push((issue, vec![index])),
             }
         }
-        let varied =
-            varied_paths.iter().map(|&p| (p, (schema::find(p).expect("registry path").get)(&config))).collect();
+        // A parameter this case's model does not read shows as `-`.
+        let varied = varied_paths
+            .iter()
+            .map(|&p| {
+                let value = if schema::applies(p, config.model) {
+                    (schema::find(p).expect("registry path").get)(&config)
+                } else {
+                    Value::Text("-".into())
+                };
+                (p, value)
+            })
+            .collect();
         let id = case_id(&config);
         if let Some(other) = cases.iter().find(|c| c.id == id) {
             let span = settings.last().map_or(spec.span, |s| s.span);
@@ -250,8 +260,22 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
         }
         cases.push(Case { index, id, config, varied });
     }
+    // A 3D parameter in `base` is for the study's 3D cases; with none, it is a mistake.
+    if !cases.iter().any(|c| c.config.model == ModelKind::Track3d) {
+        for s in spec.base.iter().filter(|s| !schema::applies(s.path, ModelKind::Track2d)) {
+            repeated.push((
+                SpecIssue {
+                    span: s.span,
+                    path: s.path.to_string(),
+                    message: "is a parameter of model track3d; this study's model is track2d (choose it with `model: track3d`)"
+                        .to_string(),
+                },
+                Vec::new(),
+            ));
+        }
+    }
     for (mut issue, which) in repeated {
-        if total > 1 {
+        if total > 1 && !which.is_empty() {
             let list: Vec<String> = which.iter().take(6).map(|i| i.to_string()).collect();
             let more = if which.len() > 6 { format!(" and {} more", which.len() - 6) } else { String::new() };
             let word = if which.len() == 1 { "case" } else { "cases" };
