@@ -33,6 +33,10 @@ fn time<T>(name: &str, runs: usize, mut f: impl FnMut() -> T) -> T {
 }
 
 fn main() {
+    // `cargo test --all-targets` runs bench targets without `--bench`: nothing to time then.
+    if !std::env::args().any(|a| a == "--bench") {
+        return;
+    }
     let runs: usize = std::env::var("SLABTRACK_RUNS").ok().and_then(|s| s.parse().ok()).unwrap_or(3);
     let only: Option<String> = std::env::var("SLABTRACK_ONLY").ok();
     let want = |name: &str| only.as_deref().is_none_or(|o| o.split(',').any(|p| name.starts_with(p)));
