@@ -167,7 +167,8 @@ fn params_lists_every_parameter_with_unit_and_range() {
 /// The 3D model's settings are checked before anything runs: its parameters in a 2D case, a
 /// solid section that is not a whole number of bays, too long for the track, or ending at
 /// mid-spans without a node there, seats off the panel, and a mesh over the equation limit or
-/// the machine's memory, each named with its line and the allowed values.
+/// the machine's memory (the default 10-bay medium case with its modal basis needs about
+/// 1.9 GiB by the estimate), each named with its line and the allowed values.
 #[test]
 fn track3d_settings_are_checked_before_anything_runs() {
     let msg = bad(&format!("{HEAD}base:\n  solid: {{length: 2 m}}\n"));
@@ -175,10 +176,9 @@ fn track3d_settings_are_checked_before_anything_runs() {
     let head3 = "study: t\nmodel: track3d\nanalyses:\n  track_stiffness: {}\n";
     let msg = bad(&format!(
         "{head3}cases:\n  - {{solid.length: 3 m}}\n  - {{solid.length: 78 m}}\n  - {{solid.length: 3.25 m, mesh.elements_per_bay: 3}}\n  \
-         - {{rail.lateral_position: 1.1 m}}\n  - {{mesh.vertical: 60, mesh.lateral: 60}}\n  - {{mesh: {{vertical: 8, lateral: 12, rail_seat: 4}}, analyses.receptance.method: modal}}\n  \
-         - {{mesh.lateral: 1}}\n"
+         - {{rail.lateral_position: 1.1 m}}\n  - {{mesh.vertical: 60, mesh.lateral: 60}}\n  - {{mesh.lateral: 1}}\n"
     ));
-    assert!(msg.contains("7 problem(s)"), "{msg}");
+    assert!(msg.contains("6 problem(s)"), "{msg}");
     assert!(
         msg.contains("line 6") && msg.contains("not a whole number of bays") && msg.contains("2.6 m or 3.25 m"),
         "{msg}"
@@ -190,8 +190,26 @@ fn track3d_settings_are_checked_before_anything_runs() {
         msg.contains("line 10") && msg.contains("`mesh.vertical (case 4)`") && msg.contains("limit of 4000000"),
         "{msg}"
     );
-    assert!(msg.contains("line 11") && msg.contains("GiB with its modal basis"), "{msg}");
-    assert!(msg.contains("line 12") && msg.contains("[2, 64]"), "{msg}");
+    assert!(msg.contains("line 11") && msg.contains("[2, 64]"), "{msg}");
+    // Over the memory the machine (here: SLABTRACK_MEMORY_GIB) allows, with the estimate.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("big.yaml"), format!("{head3}  modes: {{}}\n")).unwrap();
+    let run = |gib: &str| {
+        Command::new(env!("CARGO_BIN_EXE_study"))
+            .args(["check", "big.yaml"])
+            .env("SLABTRACK_MEMORY_GIB", gib)
+            .current_dir(dir.path())
+            .output()
+            .unwrap()
+    };
+    let o = run("1");
+    let msg = text(&o);
+    assert_eq!(o.status.code(), Some(2), "{msg}");
+    assert!(
+        msg.contains("41847 equations") && msg.contains("GiB with its modal basis") && msg.contains("1.0 GiB"),
+        "{msg}"
+    );
+    assert!(run("64").status.success());
 }
 
 /// One study with a 2D and a 3D case (thesis section 3.2.2 against 3.2.1): both run; `cases`

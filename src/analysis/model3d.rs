@@ -79,23 +79,28 @@ pub fn size(params: &Track3d) -> Size {
     Size { equations: rail + 3 * panel_beam_nodes - 6 + solid, solid_nodes_per_bay: nodes_per_bay(params), solid_nodes }
 }
 
-/// Peak memory per equation of a 3D case without a modal basis (assembled matrices, the sparse
-/// Cholesky factor of the stiffness window, one complex sparse LU per thread of a direct
-/// receptance), measured on the medium preset (see BENCHMARKS.md) with a margin [bytes].
-pub const BYTES_PER_EQUATION: f64 = 16e3;
+/// Peak memory per equation of a 3D case's model and static solution (the assembled
+/// matrices and the sparse Cholesky factor of the stiffness window) [bytes].
+pub const BYTES_PER_EQUATION: f64 = 8e3;
+/// What a direct receptance adds per equation and worker thread: one complex sparse LU of
+/// K + i omega C - omega^2 M per frequency in flight (measured: 3.0 GB peak for the default
+/// medium mesh, 41 847 equations, on two threads; BENCHMARKS.md) [bytes].
+pub const DIRECT_BYTES_PER_EQUATION_AND_THREAD: f64 = 36e3;
 /// What a modal basis below 1500 Hz adds per equation: the real modes (963 on the default
-/// track), the Lanczos vectors of the slices being computed side by side and the complex mode
-/// shapes; the number of modes grows about as the square root of the top frequency (bending
-/// waves) [bytes].
+/// track), the Lanczos vectors of the slices computed side by side and the complex mode shapes
+/// (measured: 1.76 GB peak for the default medium mesh with modes, stiffness and the modal
+/// receptance); the number of modes grows about as the square root of the top frequency
+/// (bending waves) [bytes].
 pub const MODAL_BYTES_PER_EQUATION: f64 = 40e3;
 
 impl Size {
-    /// The estimated peak memory of a case [bytes], with a modal basis up to `modal_f_max` [Hz]
-    /// if it needs one. Calibrated on the default track (BENCHMARKS.md); an estimate that
-    /// scales with the equations, not a bound.
-    pub fn memory_estimate(&self, modal_f_max: Option<f64>) -> f64 {
+    /// The estimated peak memory of a case [bytes]: with a modal basis up to `modal_f_max`
+    /// [Hz] if it needs one, and a direct receptance on `threads` worker threads if it has one.
+    /// Calibrated on the default track; an estimate that scales with the equations, not a bound.
+    pub fn memory_estimate(&self, modal_f_max: Option<f64>, direct_receptance_threads: Option<usize>) -> f64 {
         let modal = modal_f_max.map_or(0.0, |f| MODAL_BYTES_PER_EQUATION * (f / 1500.0).sqrt());
-        self.equations as f64 * (BYTES_PER_EQUATION + modal)
+        let direct = direct_receptance_threads.map_or(0.0, |t| DIRECT_BYTES_PER_EQUATION_AND_THREAD * t as f64);
+        self.equations as f64 * (BYTES_PER_EQUATION + modal.max(direct))
     }
 }
 

@@ -39,10 +39,16 @@ pub fn host_name() -> &'static str {
 /// A name no other writer uses at the same time: host, process id, a counter of this process
 /// and a random number (processes of a Slurm job array run on different hosts and may reuse
 /// process ids; threads of one process differ by the counter).
-/// The memory this process may use [bytes]: the machine's (MemTotal of /proc/meminfo), less if
-/// a cgroup limit (cgroup v2 `memory.max`, as Slurm's task/cgroup plugin sets it) or a Slurm
+/// The memory this process may use [bytes]: `SLABTRACK_MEMORY_GIB` if set (to plan on a login
+/// node for bigger compute nodes), else the machine's (MemTotal of /proc/meminfo), less if a
+/// cgroup limit (cgroup v2 `memory.max`, as Slurm's task/cgroup plugin sets it) or a Slurm
 /// allocation (`SLURM_MEM_PER_NODE`, MB) says so. None where none of these can be read.
 pub fn memory_limit() -> Option<u64> {
+    if let Some(gib) = std::env::var("SLABTRACK_MEMORY_GIB").ok().and_then(|v| v.trim().parse::<f64>().ok())
+        && gib > 0.0
+    {
+        return Some((gib * (1u64 << 30) as f64) as u64);
+    }
     let total = std::fs::read_to_string("/proc/meminfo").ok().and_then(|t| {
         t.lines()
             .find_map(|l| l.strip_prefix("MemTotal:"))

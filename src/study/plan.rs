@@ -5,6 +5,7 @@ use super::error::SpecIssue;
 use super::spec::{Setting, StudySpec};
 use crate::analysis::model2d::MAX_EQUATIONS;
 use crate::analysis::model3d::{self, Size};
+use crate::model::analyses::ReceptanceMethod;
 use crate::model::schema::{self, Value};
 use crate::model::vehicle::{IrregularityKind, MeasuredProfile};
 use crate::model::{CaseConfig, ModelKind};
@@ -131,7 +132,16 @@ fn too_large(config: &CaseConfig, size: &Size, memory_bytes: Option<u64>) -> Opt
         ));
     }
     let modal = config.needs_modal_basis().then_some(config.modes.f_max);
-    let estimate = size.memory_estimate(modal);
+    // A direct receptance factors one frequency per worker thread, at most one per core.
+    let direct = config.analyses.receptance.as_ref().is_some_and(|r| r.method == ReceptanceMethod::Direct);
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let estimate = size.memory_estimate(modal, direct.then_some(threads));
+    let what = match (modal.is_some(), direct) {
+        (true, true) => format!(" with its modal basis or a direct receptance on {threads} threads"),
+        (true, false) => " with its modal basis".to_string(),
+        (false, true) => format!(" with a direct receptance on {threads} threads"),
+        (false, false) => String::new(),
+    };
     let limit = memory_bytes? as f64;
     (estimate > limit).then(|| {
         (
@@ -141,7 +151,7 @@ fn too_large(config: &CaseConfig, size: &Size, memory_bytes: Option<u64>) -> Opt
                 size.equations,
                 size.solid_nodes_per_bay,
                 estimate / GIB,
-                if modal.is_some() { " with its modal basis" } else { "" },
+                what,
                 limit / GIB
             ),
         )
