@@ -37,39 +37,86 @@ use crate::solve::modal::ModalBasis;
 use crate::solve::statics::StaticSolver;
 use faer::{Mat, c64};
 
-/// R = K⁻¹ - Phi Omega^-2 Phiᵀ from every equation (rows) to every rail equation (columns),
-/// from one factorization and one solve per rail equation, and the column of each rail equation.
-fn residual_to_rail(
-    model: &dyn TrackModel,
-    basis: &ModalBasis,
-) -> Result<(Mat<f64>, std::collections::HashMap<usize, usize>)> {
-    let eqs = model.contact_equations();
-    let n = model.system().n();
-    let mut e = Mat::<f64>::zeros(n, eqs.len());
-    for (j, &eq) in eqs.iter().enumerate() {
-        e[(eq, j)] = 1.0;
+/// The residual flexibility R = K⁻¹ - Phi Omega^-2 Phiᵀ (the quasi-static response of the
+/// discarded modes) from any equation to the rail equations, the only ones a contact force
+/// acts on. K⁻¹ E (E the unit loads on the rail equations) comes from one factorization and
+/// one block solve; the modal part of a row, (Phi_a Omega^-2) Phi_railᵀ, costs m n_rail, so the
+/// rail block is formed at once (n_rail^2 m, not n n_rail m for every row) and the rows of other
+/// equations (observers off the rail) only when asked for.
+struct ResidualFlexibility {
+    /// K⁻¹ E: every equation (rows) to every rail equation (columns).
+    static_response: Mat<f64>,
+    /// The rail equations' rows of Phi (n_rail x m).
+    rail_phi: Mat<f64>,
+    /// omega_k^2.
+    values: Vec<f64>,
+    /// R between rail equations (n_rail x n_rail).
+    rail: Mat<f64>,
+    /// Rail column of each equation (`usize::MAX` off the rail).
+    column: Vec<usize>,
+}
+
+impl ResidualFlexibility {
+    fn new(model: &dyn TrackModel, basis: &ModalBasis) -> Result<Self> {
+        let eqs = model.contact_equations();
+        let n = model.system().n();
+        let mut e = Mat::<f64>::zeros(n, eqs.len());
+        for (j, &eq) in eqs.iter().enumerate() {
+            e[(eq, j)] = 1.0;
+        }
+        let static_response = StaticSolver::new(&model.system().stiffness).map_err(|e| model.at_dof(e))?.solve(&e);
+        let phi = &basis.real.vectors;
+        let values = basis.real.values.clone();
+        let rail_phi = Mat::<f64>::from_fn(eqs.len(), phi.ncols(), |i, k| phi[(eqs[i], k)]);
+        let scaled = Mat::<f64>::from_fn(eqs.len(), phi.ncols(), |i, k| rail_phi[(i, k)] / values[k]);
+        let rail_u = Mat::<f64>::from_fn(eqs.len(), eqs.len(), |i, j| static_response[(eqs[i], j)]);
+        let rail = rail_u - &scaled * rail_phi.transpose();
+        let mut column = vec![usize::MAX; n];
+        for (j, &eq) in eqs.iter().enumerate() {
+            column[eq] = j;
+        }
+        Ok(ResidualFlexibility { static_response, rail_phi, values, rail, column })
     }
-    let u = StaticSolver::new(&model.system().stiffness).map_err(|e| model.at_dof(e))?.solve(&e);
-    let phi = &basis.real.vectors;
-    let mut scaled = phi.clone();
-    for (k, &l) in basis.real.values.iter().enumerate() {
-        scaled.col_mut(k).iter_mut().for_each(|x| *x /= l);
+
+    /// R between rail equations `a` and `b`.
+    fn between_rail(&self, a: usize, b: usize) -> f64 {
+        self.rail[(self.column[a], self.column[b])]
     }
-    let rail_phi = Mat::<f64>::from_fn(eqs.len(), phi.ncols(), |i, k| phi[(eqs[i], k)]);
-    let r = u - &scaled * rail_phi.transpose();
-    Ok((r, eqs.iter().enumerate().map(|(i, &eq)| (eq, i)).collect()))
+
+    /// Σ_(a, c) in op c R_a: the row of R (to every rail equation) of a point operator on any
+    /// equations of the model whose mode shapes are `phi`.
+    fn operator_row(&self, op: &PointOperator, phi: &Mat<f64>) -> Vec<f64> {
+        let mut row = vec![0.0; self.rail.ncols()];
+        for &(a, c) in op {
+            if self.column[a] != usize::MAX {
+                let i = self.column[a];
+                row.iter_mut().enumerate().for_each(|(j, r)| *r += c * self.rail[(i, j)]);
+            } else {
+                let scaled = Mat::<f64>::from_fn(1, phi.ncols(), |_, k| phi[(a, k)] / self.values[k]);
+                let modal = &scaled * self.rail_phi.transpose();
+                for (j, r) in row.iter_mut().enumerate() {
+                    *r += c * (self.static_response[(a, j)] - modal[(0, j)]);
+                }
+            }
+        }
+        row
+    }
 }
 
 pub struct ModalTrack<'a> {
     model: &'a dyn TrackModel,
     basis: &'a ModalBasis,
-    /// Residual flexibility R = K⁻¹ - Phi Omega^-2 Phiᵀ from every equation to the rail equations
-    /// (computed once: every contact operator lives on the rail), and the rail equations' columns.
-    residual: Mat<f64>,
-    rail_index: std::collections::HashMap<usize, usize>,
-    /// Physical complex mode shapes Phi p_n, row by row: the 2m values of equation i at
-    /// [i 2m, (i + 1) 2m) (a point operator reads whole rows).
+    /// Residual flexibility R = K⁻¹ - Phi Omega^-2 Phiᵀ to the rail equations (with the static
+    /// correction).
+    residual: Option<ResidualFlexibility>,
+    /// Physical complex mode shapes Phi p_n of the rail equations (every contact operator lives
+    /// on the rail), row by row: the 2m values of the rail's i-th equation at [i 2m, (i + 1) 2m)
+    /// (a point operator reads whole rows). Other equations' rows are formed when asked for.
     shapes: Vec<c64>,
+    /// The row of `shapes` of each equation (`usize::MAX` off the rail).
+    shape_row: Vec<usize>,
+    /// Re P and Im P side by side (m x 4m), for the energy's Re P q as one product.
+    p_split: Mat<f64>,
     /// 1 / a_n.
     inv_a: Vec<c64>,
     /// e^{lambda h} and the weights of the start and end forces, per mode.
@@ -88,10 +135,13 @@ pub struct ModalTrack<'a> {
     contact_residual: [[f64; 2]; 2],
     /// The contact points of the current step.
     x: [f64; 2],
-    static_correction: bool,
-    /// The operators last asked for by [`TrackStep::state`] and their modal rows c_n.
-    state_rows: std::cell::RefCell<(Vec<PointOperator>, Vec<Vec<c64>>)>,
+    /// The operators last asked for by [`TrackStep::state`], their modal rows c_n and their rows
+    /// of the residual flexibility.
+    state_rows: std::cell::RefCell<StateRows>,
 }
+
+/// Operators, their modal rows c_n and their residual-flexibility rows (to the rail equations).
+type StateRows = (Vec<PointOperator>, Vec<Vec<c64>>, Vec<Vec<f64>>);
 
 /// How the contact force enters over a step (see the module documentation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -119,10 +169,17 @@ impl<'a> ModalTrack<'a> {
         let phi = &basis.real.vectors;
         let cm = &basis.complex;
         let (n, m, nm) = (phi.nrows(), phi.ncols(), cm.lambda.len());
-        let phi_c = Mat::<c64>::from_fn(n, m, |i, j| c64::new(phi[(i, j)], 0.0));
-        let product = &phi_c * &cm.p;
+        let rail = model.contact_equations();
+        let rail_phi = Mat::<c64>::from_fn(rail.len(), m, |i, j| c64::new(phi[(rail[i], j)], 0.0));
+        let product = &rail_phi * &cm.p;
         let shapes: Vec<c64> =
-            (0..n).flat_map(|i| (0..nm).map(move |k| (i, k))).map(|(i, k)| product[(i, k)]).collect();
+            (0..rail.len()).flat_map(|i| (0..nm).map(move |k| (i, k))).map(|(i, k)| product[(i, k)]).collect();
+        let mut shape_row = vec![usize::MAX; n];
+        for (i, &eq) in rail.iter().enumerate() {
+            shape_row[eq] = i;
+        }
+        let p_split =
+            Mat::<f64>::from_fn(m, 2 * nm, |j, k| if k < nm { cm.p[(j, k)].re } else { cm.p[(j, k - nm)].im });
         let inv_a = cm.a.iter().map(|a| c64::new(1.0, 0.0) / *a).collect();
         let propagator = cm
             .lambda
@@ -141,14 +198,14 @@ impl<'a> ModalTrack<'a> {
                 }
             })
             .collect();
-        let (residual, rail_index) =
-            if static_correction { residual_to_rail(model, basis)? } else { (Mat::zeros(0, 0), Default::default()) };
+        let residual = if static_correction { Some(ResidualFlexibility::new(model, basis)?) } else { None };
         Ok(ModalTrack {
             model,
             basis,
             residual,
-            rail_index,
             shapes,
+            shape_row,
+            p_split,
             inv_a,
             propagator,
             q: vec![c64::new(0.0, 0.0); nm],
@@ -161,7 +218,6 @@ impl<'a> ModalTrack<'a> {
             c_new: [Vec::new(), Vec::new()],
             contact_residual: [[0.0; 2]; 2],
             x: [0.0; 2],
-            static_correction,
             state_rows: Default::default(),
         })
     }
@@ -178,8 +234,19 @@ impl<'a> ModalTrack<'a> {
         let nm = self.inv_a.len();
         let mut c = vec![c64::new(0.0, 0.0); nm];
         for &(eq, w) in op {
-            for (ck, s) in c.iter_mut().zip(&self.shapes[eq * nm..(eq + 1) * nm]) {
-                *ck += *s * w;
+            let i = self.shape_row[eq];
+            if i != usize::MAX {
+                for (ck, s) in c.iter_mut().zip(&self.shapes[i * nm..(i + 1) * nm]) {
+                    *ck += *s * w;
+                }
+            } else {
+                // Off the rail: the row Phi_eq P, formed here (m 2m; state() keeps its rows).
+                let phi = &self.basis.real.vectors;
+                let row =
+                    Mat::<c64>::from_fn(1, phi.ncols(), |_, j| c64::new(phi[(eq, j)], 0.0)) * &self.basis.complex.p;
+                for (k, ck) in c.iter_mut().enumerate() {
+                    *ck += row[(0, k)] * w;
+                }
             }
         }
         c
@@ -187,15 +254,13 @@ impl<'a> ModalTrack<'a> {
 
     /// Residual flexibility between the two contact points.
     fn residual(&self, ops: &[PointOperator; 2]) -> [[f64; 2]; 2] {
-        if !self.static_correction {
-            return [[0.0; 2]; 2];
-        }
+        let Some(residual) = &self.residual else { return [[0.0; 2]; 2] };
         std::array::from_fn(|i| {
             std::array::from_fn(|j| {
                 let mut r = 0.0;
                 for &(a, ca) in &ops[i] {
                     for &(b, cb) in &ops[j] {
-                        r += ca * cb * self.residual[(a, self.rail_index[&b])];
+                        r += ca * cb * residual.between_rail(a, b);
                     }
                 }
                 r
@@ -282,18 +347,20 @@ impl TrackStep for ModalTrack<'_> {
         let rate = self.rate();
         let mut rows = self.state_rows.borrow_mut();
         if rows.0 != ops {
-            *rows = (ops.to_vec(), ops.iter().map(|op| self.row(op)).collect());
+            let residual_rows = match &self.residual {
+                Some(r) => ops.iter().map(|op| r.operator_row(op, &self.basis.real.vectors)).collect(),
+                None => Vec::new(),
+            };
+            *rows = (ops.to_vec(), ops.iter().map(|op| self.row(op)).collect(), residual_rows);
         }
         let mut u = Vec::with_capacity(ops.len());
         let mut v = Vec::with_capacity(ops.len());
-        for (op, c) in ops.iter().zip(&rows.1) {
+        for (i, c) in rows.1.iter().enumerate() {
             let mut residual = 0.0;
-            if self.static_correction {
+            if let Some(r) = &self.residual {
                 for (contact, f) in self.ops_prev.iter().zip(self.f_prev) {
-                    for &(a, ca) in op {
-                        for &(b, cb) in contact {
-                            residual += ca * cb * f * self.residual[(a, self.rail_index[&b])];
-                        }
+                    for &(b, cb) in contact {
+                        residual += cb * f * rows.2[i][r.column[b]];
                     }
                 }
             }
@@ -305,21 +372,17 @@ impl TrackStep for ModalTrack<'_> {
 
     /// In the real basis (mass-normalised, K-diagonal): eta = Re P q, eta' = Re P q', and
     /// E = (|eta'|^2 + Σ_j omega_j^2 eta_j^2) / 2; the residual flexibility is massless.
+    /// Both as one product [Re P, Im P] [[Re q, Re q'], [-Im q, -Im q']].
     fn energy(&self) -> f64 {
-        let p = &self.basis.complex.p;
         let rate = self.rate();
+        let nm = self.q.len();
+        let z = Mat::<f64>::from_fn(2 * nm, 2, |k, c| {
+            let x = if c == 0 { self.q[k % nm] } else { rate[k % nm] };
+            if k < nm { x.re } else { -x.im }
+        });
+        let eta = &self.p_split * &z;
         let values = &self.basis.real.values;
-        (0..p.nrows())
-            .map(|j| {
-                let (mut eta, mut deta) = (0.0, 0.0);
-                for k in 0..self.q.len() {
-                    let pjk = p[(j, k)];
-                    eta += (pjk * self.q[k]).re;
-                    deta += (pjk * rate[k]).re;
-                }
-                0.5 * (deta * deta + values[j] * eta * eta)
-            })
-            .sum()
+        (0..eta.nrows()).map(|j| 0.5 * (eta[(j, 1)] * eta[(j, 1)] + values[j] * eta[(j, 0)] * eta[(j, 0)])).sum()
     }
 
     fn contact_slope(&self) -> [f64; 2] {

@@ -41,21 +41,46 @@ impl ComplexModes {
     }
 }
 
-/// C_r = Phiᵀ C Phi.
+/// C_r = Phiᵀ C Phi, over the rows where C has a non-zero entry only: the dampers (pads, bed)
+/// touch few equations, and (C Phi)_i = 0 elsewhere, so C_r = Phi_Rᵀ (C Phi)_R with R those
+/// rows (|R| m^2 flops for the product instead of n m^2).
 pub fn project(c: &SparseColMat<usize, f64>, phi: &Mat<f64>) -> Mat<f64> {
     let n = phi.nrows();
-    let mut cphi = Mat::<f64>::zeros(n, phi.ncols());
+    let c = c.as_ref();
+    let mut local = vec![usize::MAX; n];
+    let mut rows = Vec::new();
+    // The non-zero entries of each column, (local row, value).
+    let mut columns: Vec<(usize, Vec<(usize, f64)>)> = Vec::new();
+    for j in 0..n {
+        let entries: Vec<(usize, f64)> = c
+            .row_idx_of_col(j)
+            .zip(c.val_of_col(j))
+            .filter(|&(_, &v)| v != 0.0)
+            .map(|(i, &v)| {
+                if local[i] == usize::MAX {
+                    local[i] = rows.len();
+                    rows.push(i);
+                }
+                (local[i], v)
+            })
+            .collect();
+        if !entries.is_empty() {
+            columns.push((j, entries));
+        }
+    }
+    let mut cphi = Mat::<f64>::zeros(rows.len(), phi.ncols());
     for k in 0..phi.ncols() {
-        for j in 0..n {
-            let x = phi[(j, k)];
+        for (j, entries) in &columns {
+            let x = phi[(*j, k)];
             if x != 0.0 {
-                for (i, &v) in c.as_ref().row_idx_of_col(j).zip(c.as_ref().val_of_col(j)) {
+                for &(i, v) in entries {
                     cphi[(i, k)] += v * x;
                 }
             }
         }
     }
-    phi.transpose() * &cphi
+    let phi_r = Mat::<f64>::from_fn(rows.len(), phi.ncols(), |i, k| phi[(rows[i], k)]);
+    phi_r.transpose() * &cphi
 }
 
 /// Complex modes of the reduced system with real eigenvalues `omega2` and damping `c_r`.
@@ -93,15 +118,17 @@ pub fn complex_modes(omega2: &[f64], c_r: &Mat<f64>) -> Result<ComplexModes> {
     order.sort_by(|&x, &y| d[x].im.abs().total_cmp(&d[y].im.abs()).then(d[x].im.total_cmp(&d[y].im)));
     let lambda: Vec<c64> = order.iter().map(|&k| d[k]).collect();
     let p = Mat::<c64>::from_fn(m, 2 * m, |i, k| u[(i, order[k])] / omega[i]);
+    // C_r p_n for every n as two real products (C_r real): C_r Re P + i C_r Im P.
+    let (pr, pi) =
+        (Mat::<f64>::from_fn(m, 2 * m, |i, k| p[(i, k)].re), Mat::<f64>::from_fn(m, 2 * m, |i, k| p[(i, k)].im));
+    let (cpr, cpi) = (c_r * &pr, c_r * &pi);
     let a: Vec<c64> = (0..2 * m)
         .map(|k| {
             let mut cpp = c64::new(0.0, 0.0);
             let mut pp = c64::new(0.0, 0.0);
             for i in 0..m {
                 pp += p[(i, k)] * p[(i, k)];
-                for j in 0..m {
-                    cpp += p[(i, k)] * c64::new(c_r[(i, j)], 0.0) * p[(j, k)];
-                }
+                cpp += p[(i, k)] * c64::new(cpr[(i, k)], cpi[(i, k)]);
             }
             cpp + lambda[k] * pp * 2.0
         })
