@@ -54,7 +54,14 @@ fn main() {
         let m = time("real modes below 1500 Hz", runs, || {
             lanczos::modes_below(&s.stiffness, &s.mass, lambda_max, &EigenOptions::default()).unwrap()
         });
-        println!("  {} modes", m.values.len());
+        println!(
+            "  {} modes, {} slices, {} factorizations, {} Lanczos steps, max residual {:.1e}",
+            m.values.len(),
+            m.slices,
+            m.factorizations,
+            m.lanczos_steps,
+            m.max_residual
+        );
     }
     if !want("basis") && !want("modal_receptance") && !want("contact") {
         return;

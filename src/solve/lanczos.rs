@@ -137,21 +137,25 @@ pub fn modes_below(
         return Err(Error::NegativeEigenvalues { count: below_lo, shift: lo });
     }
     let (hi, total) = pencil.count(lambda_max)?;
-    // Slices by bisection (in omega) until each holds at most slice_size eigenvalues.
+    // Slices by bisection (in omega) until each holds at most slice_size eigenvalues, level by
+    // level: the counts of a level are independent factorizations, side by side on the pool.
     let mut pending = vec![(lo, 0usize, hi, total)];
     let mut slices = Vec::new();
-    while let Some((a, ca, b, cb)) = pending.pop() {
-        if cb - ca <= opts.slice_size || b - a < 1e-12 * b.abs() {
-            if cb > ca {
-                slices.push((a, ca, b, cb));
-            }
-            continue;
-        }
-        let mid = (0.5 * (a.max(0.0).sqrt() + b.sqrt())).powi(2);
-        let (mid, cm) = pencil.count(mid)?;
-        pending.push((mid, cm, b, cb));
-        pending.push((a, ca, mid, cm));
+    while !pending.is_empty() {
+        let (leaves, split): (Vec<_>, Vec<_>) =
+            pending.into_iter().partition(|&(a, ca, b, cb)| cb - ca <= opts.slice_size || b - a < 1e-12 * b.abs());
+        slices.extend(leaves.into_iter().filter(|&(_, ca, _, cb)| cb > ca));
+        let counts: Vec<(f64, usize)> = split
+            .par_iter()
+            .map(|&(a, _, b, _)| pencil.count((0.5 * (a.max(0.0).sqrt() + b.sqrt())).powi(2)))
+            .collect::<Result<_>>()?;
+        pending = split
+            .iter()
+            .zip(counts)
+            .flat_map(|(&(a, ca, b, cb), (mid, cm))| [(a, ca, mid, cm), (mid, cm, b, cb)])
+            .collect();
     }
+    slices.sort_by(|x, y| x.0.total_cmp(&y.0));
     let n = k.nrows();
     // Slices are independent: they run side by side on the rayon pool when it has idle workers.
     let results: Vec<(Pairs, usize)> = slices
