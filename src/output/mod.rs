@@ -1,5 +1,5 @@
 //! The only layer that touches files: Parquet tables, written atomically; the case cache; the
-//! results folder's lock and manifest.
+//! results folder's lock and manifest; the 3D cases' ParaView drawings.
 
 pub mod cache;
 pub mod compare;
