@@ -15,11 +15,13 @@
 use super::case::{ModalStore, TABLES, run_case};
 use crate::error::{Error, Result};
 use crate::model::schema::{self, Value};
+use crate::output::Column;
 use crate::output::cache::{Cache, Cleanup, Damage, Entry};
 use crate::output::folder::{self, Access, FolderLock, Owner};
 use crate::output::{self, CaseOutput, Scalar, Table};
+use crate::study::design::{Matrix, Role};
 use crate::study::plan::{canonical, canonical_differences};
-use crate::study::{Case, Plan};
+use crate::study::{Case, Plan, PlannedDesign};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -270,6 +272,9 @@ pub struct StudyReport {
     pub out_dir: PathBuf,
     /// Whether the tables were written (not by a shard).
     pub tables_written: bool,
+    /// Requested sensitivity outputs that are not numeric summaries of the study (their rows
+    /// in `sensitivity.parquet` say so).
+    pub unknown_outputs: Vec<String>,
 }
 
 fn reason(cache: &Cache, case: &Case, force: bool) -> Reason {
@@ -441,10 +446,10 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
         Ok(CaseResult { index: case.index, id: case.id.clone(), elapsed_s, cached: false, outcome })
     };
     let results: Vec<CaseResult> = pool.install(|| selected.par_iter().map(run_one).collect::<Result<_>>())?;
-    if opts.shard.is_none() {
-        write_tables(plan, &results, opts)?;
-    }
-    Ok(report(&results, cached, store.computed(), opts, opts.shard.is_none()))
+    let unknown = if opts.shard.is_none() { write_tables(plan, &results, opts)? } else { Vec::new() };
+    let mut report = report(&results, cached, store.computed(), opts, opts.shard.is_none());
+    report.unknown_outputs = unknown;
+    Ok(report)
 }
 
 /// Writes the tables of a study from its cache (after the shards of a job array have run):
@@ -473,9 +478,11 @@ pub fn collect(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Sync)
             CaseResult { index: case.index, id: case.id.clone(), elapsed_s, cached: true, outcome }
         })
         .collect();
-    write_tables(plan, &results, opts)?;
+    let unknown = write_tables(plan, &results, opts)?;
     let cached = results.iter().filter(|r| matches!(r.outcome, Outcome::Done(_))).count();
-    Ok(report(&results, cached, 0, opts, true))
+    let mut report = report(&results, cached, 0, opts, true);
+    report.unknown_outputs = unknown;
+    Ok(report)
 }
 
 fn report(results: &[CaseResult], cached: usize, modal_bases: usize, opts: &RunOptions, tables: bool) -> StudyReport {
@@ -489,6 +496,7 @@ fn report(results: &[CaseResult], cached: usize, modal_bases: usize, opts: &RunO
         failed,
         out_dir: opts.out_dir.clone(),
         tables_written: tables,
+        unknown_outputs: Vec::new(),
     }
 }
 
@@ -519,7 +527,89 @@ fn case_record(case: &Case, result: &CaseResult) -> Vec<(String, Scalar)> {
     rec
 }
 
-fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Result<()> {
+/// The design of a sensitivity study as a table: one row per design point with its case, its
+/// role in the design, its unit coordinates (`x_unit.<factor>`, Morris and Sobol') and values
+/// (`x.<factor>`, SI; empty for a choice).
+pub fn design_table(plan: &Plan, planned: &PlannedDesign) -> Table {
+    let d = &planned.design;
+    let n = d.points.len();
+    let number = |v: &Value| match v {
+        Value::Real(x) => Some(*x),
+        Value::Int(i) => Some(*i as f64),
+        _ => None,
+    };
+    let name = |i: Option<usize>| i.map(|i| d.factors[i].clone());
+    let mut t = Table::default()
+        .i64("point", (0..n as i64).collect())
+        .str("case_id", planned.cases.iter().map(|&c| plan.cases[c].id.clone()).collect())
+        .i64("case_index", planned.cases.iter().map(|&c| c as i64).collect())
+        .str("method", vec![d.method.name().to_string(); n]);
+    let roles = d.points.iter().map(|p| p.role);
+    match d.method {
+        crate::study::design::Method::Oat => {
+            let (mut factor, mut level, mut x, mut x0) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+            let centre = &d.points[0].values;
+            for p in &d.points {
+                let Role::Oat { factor: f, level: l } = p.role else { continue };
+                factor.push(name(f));
+                level.push(Some(l as i64));
+                x.push(f.and_then(|f| number(&p.values[f])));
+                x0.push(f.and_then(|f| number(&centre[f])));
+            }
+            t = t
+                .with("factor", Column::Str(factor))
+                .with("level", Column::I64(level))
+                .with("x", Column::F64(x))
+                .with("x0", Column::F64(x0));
+        }
+        crate::study::design::Method::Morris => {
+            let (mut tr, mut st, mut factor, mut delta) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+            for r in roles {
+                let Role::Morris { trajectory, step, factor: f, delta: dl } = r else { continue };
+                tr.push(Some(trajectory as i64));
+                st.push(Some(step as i64));
+                factor.push(name(f));
+                delta.push(f.map(|_| dl));
+            }
+            t = t
+                .with("trajectory", Column::I64(tr))
+                .with("step", Column::I64(st))
+                .with("factor", Column::Str(factor))
+                .with("delta", Column::F64(delta))
+                .with("levels", Column::I64(vec![d.levels.map(|l| l as i64); n]));
+        }
+        crate::study::design::Method::Sobol => {
+            let (mut matrix, mut sample, mut factor) = (Vec::new(), Vec::new(), Vec::new());
+            for r in roles {
+                let Role::Sobol { matrix: m, sample: j } = r else { continue };
+                let (label, f) = match m {
+                    Matrix::A => ("A", None),
+                    Matrix::B => ("B", None),
+                    Matrix::Ab(i) => ("AB", Some(i)),
+                };
+                matrix.push(Some(label.to_string()));
+                sample.push(Some(j as i64));
+                factor.push(name(f));
+            }
+            t = t
+                .with("matrix", Column::Str(matrix))
+                .with("sample", Column::I64(sample))
+                .with("factor", Column::Str(factor));
+        }
+    }
+    if d.method != crate::study::design::Method::Oat {
+        for (i, f) in d.factors.iter().enumerate() {
+            t = t.f64(&format!("x_unit.{f}"), d.points.iter().map(|p| p.unit[i]).collect());
+        }
+    }
+    for (i, f) in d.factors.iter().enumerate() {
+        t = t.with(&format!("x.{f}"), Column::F64(d.points.iter().map(|p| number(&p.values[i])).collect()));
+    }
+    t
+}
+
+/// Writes the tables; returns the requested sensitivity outputs that are not summaries.
+fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Result<Vec<String>> {
     let mut meta = vec![
         ("slabtrack_version".to_string(), crate::ENGINE_VERSION.to_string()),
         ("study".to_string(), plan.name.clone()),
@@ -527,7 +617,20 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
     meta.extend(opts.provenance.iter().cloned());
     let dir: &Path = &opts.out_dir;
     let records: Vec<_> = plan.cases.iter().zip(results).map(|(c, r)| case_record(c, r)).collect();
-    output::parquet::write(&dir.join("cases.parquet"), &Table::from_records(&records), &meta)?;
+    let cases_table = Table::from_records(&records);
+    output::parquet::write(&dir.join("cases.parquet"), &cases_table, &meta)?;
+    let mut written: Vec<String> = vec!["cases".into()];
+    let mut unknown = Vec::new();
+    if let Some(planned) = &plan.design {
+        let design = design_table(plan, planned);
+        output::parquet::write(&dir.join("design.parquet"), &design, &meta)?;
+        let path = dir.join("sensitivity.parquet");
+        let indices =
+            output::sensitivity::indices(&design, &cases_table, planned.outputs.as_deref(), planned.seed, &path)?;
+        output::parquet::write(&path, &indices.table, &meta)?;
+        unknown = indices.unknown_outputs;
+        written.extend(["design".to_string(), "sensitivity".to_string()]);
+    }
     let mut long: Vec<(&str, Table)> = Vec::new();
     for r in results {
         let Outcome::Done(out) = &r.outcome else { continue };
@@ -551,8 +654,8 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
         }
     }
     folder::remove_stale_drawings(dir, &drawings)?;
-    let written: Vec<String> = std::iter::once("cases").chain(long.iter().map(|(n, _)| *n)).map(String::from).collect();
-    let known: Vec<&str> = std::iter::once("cases").chain(TABLES.iter().copied()).collect();
+    written.extend(long.iter().map(|(n, _)| n.to_string()));
+    let known: Vec<&str> = ["cases", "design", "sensitivity"].into_iter().chain(TABLES.iter().copied()).collect();
     folder::remove_stale_tables(dir, &written, &known)?;
     let cases: Vec<serde_json::Value> = plan
         .cases
@@ -572,11 +675,18 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
         .collect();
     let provenance: serde_json::Map<String, serde_json::Value> =
         meta.iter().map(|(k, v)| (k.clone(), serde_json::Value::String(v.clone()))).collect();
+    let sensitivity = plan.design.as_ref().map(|p| {
+        serde_json::json!({
+            "method": p.design.method.name(), "factors": p.design.factors, "points": p.design.points.len(),
+            "seed": p.seed, "levels": p.design.levels,
+        })
+    });
     let manifest = serde_json::json!({
         "tool": "slabtrack", "study": plan.name, "provenance": provenance, "varied": plan.varied_paths,
-        "tables": written, "drawings": drawings, "cases": cases,
+        "tables": written, "drawings": drawings, "cases": cases, "sensitivity": sensitivity,
     });
-    Ok(output::files::write_json(&dir.join("manifest.json"), &manifest)?)
+    output::files::write_json(&dir.join("manifest.json"), &manifest)?;
+    Ok(unknown)
 }
 
 #[cfg(test)]

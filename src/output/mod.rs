@@ -8,6 +8,7 @@ pub mod files;
 pub mod folder;
 pub mod parquet;
 pub mod profile;
+pub mod sensitivity;
 pub mod summary;
 pub mod table;
 pub mod text;

@@ -1,12 +1,13 @@
 //! Study files: reading, validation and expansion into cases. Computes nothing.
 
+pub mod design;
 pub mod error;
 pub mod plan;
 pub mod spec;
 pub mod yaml;
 
 pub use error::{Error, Result, Span, SpecIssue};
-pub use plan::{Case, Plan};
+pub use plan::{Case, Plan, PlannedDesign};
 
 use crate::model::vehicle::MeasuredProfile;
 use std::cell::RefCell;

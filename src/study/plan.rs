@@ -1,8 +1,9 @@
 //! The planner: expands a study's axes into cases (full factorial over the axes), applies the
 //! settings, checks every case and gives each a stable id.
 
+use super::design::{self, Design, Method};
 use super::error::SpecIssue;
-use super::spec::{Setting, StudySpec};
+use super::spec::{Axis, FactorLevels, OatLevels, SensitivitySpec, Setting, StudySpec};
 use crate::analysis::model2d::MAX_EQUATIONS;
 use crate::analysis::model3d::{self, Size};
 use crate::model::analyses::ReceptanceMethod;
@@ -32,6 +33,102 @@ pub struct Plan {
     pub varied_paths: Vec<&'static str>,
     /// Things worth saying that do not stop the study (e.g. a varied parameter no analysis uses).
     pub warnings: Vec<String>,
+    /// A sensitivity study's design.
+    pub design: Option<PlannedDesign>,
+}
+
+/// A sensitivity study's design and the case each point runs as.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedDesign {
+    pub design: Design,
+    /// Case index of each design point (points that coincide share one case).
+    pub cases: Vec<usize>,
+    /// Summaries to analyse (default: every numeric summary).
+    pub outputs: Option<Vec<String>>,
+    pub seed: u64,
+}
+
+/// The design of a `sensitivity:` block around the base configuration, and each point's
+/// settings; a level outside a parameter's range is a located problem.
+fn expand_design(sens: &SensitivitySpec, base: &CaseConfig) -> (Design, Vec<Vec<Setting>>, Vec<SpecIssue>) {
+    let mut issues = Vec::new();
+    let defs: Vec<&'static schema::ParamDef> =
+        sens.factors.iter().map(|f| schema::find(f.path).expect("factors are registry paths")).collect();
+    let design = match sens.method {
+        Method::Oat => {
+            let centre: Vec<Value> = defs.iter().map(|d| (d.get)(base)).collect();
+            let mut factors = Vec::new();
+            for (f, x0) in sens.factors.iter().zip(&centre) {
+                let FactorLevels::Oat(levels) = &f.levels else { unreachable!("one-at-a-time factors have levels") };
+                let levels = match (levels, x0) {
+                    (OatLevels::Given(v), _) => v.clone(),
+                    (OatLevels::Relative(_), Value::Real(x)) if *x == 0.0 => {
+                        issues.push(SpecIssue {
+                            span: f.span,
+                            path: format!("sensitivity.factors.{}", f.path),
+                            message:
+                                "its base value is 0: a relative step moves nothing; give an absolute step or levels"
+                                    .into(),
+                        });
+                        Vec::new()
+                    }
+                    (OatLevels::Relative(r), Value::Real(x)) => {
+                        vec![Value::Real(x * (1.0 - r)), Value::Real(x * (1.0 + r))]
+                    }
+                    (OatLevels::Absolute(h), Value::Real(x)) => vec![Value::Real(x - h), Value::Real(x + h)],
+                    (OatLevels::Absolute(h), Value::Int(i)) => {
+                        let h = h.round() as i64;
+                        vec![Value::Int(i - h), Value::Int(i + h)]
+                    }
+                    _ => unreachable!("steps are checked against the parameter's kind when read"),
+                };
+                factors.push(design::OatFactor { name: f.path.to_string(), levels });
+            }
+            design::one_at_a_time(&factors, &centre)
+        }
+        Method::Morris | Method::Sobol => {
+            let factors: Vec<design::Factor> = sens
+                .factors
+                .iter()
+                .map(|f| {
+                    let FactorLevels::Range(mapping) = &f.levels else { unreachable!("ranges for Morris and Sobol'") };
+                    design::Factor { name: f.path.to_string(), mapping: mapping.clone() }
+                })
+                .collect();
+            if sens.method == Method::Morris {
+                design::morris(&factors, sens.trajectories, sens.levels, sens.seed)
+            } else {
+                design::sobol(&factors, sens.samples, sens.seed)
+            }
+        }
+    };
+    let mut reported = vec![false; defs.len()];
+    let settings = design
+        .points
+        .iter()
+        .map(|p| {
+            defs.iter()
+                .zip(&sens.factors)
+                .zip(&p.values)
+                .enumerate()
+                .map(|(i, ((def, f), value))| {
+                    if let Err(message) = schema::check(def, value)
+                        && !reported[i]
+                    {
+                        reported[i] = true;
+                        let path = format!("sensitivity.factors.{}", f.path);
+                        issues.push(SpecIssue {
+                            span: f.span,
+                            path,
+                            message: format!("a level of the design: {message}"),
+                        });
+                    }
+                    Setting { path: def.path, value: value.clone(), span: f.span }
+                })
+                .collect()
+        })
+        .collect();
+    (design, settings, issues)
 }
 
 /// Canonical text of a case: every parameter (SI, shortest round-trip form) and the analyses.
@@ -170,8 +267,20 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
         schema::enable_analysis(&mut base, name);
     }
     apply(&mut base, &spec.base.iter().collect::<Vec<_>>());
+    // A sensitivity design is one axis of design points, followed by the extra `cases:`.
+    let (axes, design, points) = match &spec.sensitivity {
+        None => (spec.axes.clone(), None, 0),
+        Some(sens) => {
+            let (design, mut alternatives, design_issues) = expand_design(sens, &base);
+            issues.extend(design_issues);
+            let points = alternatives.len();
+            alternatives.extend(spec.axes.iter().flat_map(|a| a.alternatives.iter().cloned()));
+            (vec![Axis { alternatives }], Some((design, sens)), points)
+        }
+    };
+    let mut point_case: Vec<usize> = Vec::with_capacity(points);
     let mut varied_paths: Vec<&'static str> = Vec::new();
-    for axis in &spec.axes {
+    for axis in &axes {
         for alt in &axis.alternatives {
             for s in alt {
                 if !varied_paths.contains(&s.path) {
@@ -180,20 +289,20 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
             }
         }
     }
-    let total: usize = spec.axes.iter().map(|a| a.alternatives.len()).product();
+    let total: usize = axes.iter().map(|a| a.alternatives.len()).product();
     let mut cases: Vec<Case> = Vec::with_capacity(total);
     let mut repeated: Vec<(SpecIssue, Vec<usize>)> = Vec::new();
-    let mut choice = vec![0usize; spec.axes.len()];
+    let mut choice = vec![0usize; axes.len()];
     for index in 0..total {
         // Mixed-radix counter, last axis fastest.
         let mut rest = index;
-        for a in (0..spec.axes.len()).rev() {
-            let n = spec.axes[a].alternatives.len();
+        for a in (0..axes.len()).rev() {
+            let n = axes[a].alternatives.len();
             choice[a] = rest % n;
             rest /= n;
         }
         let settings: Vec<&Setting> =
-            spec.axes.iter().zip(&choice).flat_map(|(axis, &c)| axis.alternatives[c].iter()).collect();
+            axes.iter().zip(&choice).flat_map(|(axis, &c)| axis.alternatives[c].iter()).collect();
         let mut config = base.clone();
         apply(&mut config, &settings);
         let given = |path: &str| settings.iter().any(|s| s.path == path) || spec.base.iter().any(|s| s.path == path);
@@ -260,6 +369,19 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
             })
             .collect();
         let id = case_id(&config);
+        // Design points that coincide (a Morris trajectory crossing another, a given level equal
+        // to the base) are one case; elsewhere two equal cases are a mistake.
+        if design.is_some()
+            && let Some(other) = cases.iter().find(|c| c.id == id)
+        {
+            if index < points {
+                point_case.push(other.index);
+            }
+            continue;
+        }
+        if index < points {
+            point_case.push(cases.len());
+        }
         if let Some(other) = cases.iter().find(|c| c.id == id) {
             let span = settings.last().map_or(spec.span, |s| s.span);
             issues.push(SpecIssue {
@@ -268,7 +390,7 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
                 message: format!("duplicate of case {}: both expand to the same parameters", other.index),
             });
         }
-        cases.push(Case { index, id, config, varied });
+        cases.push(Case { index: cases.len(), id, config, varied });
     }
     // A 3D parameter in `base` is for the study's 3D cases; with none, it is a mistake.
     if !cases.iter().any(|c| c.config.model == ModelKind::Track3d) {
@@ -302,7 +424,17 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
             ));
         }
     }
-    if issues.is_empty() { Ok(Plan { name: spec.name.clone(), cases, varied_paths, warnings }) } else { Err(issues) }
+    let design = design.map(|(design, sens)| PlannedDesign {
+        design,
+        cases: point_case,
+        outputs: sens.outputs.clone(),
+        seed: sens.seed,
+    });
+    if issues.is_empty() {
+        Ok(Plan { name: spec.name.clone(), cases, varied_paths, warnings, design })
+    } else {
+        Err(issues)
+    }
 }
 
 #[cfg(test)]

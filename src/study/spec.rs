@@ -17,12 +17,27 @@
 //! cases:                       # explicit parameter sets
 //!   - {mesh.elements_per_bay: 8}
 //! ```
+//!
+//! A sensitivity study replaces `grid:`/`zip:` by a design (`study::design`); its `cases:`, if
+//! any, run beside the design and are not used for the indices:
+//!
+//! ```yaml
+//! sensitivity:
+//!   method: morris                 # oat | morris | sobol
+//!   factors:
+//!     pads.stiffness: {from: 20 MN/m, to: 80 MN/m}
+//!     foundation.stiffness: {from: 25 MN/m^3, to: 400 MN/m^3, scale: log}
+//!   trajectories: 10
+//!   levels: 4
+//!   seed: 1
+//! ```
 
 use super::error::{Span, SpecIssue};
 use super::yaml::{Key, Node, NodeKind};
 use crate::model::schema::{self, Kind, ParamDef, Value};
 use crate::model::track2d::Zone;
 use crate::model::units::{Dimension, parse_quantity};
+use crate::study::design::{Mapping, Method};
 
 /// One parameter value set by the study file, with where it was written.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,10 +60,55 @@ pub struct StudySpec {
     /// Analyses requested under `analyses:`.
     pub analyses: Vec<&'static str>,
     pub axes: Vec<Axis>,
+    /// A sensitivity design (then `axes` holds only the extra `cases:`).
+    pub sensitivity: Option<SensitivitySpec>,
     pub span: Span,
 }
 
-const TOP_KEYS: &[&str] = &["study", "description", "model", "base", "analyses", "grid", "zip", "cases"];
+/// How a factor of a one-at-a-time design moves.
+#[derive(Debug, Clone, PartialEq)]
+pub enum OatLevels {
+    /// x0 (1 - s) and x0 (1 + s).
+    Relative(f64),
+    /// x0 - h and x0 + h (SI).
+    Absolute(f64),
+    /// Given values.
+    Given(Vec<Value>),
+}
+
+/// What a factor of the `sensitivity:` block takes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FactorLevels {
+    Oat(OatLevels),
+    /// Morris and Sobol': the map from the unit interval.
+    Range(Mapping),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct FactorSpec {
+    pub path: &'static str,
+    pub levels: FactorLevels,
+    pub span: Span,
+}
+
+/// The `sensitivity:` block, checked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensitivitySpec {
+    pub method: Method,
+    pub factors: Vec<FactorSpec>,
+    pub trajectories: usize,
+    pub levels: usize,
+    pub samples: usize,
+    pub seed: u64,
+    /// Summary columns to analyse (default: every numeric summary).
+    pub outputs: Option<Vec<String>>,
+    pub span: Span,
+}
+
+const TOP_KEYS: &[&str] = &["study", "description", "model", "base", "analyses", "grid", "zip", "cases", "sensitivity"];
+
+const SENSITIVITY_KEYS: &[&str] =
+    &["method", "factors", "trajectories", "levels", "samples", "step", "seed", "outputs"];
 
 /// Collects issues while reading.
 struct Reader {
@@ -327,6 +387,384 @@ impl Reader {
         axes
     }
 
+    /// A non-negative integer of the `sensitivity:` block within `[lo, hi]`.
+    fn count(&mut self, node: &Node, shown: &str, lo: i64, hi: i64, why: &str) -> Option<usize> {
+        match node.kind {
+            NodeKind::Int(n) if (lo..=hi).contains(&n) => Some(n as usize),
+            _ => {
+                self.issue(
+                    node.span,
+                    shown,
+                    format!("expected an integer in [{lo}, {hi}]{why}, found {}", node.kind.describe()),
+                );
+                None
+            }
+        }
+    }
+
+    /// A one-at-a-time step: `10 %` (relative) or a value in the factor's unit (absolute).
+    fn step(&mut self, def: &ParamDef, node: &Node, shown: &str) -> Option<OatLevels> {
+        if let NodeKind::Str(s) = &node.kind
+            && let Some(number) = s.trim().strip_suffix('%')
+        {
+            return match number.trim().parse::<f64>() {
+                Ok(p) if p > 0.0 && p < 100.0 && matches!(def.kind, Kind::Real { .. }) => {
+                    Some(OatLevels::Relative(p / 100.0))
+                }
+                Ok(_) if !matches!(def.kind, Kind::Real { .. }) => {
+                    self.issue(
+                        node.span,
+                        shown,
+                        format!("`{}` is not real-valued: give an absolute step or levels", def.path),
+                    );
+                    None
+                }
+                _ => {
+                    self.issue(
+                        node.span,
+                        shown,
+                        format!("a relative step is a percentage in (0 %, 100 %), found `{s}`"),
+                    );
+                    None
+                }
+            };
+        }
+        match (def.kind, convert(def.kind, node)) {
+            (Kind::Real { .. }, Ok(Value::Real(h))) if h > 0.0 => Some(OatLevels::Absolute(h)),
+            (Kind::Int { .. }, Ok(Value::Int(h))) if h > 0 => Some(OatLevels::Absolute(h as f64)),
+            (Kind::Real { .. } | Kind::Int { .. }, Ok(_)) => {
+                self.issue(node.span, shown, "a step must be positive");
+                None
+            }
+            (Kind::Real { .. } | Kind::Int { .. }, Err(m)) => {
+                self.issue(node.span, shown, format!("{m}; or a relative step such as `10 %`"));
+                None
+            }
+            _ => {
+                self.issue(node.span, shown, format!("`{}` is not numeric: give its levels as a list", def.path));
+                None
+            }
+        }
+    }
+
+    /// A Morris or Sobol' factor: `{from, to, scale}` or `{values: [...]}` (or a plain list of
+    /// values).
+    fn factor_range(&mut self, def: &'static ParamDef, node: &Node, shown: &str) -> Option<Mapping> {
+        if let NodeKind::List(_) = node.kind {
+            return self.values(def, node, shown).map(|s| Mapping::Values(s.into_iter().map(|s| s.value).collect()));
+        }
+        let entries = self.map(node, shown)?;
+        if let [(key, child)] = entries
+            && key.name == "values"
+        {
+            let list = self.values(def, child, &join(shown, "values"))?;
+            if list.len() < 2 {
+                self.issue(child.span, join(shown, "values"), "a factor needs at least two values");
+                return None;
+            }
+            return Some(Mapping::Values(list.into_iter().map(|s| s.value).collect()));
+        }
+        let (mut from, mut to, mut log) = (None, None, false);
+        let start = self.issues.len();
+        for (key, child) in entries {
+            let p = join(shown, &key.name);
+            match key.name.as_str() {
+                "from" | "to" => {
+                    if let Some(v) = self.value(def, child, &p) {
+                        *(if key.name == "from" { &mut from } else { &mut to }) = Some((v, child.span));
+                    }
+                }
+                "scale" => match self.text(child, &p).as_deref() {
+                    Some("linear") => log = false,
+                    Some("log") => log = true,
+                    Some(other) => self.issue(child.span, p, format!("`{other}` is not one of linear, log")),
+                    None => {}
+                },
+                other => {
+                    let hint = suggestion(other, ["from", "to", "scale", "values"]);
+                    self.issue(key.span, p, format!("unknown key{hint}; a factor has from, to, scale (or values)"));
+                }
+            }
+        }
+        if self.issues.len() > start {
+            return None;
+        }
+        let (Some((a, _)), Some((b, to_span))) = (from, to) else {
+            self.issue(node.span, shown, "a factor needs `from` and `to` (or `values: [...]`)");
+            return None;
+        };
+        let number = |v: &Value| match v {
+            Value::Real(x) => Some(*x),
+            Value::Int(i) => Some(*i as f64),
+            _ => None,
+        };
+        let (Some(x), Some(y)) = (number(&a), number(&b)) else {
+            self.issue(node.span, shown, format!("`{}` is not numeric: give its levels as `values: [...]`", def.path));
+            return None;
+        };
+        let unit = match def.kind {
+            Kind::Real { dim, .. } => format!(" {dim}"),
+            _ => String::new(),
+        };
+        if x >= y {
+            self.issue(to_span, join(shown, "to"), format!("`from` ({x}{unit}) must be below `to` ({y}{unit})"));
+            return None;
+        }
+        if log && x <= 0.0 {
+            self.issue(node.span, shown, format!("a log scale needs positive ends: from {x}{unit} reaches zero"));
+            return None;
+        }
+        Some(match (a, b, log) {
+            (Value::Int(from), Value::Int(to), false) => Mapping::Integer { from, to },
+            (Value::Int(_), Value::Int(_), true) => {
+                self.issue(node.span, shown, "a log scale needs a real-valued parameter");
+                return None;
+            }
+            (_, _, true) => Mapping::Log { from: x, to: y },
+            _ => Mapping::Linear { from: x, to: y },
+        })
+    }
+
+    fn sensitivity(&mut self, node: &Node) -> Option<SensitivitySpec> {
+        let entries = self.map(node, "sensitivity")?;
+        let find = |name: &str| entries.iter().find(|(k, _)| k.name == name);
+        for (key, _) in entries {
+            if !SENSITIVITY_KEYS.contains(&key.name.as_str()) {
+                let hint = suggestion(&key.name, SENSITIVITY_KEYS.iter().copied());
+                self.issue(
+                    key.span,
+                    join("sensitivity", &key.name),
+                    format!("unknown key{hint}; a sensitivity block has {}", SENSITIVITY_KEYS.join(", ")),
+                );
+            }
+        }
+        let method = match find("method") {
+            None => {
+                self.issue(
+                    node.span,
+                    "sensitivity.method",
+                    format!("missing: choose one of {}", Method::NAMES.join(", ")),
+                );
+                None
+            }
+            Some((_, m)) => match self.text(m, "sensitivity.method").as_deref() {
+                Some("oat") => Some(Method::Oat),
+                Some("morris") => Some(Method::Morris),
+                Some("sobol") => Some(Method::Sobol),
+                Some(other) => {
+                    let hint = suggestion(other, Method::NAMES);
+                    self.issue(
+                        m.span,
+                        "sensitivity.method",
+                        format!("`{other}` is not one of oat, morris, sobol{hint}"),
+                    );
+                    None
+                }
+                None => None,
+            },
+        };
+        // Keys of one method in another's block are mistakes, not silently ignored.
+        let own: &[(&str, Method)] = &[
+            ("trajectories", Method::Morris),
+            ("levels", Method::Morris),
+            ("samples", Method::Sobol),
+            ("step", Method::Oat),
+        ];
+        if let Some(method) = method {
+            for (name, m) in own {
+                if let Some((key, _)) = find(name)
+                    && *m != method
+                {
+                    self.issue(
+                        key.span,
+                        join("sensitivity", name),
+                        format!("applies to method {} only; this block's method is {}", m.name(), method.name()),
+                    );
+                }
+            }
+        }
+        let trajectories = match find("trajectories") {
+            Some((_, n)) => self.count(n, "sensitivity.trajectories", 2, 10_000, " (sigma needs two trajectories)"),
+            None => Some(10),
+        };
+        let levels = match find("levels") {
+            Some((_, n)) => match self.count(n, "sensitivity.levels", 2, 1000, "") {
+                Some(p) if p % 2 == 1 => {
+                    self.issue(n.span, "sensitivity.levels", format!("{p} levels: Morris's grid needs an even number (Delta = p / (2 (p - 1)) then keeps the points on the grid)"));
+                    None
+                }
+                p => p,
+            },
+            None => Some(4),
+        };
+        let samples = match find("samples") {
+            Some((_, n)) => {
+                self.count(n, "sensitivity.samples", 8, 1 << 20, " (Sobol' indices need at least 8 samples)")
+            }
+            None if method == Some(Method::Sobol) => {
+                self.issue(
+                    node.span,
+                    "sensitivity.samples",
+                    "missing: a Sobol' design needs `samples: N` (N (k + 2) cases for k factors)",
+                );
+                None
+            }
+            None => Some(0),
+        };
+        let seed = match find("seed") {
+            Some((_, n)) => match n.kind {
+                NodeKind::Int(s) if s >= 0 => Some(s as u64),
+                _ => {
+                    self.issue(
+                        n.span,
+                        "sensitivity.seed",
+                        format!("expected a non-negative integer, found {}", n.kind.describe()),
+                    );
+                    None
+                }
+            },
+            None => Some(0),
+        };
+        let outputs = match find("outputs") {
+            None => Some(None),
+            Some((_, n)) => match &n.kind {
+                NodeKind::List(items) if !items.is_empty() => {
+                    let names: Vec<String> = items
+                        .iter()
+                        .enumerate()
+                        .filter_map(|(i, item)| self.text(item, &format!("sensitivity.outputs[{i}]")))
+                        .collect();
+                    (names.len() == items.len()).then_some(Some(names))
+                }
+                other => {
+                    self.issue(
+                        n.span,
+                        "sensitivity.outputs",
+                        format!("expected a list of summary names, found {}", other.describe()),
+                    );
+                    None
+                }
+            },
+        };
+        let step_node = find("step").map(|(_, n)| n);
+        let mut factors = Vec::new();
+        let mut factors_ok = true;
+        match (find("factors"), method) {
+            (None, _) => {
+                self.issue(node.span, "sensitivity.factors", "missing: list the parameters to vary");
+                factors_ok = false;
+            }
+            (Some(_), None) => factors_ok = false,
+            (Some((_, list)), Some(method)) => {
+                // One-at-a-time factors may be a list of paths (each moved by `step`).
+                let items: Vec<(Key, Option<Node>)> = match &list.kind {
+                    NodeKind::Map(m) => m.iter().map(|(k, v)| (k.clone(), Some(v.clone()))).collect(),
+                    NodeKind::List(l) if method == Method::Oat => {
+                        let mut keys = Vec::new();
+                        for (i, item) in l.iter().enumerate() {
+                            match &item.kind {
+                                NodeKind::Str(s) => keys.push((Key { name: s.clone(), span: item.span }, None)),
+                                other => self.issue(
+                                    item.span,
+                                    format!("sensitivity.factors[{i}]"),
+                                    format!("expected a parameter path, found {}", other.describe()),
+                                ),
+                            }
+                        }
+                        keys
+                    }
+                    other => {
+                        let what = if method == Method::Oat {
+                            "a list of parameter paths or a map"
+                        } else {
+                            "a map of parameter paths to ranges"
+                        };
+                        self.issue(
+                            list.span,
+                            "sensitivity.factors",
+                            format!("expected {what}, found {}", other.describe()),
+                        );
+                        return None;
+                    }
+                };
+                if items.is_empty() {
+                    self.issue(list.span, "sensitivity.factors", "no factors given");
+                    factors_ok = false;
+                }
+                for (key, value) in &items {
+                    match self.factor(key, value.as_ref(), method, step_node) {
+                        Some(f) => factors.push(f),
+                        None => factors_ok = false,
+                    }
+                }
+            }
+        }
+        let (Some(method), Some(trajectories), Some(levels), Some(samples), Some(seed), Some(outputs)) =
+            (method, trajectories, levels, samples, seed, outputs)
+        else {
+            return None;
+        };
+        factors_ok.then_some(SensitivitySpec {
+            method,
+            factors,
+            trajectories,
+            levels,
+            samples,
+            seed,
+            outputs,
+            span: node.span,
+        })
+    }
+
+    /// One factor: its path and what it takes under `method`.
+    fn factor(&mut self, key: &Key, value: Option<&Node>, method: Method, step: Option<&Node>) -> Option<FactorSpec> {
+        let shown = join("sensitivity.factors", &key.name);
+        let def = self.dotted(key, &shown)?;
+        if def.path == "model" || def.path.starts_with("analyses.") {
+            self.issue(
+                key.span,
+                &shown,
+                "is not a track parameter: a factor is a parameter of the model (`study params`)",
+            );
+            return None;
+        }
+        let span = value.map_or(key.span, |v| v.span);
+        let levels = match (method, value.map(|v| &v.kind)) {
+            (Method::Oat, None | Some(NodeKind::Null)) => match step {
+                Some(s) => FactorLevels::Oat(self.step(def, s, "sensitivity.step")?),
+                None if matches!(def.kind, Kind::Real { .. }) => FactorLevels::Oat(OatLevels::Relative(0.1)),
+                None => {
+                    self.issue(key.span, &shown, "is not real-valued: give an absolute `step` or its levels as a list");
+                    return None;
+                }
+            },
+            (Method::Oat, Some(NodeKind::List(_))) => {
+                let values = self.values(def, value.expect("matched a list"), &shown)?;
+                FactorLevels::Oat(OatLevels::Given(values.into_iter().map(|s| s.value).collect()))
+            }
+            (Method::Oat, Some(NodeKind::Map(m))) if m.len() == 1 && m[0].0.name == "step" => {
+                FactorLevels::Oat(self.step(def, &m[0].1, &join(&shown, "step"))?)
+            }
+            (Method::Oat, Some(other)) => {
+                self.issue(
+                    span,
+                    &shown,
+                    format!(
+                        "expected nothing (the block's step), `{{step: ...}}` or a list of levels, found {}",
+                        other.describe()
+                    ),
+                );
+                return None;
+            }
+            (_, None | Some(NodeKind::Null)) => {
+                self.issue(key.span, &shown, "needs a range `{from, to, scale}` or `values: [...]`");
+                return None;
+            }
+            (_, Some(_)) => FactorLevels::Range(self.factor_range(def, value.expect("matched a value"), &shown)?),
+        };
+        Some(FactorSpec { path: def.path, levels, span })
+    }
+
     fn cases(&mut self, node: &Node) -> Option<Axis> {
         let NodeKind::List(list) = &node.kind else {
             self.issue(
@@ -456,8 +894,15 @@ pub fn read(doc: &Node) -> Result<StudySpec, Vec<SpecIssue>> {
 /// kept so that the planner's checks can run too and report their problems at the same time.
 pub fn read_partial(doc: &Node) -> (StudySpec, Vec<SpecIssue>) {
     let mut r = Reader { issues: Vec::new() };
-    let mut spec =
-        StudySpec { name: String::new(), base: Vec::new(), analyses: Vec::new(), axes: Vec::new(), span: doc.span };
+    let mut spec = StudySpec {
+        name: String::new(),
+        base: Vec::new(),
+        analyses: Vec::new(),
+        axes: Vec::new(),
+        sensitivity: None,
+        span: doc.span,
+    };
+    let mut crossed: Vec<(&str, Span)> = Vec::new();
     let entries = r.map(doc, "").unwrap_or(&[]);
     let mut seen_study = false;
     for (key, child) in entries {
@@ -495,13 +940,31 @@ pub fn read_partial(doc: &Node) -> (StudySpec, Vec<SpecIssue>) {
                 spec.analyses = r.analyses(child, &mut settings);
                 spec.base.extend(settings);
             }
-            "grid" => spec.axes.extend(r.grid(child)),
-            "zip" => spec.axes.extend(r.zip(child)),
+            "grid" => {
+                crossed.push(("grid", key.span));
+                spec.axes.extend(r.grid(child));
+            }
+            "zip" => {
+                crossed.push(("zip", key.span));
+                spec.axes.extend(r.zip(child));
+            }
+            "sensitivity" => spec.sensitivity = r.sensitivity(child),
             "cases" => spec.axes.extend(r.cases(child)),
             other => {
                 let hint = suggestion(other, TOP_KEYS.iter().copied());
                 r.issue(key.span, other, format!("unknown key{hint}; a study has {}", TOP_KEYS.join(", ")));
             }
+        }
+    }
+    if spec.sensitivity.is_some() || entries.iter().any(|(k, _)| k.name == "sensitivity") {
+        for (name, span) in crossed {
+            r.issue(
+                span,
+                name,
+                format!(
+                    "cannot be combined with `sensitivity:`: the design places every case itself (crossing it with a `{name}` would change what the indices mean); put cases to run beside the design under `cases:`, or run the {name} as a study of its own"
+                ),
+            );
         }
     }
     if !seen_study {

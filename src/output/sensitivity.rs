@@ -1,0 +1,538 @@
+//! Sensitivity indices of a study's summaries to its design's factors, computed with polars
+//! from the design table (one row per design point, `design.parquet`) joined with the cases
+//! table (`cases.parquet`): one row per (output, factor) in `sensitivity.parquet`.
+//!
+//! - One at a time: the least-squares slope dy/dx through the factor's levels and the base
+//!   point (the central difference (y+ - y-) / (x+ - x-) for a symmetric step), and the
+//!   elasticity (x0 / y0) dy/dx at the base point.
+//! - Morris (Morris 1991; Campolongo et al. 2007): elementary effects EE = (y_k - y_{k-1}) /
+//!   Delta_k along each trajectory (Delta_k the signed unit step of the factor changed at step
+//!   k), mu = mean EE, mu* = mean |EE|, sigma = std EE (n - 1), in the output's unit per unit
+//!   of the normalised factor, and mu*, sigma divided by the output's range over the design.
+//!   The confidence half-width of mu* is 1.96 times the standard deviation of mu* over 1000
+//!   bootstrap resamples of the effects (SALib's convention, Herman & Usher, JOSS 2 (2017) 97).
+//! - Sobol' (Saltelli et al. 2010): with y centred on its mean over all N (k + 2) points and
+//!   V = Var([y_A; y_B]), S1_i = mean(y_B (y_ABi - y_A)) / V (Saltelli 2010, Table 2 (b)) and
+//!   ST_i = mean((y_A - y_ABi)^2) / (2 V) (Jansen 1999), with bootstrap confidence half-widths
+//!   over the N samples (1.96 standard deviations of 1000 resamples).
+//!
+//! A missing value (a failed case, or a summary its case could not find) never disappears: a
+//! one-at-a-time or Morris index that needs it is left empty and its note says how many values
+//! are missing and why; the Saltelli design is coupled, so an output with any missing value
+//! gets no Sobol' index at all.
+
+use super::error::{Error, Result, TableCause};
+use super::table::{Column, Table};
+use crate::model::schema::{self, Kind};
+use polars::prelude::{self as pl, IntoLazy, col, lit};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use std::path::Path;
+
+/// Bootstrap resamples for the confidence half-widths.
+const RESAMPLES: usize = 1000;
+/// Standard normal quantile of 0.975: half-widths of 95 % intervals.
+const Z95: f64 = 1.959_963_984_540_054;
+
+/// Columns of `cases` that are counts of the model or bookkeeping, not results to analyse.
+const NOT_OUTPUTS: &[&str] = &[
+    "case_index",
+    "elapsed_s",
+    "error",
+    "status",
+    "model_equations",
+    "solid_nodes_per_bay",
+    "vtk_points",
+    "vtk_cells",
+];
+
+/// The indices, and what could not be analysed (requested outputs that are not numeric
+/// summaries of the study).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Indices {
+    pub table: Table,
+    pub unknown_outputs: Vec<String>,
+}
+
+fn frame(t: &Table) -> pl::PolarsResult<pl::DataFrame> {
+    let columns: Vec<pl::Column> = t
+        .columns
+        .iter()
+        .map(|(name, c)| match c {
+            Column::F64(v) => pl::Column::new(name.into(), v),
+            Column::I64(v) => pl::Column::new(name.into(), v),
+            Column::Str(v) => pl::Column::new(name.into(), v),
+        })
+        .collect();
+    pl::DataFrame::new_infer_height(columns)
+}
+
+/// The numeric summaries of a cases table: not parameters, not bookkeeping, not texts.
+pub fn numeric_outputs(cases: &Table) -> Vec<String> {
+    cases
+        .columns
+        .iter()
+        .filter(|(name, c)| {
+            !matches!(c, Column::Str(_))
+                && !schema::PARAMS.iter().any(|p| p.path == name)
+                && !NOT_OUTPUTS.contains(&name.as_str())
+        })
+        .map(|(name, _)| name.clone())
+        .collect()
+}
+
+/// Why values are missing, for a note: "2 of 20 values missing (case 3fa0...: failed: ...)".
+fn missing_note(missing: u32, total: u32, first_case: Option<&str>, first_reason: Option<&str>) -> String {
+    let example = match (first_case, first_reason) {
+        (Some(c), Some(r)) => format!(" (case {c}: {r})"),
+        (Some(c), None) => format!(" (case {c})"),
+        _ => String::new(),
+    };
+    format!("{missing} of {total} values missing{example}")
+}
+
+/// Per design point and output: y, and why it is missing when it is (the case's status and
+/// error, or the summary's own `<name>_status`).
+fn long_values(cases: &pl::LazyFrame, names: &[String], table: &Table) -> pl::PolarsResult<pl::LazyFrame> {
+    let parts: Vec<pl::LazyFrame> = names
+        .iter()
+        .map(|name| {
+            let base = name.strip_suffix("_hz").or_else(|| name.strip_suffix("_m_per_n"));
+            let own_status = base
+                .map(|b| format!("{b}_status"))
+                .or_else(|| Some(format!("{name}_status")))
+                .filter(|s| table.columns.iter().any(|(n, _)| n == s));
+            let status_reason = match own_status {
+                Some(s) => col(s.as_str()),
+                None => lit(pl::NULL).cast(pl::DataType::String),
+            };
+            let reason = pl::when(col("status").neq(lit("ok")))
+                .then(pl::when(col("error").is_not_null()).then(col("error")).otherwise(col("status")))
+                .otherwise(pl::when(col(name.as_str()).is_null()).then(status_reason).otherwise(lit(pl::NULL)))
+                .cast(pl::DataType::String);
+            cases.clone().select([
+                col("case_id"),
+                lit(name.as_str()).alias("output"),
+                pl::when(col("status").eq(lit("ok")))
+                    .then(col(name.as_str()).cast(pl::DataType::Float64))
+                    .otherwise(lit(pl::NULL).cast(pl::DataType::Float64))
+                    .alias("y"),
+                reason.alias("reason"),
+            ])
+        })
+        .collect();
+    pl::concat(parts, pl::UnionArgs::default())
+}
+
+fn abs(e: pl::Expr) -> pl::Expr {
+    pl::when(e.clone().lt(lit(0.0))).then(-e.clone()).otherwise(e)
+}
+
+/// Reads column `name` of `df` as f64 values.
+fn f64s(df: &pl::DataFrame, name: &str) -> pl::PolarsResult<Vec<Option<f64>>> {
+    Ok(df.column(name)?.cast(&pl::DataType::Float64)?.f64()?.iter().collect())
+}
+fn strs(df: &pl::DataFrame, name: &str) -> pl::PolarsResult<Vec<Option<String>>> {
+    Ok(df.column(name)?.cast(&pl::DataType::String)?.str()?.iter().map(|s| s.map(String::from)).collect())
+}
+fn u32s(df: &pl::DataFrame, name: &str) -> pl::PolarsResult<Vec<u32>> {
+    Ok(df.column(name)?.cast(&pl::DataType::UInt32)?.u32()?.iter().map(|v| v.unwrap_or(0)).collect())
+}
+fn lists(df: &pl::DataFrame, name: &str) -> pl::PolarsResult<Vec<Vec<f64>>> {
+    let l = df.column(name)?.list()?.clone();
+    (0..l.len())
+        .map(|i| {
+            Ok(match l.get_as_series(i) {
+                Some(s) => s.cast(&pl::DataType::Float64)?.f64()?.iter().map(|v| v.unwrap_or(f64::NAN)).collect(),
+                None => Vec::new(),
+            })
+        })
+        .collect()
+}
+
+/// Rows of the output table, built column by column.
+#[derive(Default)]
+struct Rows {
+    output: Vec<Option<String>>,
+    factor: Vec<Option<String>>,
+    factor_unit: Vec<Option<String>>,
+    values: [Vec<Option<f64>>; 12],
+    n_cases: Vec<Option<i64>>,
+    note: Vec<Option<String>>,
+}
+
+const INDEX_COLUMNS: [&str; 12] = [
+    "elasticity",
+    "derivative",
+    "mu",
+    "mu_star",
+    "sigma",
+    "mu_star_conf",
+    "mu_star_normalised",
+    "sigma_normalised",
+    "s1",
+    "s1_conf",
+    "st",
+    "st_conf",
+];
+
+/// Index values of one row, by name (others empty).
+type Values = Vec<(&'static str, Option<f64>)>;
+
+impl Rows {
+    fn push(&mut self, output: &str, factor: &str, values: Values, n: u32, note: Option<String>) {
+        self.output.push(Some(output.to_string()));
+        self.factor.push(Some(factor.to_string()));
+        let unit = schema::find(factor).and_then(|d| match d.kind {
+            Kind::Real { dim, .. } => Some(dim.si_unit().to_string()),
+            Kind::Int { .. } => Some("1".to_string()),
+            _ => None,
+        });
+        self.factor_unit.push(unit);
+        for (name, column) in INDEX_COLUMNS.iter().zip(&mut self.values) {
+            let v = values.iter().find(|(n, _)| n == name).and_then(|(_, v)| *v);
+            column.push(v.filter(|x| x.is_finite()));
+        }
+        self.n_cases.push(Some(i64::from(n)));
+        self.note.push(note);
+    }
+
+    fn table(self, method: &str) -> Table {
+        let n = self.output.len();
+        let mut t = Table::default()
+            .with("output", Column::Str(self.output))
+            .with("factor", Column::Str(self.factor))
+            .with("method", Column::Str(vec![Some(method.to_string()); n]))
+            .with("factor_unit", Column::Str(self.factor_unit));
+        for (name, v) in INDEX_COLUMNS.iter().zip(self.values) {
+            t = t.with(name, Column::F64(v));
+        }
+        t.with("n_cases", Column::I64(self.n_cases)).with("note", Column::Str(self.note))
+    }
+}
+
+/// Half-width of the 95 % interval of `statistic` over bootstrap resamples (with replacement)
+/// of `n` items, seeded.
+fn bootstrap(n: usize, seed: u64, statistic: impl Fn(&[usize]) -> f64) -> f64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut idx = vec![0usize; n];
+    let samples: Vec<f64> = (0..RESAMPLES)
+        .map(|_| {
+            idx.iter_mut().for_each(|i| *i = rng.random_range(0..n));
+            statistic(&idx)
+        })
+        .collect();
+    let mean = samples.iter().sum::<f64>() / samples.len() as f64;
+    let var = samples.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / (samples.len() - 1) as f64;
+    Z95 * var.sqrt()
+}
+
+/// The indices of a study's design (`design`, as written to `design.parquet`) for the
+/// summaries of `cases` (the `cases.parquet` table): `outputs` or, by default, every numeric
+/// summary. `seed` seeds the bootstrap; `path` names the table in errors.
+pub fn indices(design: &Table, cases: &Table, outputs: Option<&[String]>, seed: u64, path: &Path) -> Result<Indices> {
+    let fail =
+        |e: pl::PolarsError| Error::Table { action: "compute", path: path.to_path_buf(), cause: TableCause::from(e) };
+    let known = numeric_outputs(cases);
+    let (names, unknown_outputs): (Vec<String>, Vec<String>) = match outputs {
+        None => (known.clone(), Vec::new()),
+        Some(list) => list.iter().cloned().partition(|o| known.contains(o)),
+    };
+    let method = match design.columns.iter().find(|(n, _)| n == "method").map(|(_, c)| c) {
+        Some(Column::Str(v)) => v.first().cloned().flatten().unwrap_or_default(),
+        _ => String::new(),
+    };
+    let factors: Vec<String> =
+        design.columns.iter().filter_map(|(n, _)| n.strip_prefix("x.").map(String::from)).collect();
+    let mut rows = Rows::default();
+    for o in &unknown_outputs {
+        for f in &factors {
+            let note = format!("`{o}` is not a numeric summary of this study (known: {})", known.join(", "));
+            rows.push(o, f, Vec::new(), 0, Some(note));
+        }
+    }
+    if !names.is_empty() {
+        let design_lf = frame(design).map_err(fail)?.lazy();
+        let cases_lf = frame(cases).map_err(fail)?.lazy();
+        let values = long_values(&cases_lf, &names, cases).map_err(fail)?;
+        let joined = design_lf.join(values, [col("case_id")], [col("case_id")], pl::JoinArgs::new(pl::JoinType::Inner));
+        match method.as_str() {
+            "oat" => oat(joined, &factors, &mut rows).map_err(fail)?,
+            "morris" => morris(joined, &mut rows, seed).map_err(fail)?,
+            "sobol" => sobol(joined, &factors, &mut rows, seed).map_err(fail)?,
+            _ => {}
+        }
+    }
+    Ok(Indices { table: rows.table(&method), unknown_outputs })
+}
+
+/// One-at-a-time: per (output, factor), the slope through the levels and the base point.
+fn oat(joined: pl::LazyFrame, factors: &[String], rows: &mut Rows) -> pl::PolarsResult<()> {
+    let centre = joined.clone().filter(col("factor").is_null()).select([
+        col("output"),
+        col("y").alias("y0"),
+        col("case_id").alias("centre_id"),
+        col("reason").alias("centre_reason"),
+    ]);
+    let levels = joined.filter(col("factor").is_not_null()).select([
+        col("output"),
+        col("factor"),
+        col("x"),
+        col("x0"),
+        col("y"),
+        col("case_id"),
+        col("reason"),
+    ]);
+    // The base point belongs to every factor's line.
+    let with_centre =
+        levels.clone().join(centre.clone(), [col("output")], [col("output")], pl::JoinArgs::new(pl::JoinType::Inner));
+    let base_rows = with_centre
+        .clone()
+        .group_by([col("output"), col("factor")])
+        .agg([
+            col("x0").first().alias("x"),
+            col("x0").first(),
+            col("y0").first().alias("y"),
+            col("centre_id").first().alias("case_id"),
+            col("centre_reason").first().alias("reason"),
+        ])
+        .select([col("output"), col("factor"), col("x"), col("x0"), col("y"), col("case_id"), col("reason")]);
+    let points = pl::concat([levels, base_rows], pl::UnionArgs::default())?;
+    let dx = col("x") - col("x").mean();
+    let dy = col("y") - col("y").mean();
+    let df = points
+        .group_by([col("output"), col("factor")])
+        .agg([
+            ((dx.clone() * dy).sum() / (dx.clone() * dx).sum()).alias("slope"),
+            col("x0").first(),
+            col("y").filter(col("case_id").eq(col("case_id").first())).first().alias("y_first"),
+            col("y").is_null().sum().alias("missing"),
+            col("y").len().alias("total"),
+            col("x").is_null().sum().alias("x_missing"),
+            col("case_id").filter(col("y").is_null()).first().alias("missing_case"),
+            col("reason").filter(col("y").is_null()).first().alias("missing_reason"),
+        ])
+        .join(centre, [col("output")], [col("output")], pl::JoinArgs::new(pl::JoinType::Left))
+        .sort(["output", "factor"], Default::default())
+        .collect()?;
+    let (output, factor) = (strs(&df, "output")?, strs(&df, "factor")?);
+    let (slope, x0, y0) = (f64s(&df, "slope")?, f64s(&df, "x0")?, f64s(&df, "y0")?);
+    let (missing, total, x_missing) = (u32s(&df, "missing")?, u32s(&df, "total")?, u32s(&df, "x_missing")?);
+    let (mcase, mreason) = (strs(&df, "missing_case")?, strs(&df, "missing_reason")?);
+    let _ = factors;
+    for i in 0..df.height() {
+        let (o, f) = (output[i].as_deref().unwrap_or(""), factor[i].as_deref().unwrap_or(""));
+        if missing[i] > 0 {
+            let note = missing_note(missing[i], total[i], mcase[i].as_deref(), mreason[i].as_deref());
+            rows.push(o, f, Vec::new(), total[i] - missing[i], Some(note));
+            continue;
+        }
+        if x_missing[i] > 0 {
+            rows.push(o, f, Vec::new(), total[i], Some("the levels are not numeric: compare the cases".into()));
+            continue;
+        }
+        let elasticity = match (slope[i], x0[i], y0[i]) {
+            (Some(s), Some(x), Some(y)) if y != 0.0 => Some(s * x / y),
+            _ => None,
+        };
+        let note = (elasticity.is_none()).then(|| "no elasticity: the base value of the output is 0".to_string());
+        rows.push(o, f, vec![("derivative", slope[i]), ("elasticity", elasticity)], total[i], note);
+    }
+    Ok(())
+}
+
+/// Morris: elementary effects along the trajectories, then mu, mu*, sigma per factor.
+fn morris(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult<()> {
+    let range = joined.clone().group_by([col("output")]).agg([(col("y").max() - col("y").min()).alias("range")]);
+    let ee = (col("y") - col("y").shift(lit(1)).over([col("output"), col("trajectory")])?) / col("delta");
+    let effects = joined
+        .sort(["output", "trajectory", "step"], Default::default())
+        .with_column(ee.alias("ee"))
+        .with_column(
+            pl::when(col("y").is_null())
+                .then(col("case_id"))
+                .otherwise(col("case_id").shift(lit(1)).over([col("output"), col("trajectory")])?)
+                .alias("blame_case"),
+        )
+        .with_column(
+            pl::when(col("y").is_null())
+                .then(col("reason"))
+                .otherwise(col("reason").shift(lit(1)).over([col("output"), col("trajectory")])?)
+                .alias("blame_reason"),
+        )
+        .filter(col("step").gt(lit(0)));
+    let df = effects
+        .group_by([col("output"), col("factor")])
+        .agg([
+            col("ee").mean().alias("mu"),
+            abs(col("ee")).mean().alias("mu_star"),
+            col("ee").std(1).alias("sigma"),
+            col("ee").is_null().sum().alias("missing"),
+            col("ee").len().alias("total"),
+            col("blame_case").filter(col("ee").is_null()).first().alias("missing_case"),
+            col("blame_reason").filter(col("ee").is_null()).first().alias("missing_reason"),
+            col("ee").drop_nulls().implode(false).alias("effects"),
+        ])
+        .join(range, [col("output")], [col("output")], pl::JoinArgs::new(pl::JoinType::Left))
+        .sort(["output", "factor"], Default::default())
+        .collect()?;
+    let (output, factor) = (strs(&df, "output")?, strs(&df, "factor")?);
+    let (mu, mu_star, sigma, range) =
+        (f64s(&df, "mu")?, f64s(&df, "mu_star")?, f64s(&df, "sigma")?, f64s(&df, "range")?);
+    let (missing, total) = (u32s(&df, "missing")?, u32s(&df, "total")?);
+    let (mcase, mreason) = (strs(&df, "missing_case")?, strs(&df, "missing_reason")?);
+    let effects = lists(&df, "effects")?;
+    let conf: Vec<f64> = effects
+        .par_iter()
+        .enumerate()
+        .map(|(i, e)| {
+            if e.len() < 2 {
+                return f64::NAN;
+            }
+            bootstrap(e.len(), seed ^ (i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15), |idx| {
+                idx.iter().map(|&j| e[j].abs()).sum::<f64>() / idx.len() as f64
+            })
+        })
+        .collect();
+    for i in 0..df.height() {
+        let (o, f) = (output[i].as_deref().unwrap_or(""), factor[i].as_deref().unwrap_or(""));
+        if missing[i] > 0 {
+            let note = format!(
+                "{} of {} elementary effects need a missing value{}",
+                missing[i],
+                total[i],
+                missing_note(0, 0, mcase[i].as_deref(), mreason[i].as_deref())
+                    .trim_start_matches("0 of 0 values missing")
+            );
+            rows.push(o, f, Vec::new(), total[i] - missing[i], Some(note));
+            continue;
+        }
+        let norm = |v: Option<f64>| match (v, range[i]) {
+            (Some(v), Some(r)) if r > 0.0 => Some(v / r),
+            (Some(_), Some(_)) => Some(0.0),
+            _ => None,
+        };
+        rows.push(
+            o,
+            f,
+            vec![
+                ("mu", mu[i]),
+                ("mu_star", mu_star[i]),
+                ("sigma", sigma[i]),
+                ("mu_star_conf", Some(conf[i])),
+                ("mu_star_normalised", norm(mu_star[i])),
+                ("sigma_normalised", norm(sigma[i])),
+            ],
+            total[i],
+            None,
+        );
+    }
+    Ok(())
+}
+
+/// Sobol': first-order and total indices from A, B and AB_i per output.
+fn sobol(joined: pl::LazyFrame, factors: &[String], rows: &mut Rows, seed: u64) -> pl::PolarsResult<()> {
+    // Centred on the mean over all N (k + 2) points (SALib's standardisation; the estimators
+    // are scale-free but S1 is not shift-free).
+    let centred = joined.with_column((col("y") - col("y").mean().over([col("output")])?).alias("yc"));
+    let health = centred
+        .clone()
+        .group_by([col("output")])
+        .agg([
+            col("y").is_null().sum().alias("missing"),
+            col("y").len().alias("total"),
+            col("case_id").n_unique().alias("cases"),
+            col("case_id").filter(col("y").is_null()).first().alias("missing_case"),
+            col("reason").filter(col("y").is_null()).first().alias("missing_reason"),
+        ])
+        .sort(["output"], Default::default())
+        .collect()?;
+    let pick = |m: &str, name: &str| {
+        centred.clone().filter(col("matrix").eq(lit(m))).select([col("output"), col("sample"), col("yc").alias(name)])
+    };
+    let ab = centred.clone().filter(col("matrix").eq(lit("AB"))).select([
+        col("output"),
+        col("sample"),
+        col("factor"),
+        col("yc").alias("fab"),
+    ]);
+    let keys = || [col("output"), col("sample")];
+    let df = ab
+        .join(pick("A", "fa"), keys(), keys(), pl::JoinArgs::new(pl::JoinType::Inner))
+        .join(pick("B", "fb"), keys(), keys(), pl::JoinArgs::new(pl::JoinType::Inner))
+        .sort(["output", "factor", "sample"], Default::default())
+        .group_by_stable([col("output"), col("factor")])
+        .agg([
+            (col("fb") * (col("fab") - col("fa"))).mean().alias("s1_num"),
+            ((col("fa") - col("fab")) * (col("fa") - col("fab"))).mean().alias("st_num"),
+            // Var([A; B]) (population) from the sums over both matrices.
+            ((col("fa") * col("fa") + col("fb") * col("fb")).sum()
+                / (col("fa").len() * lit(2u32)).cast(pl::DataType::Float64)
+                - ((col("fa").sum() + col("fb").sum()) / (col("fa").len() * lit(2u32)).cast(pl::DataType::Float64))
+                    * ((col("fa").sum() + col("fb").sum())
+                        / (col("fa").len() * lit(2u32)).cast(pl::DataType::Float64)))
+            .alias("v"),
+            col("fa").implode(false),
+            col("fb").implode(false),
+            col("fab").implode(false),
+        ])
+        .sort(["output", "factor"], Default::default())
+        .collect()?;
+    let (h_out, h_missing, h_total, h_cases) =
+        (strs(&health, "output")?, u32s(&health, "missing")?, u32s(&health, "total")?, u32s(&health, "cases")?);
+    let (h_case, h_reason) = (strs(&health, "missing_case")?, strs(&health, "missing_reason")?);
+    let (output, factor) = (strs(&df, "output")?, strs(&df, "factor")?);
+    let (s1n, stn, v) = (f64s(&df, "s1_num")?, f64s(&df, "st_num")?, f64s(&df, "v")?);
+    let (fa, fb, fab) = (lists(&df, "fa")?, lists(&df, "fb")?, lists(&df, "fab")?);
+    let confs: Vec<(f64, f64)> = (0..df.height())
+        .into_par_iter()
+        .map(|i| {
+            let (a, b, ab) = (&fa[i], &fb[i], &fab[i]);
+            let n = a.len();
+            if n < 2 {
+                return (f64::NAN, f64::NAN);
+            }
+            let var = |idx: &[usize]| {
+                let m = idx.iter().map(|&j| a[j] + b[j]).sum::<f64>() / (2 * idx.len()) as f64;
+                idx.iter().map(|&j| (a[j] - m).powi(2) + (b[j] - m).powi(2)).sum::<f64>() / (2 * idx.len()) as f64
+            };
+            let s = seed ^ (i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+            let s1 = bootstrap(n, s, |idx| {
+                idx.iter().map(|&j| b[j] * (ab[j] - a[j])).sum::<f64>() / idx.len() as f64 / var(idx)
+            });
+            let st = bootstrap(n, s.wrapping_add(1), |idx| {
+                idx.iter().map(|&j| (a[j] - ab[j]).powi(2)).sum::<f64>() / idx.len() as f64 / (2.0 * var(idx))
+            });
+            (s1, st)
+        })
+        .collect();
+    let _ = factors;
+    for i in 0..df.height() {
+        let (o, f) = (output[i].as_deref().unwrap_or(""), factor[i].as_deref().unwrap_or(""));
+        let h = h_out.iter().position(|x| x.as_deref() == Some(o)).expect("every output has its health row");
+        if h_missing[h] > 0 {
+            let note = format!(
+                "no Sobol' indices: the Saltelli design is coupled and {}",
+                missing_note(h_missing[h], h_total[h], h_case[h].as_deref(), h_reason[h].as_deref())
+            );
+            rows.push(o, f, Vec::new(), h_cases[h], Some(note));
+            continue;
+        }
+        let (s1, st) = match (s1n[i], stn[i], v[i]) {
+            (Some(a), Some(b), Some(v)) if v > 0.0 => (Some(a / v), Some(0.5 * b / v)),
+            _ => {
+                rows.push(o, f, Vec::new(), h_cases[h], Some("no Sobol' indices: the output does not vary".into()));
+                continue;
+            }
+        };
+        rows.push(
+            o,
+            f,
+            vec![("s1", s1), ("s1_conf", Some(confs[i].0)), ("st", st), ("st_conf", Some(confs[i].1))],
+            h_cases[h],
+            None,
+        );
+    }
+    Ok(())
+}
