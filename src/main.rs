@@ -678,6 +678,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 .take_while(|c| **c == "case_id" || **c == "case_index" || varied.iter().any(|v| v == *c))
                 .count();
             emit(|o| o.write_all(text.render(width).as_bytes()))?;
+            if let Some(ranked) = slabtrack::output::summary::ranking(&results)? {
+                let mut text = TextTable::from_frame(&ranked, if width.is_some() { 60 } else { usize::MAX });
+                text.keys = 2;
+                emit(|o| {
+                    writeln!(o, "\nsensitivity.parquet: factors per output, largest effect first")?;
+                    o.write_all(text.render(width).as_bytes())
+                })?;
+            }
         }
         Command::Compare { old, new, tolerance } => {
             let c = slabtrack::output::compare::compare(&old, &new, tolerance)?;

@@ -1473,3 +1473,100 @@ fn compare_reports_summaries_that_appear_or_vanish_with_the_reason() {
     assert!(msg.contains("summary receptance_peak2_status for the case: found -> none_in_window"), "{msg}");
     assert!(msg.lines().any(|l| l.starts_with("receptance_peak1_hz ")), "the peak both runs have is compared: {msg}");
 }
+
+/// A Morris study as a user runs it: the design and the indices are written, the indices
+/// agree with the elementary effects recomputed here from cases.parquet and design.parquet
+/// (1e-12), `study summary` ranks the factors, and a rerun takes every case from the cache.
+#[test]
+fn morris_study_writes_its_design_and_indices() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("m.yaml"),
+        "study: m\nanalyses:\n  track_stiffness: {first_seat: 55, last_seat: 67}\nsensitivity:\n  method: morris\n\
+         \x20 factors:\n    pads.stiffness: {from: 20 MN/m, to: 80 MN/m}\n    foundation.stiffness: {from: 25 MN/m^3, to: 400 MN/m^3, scale: log}\n\
+         \x20 trajectories: 3\n  levels: 4\n  seed: 5\ncases:\n  - {foundation.formulation: lumped}\n",
+    )
+    .unwrap();
+    let o = study(&["run", "m.yaml", "--out", "out"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let out = dir.path().join("out");
+    let cases = read(&out.join("cases.parquet"));
+    let design = read(&out.join("design.parquet"));
+    // 3 trajectories of 3 points, and the extra case beside the design.
+    assert_eq!(design.height(), 9);
+    assert!(cases.height() <= 10 && cases.height() >= 8, "{}", cases.height());
+    let s = read(&out.join("sensitivity.parquet"));
+    let pick = |df: &DataFrame, c: &str| df.column(c).unwrap().clone();
+    let (ids, k) = (pick(&cases, "case_id"), pick(&cases, "stiffness_mean_n_per_m"));
+    let y_of = |id: &str| -> f64 {
+        let i = (0..ids.len()).find(|&i| ids.str().unwrap().get(i) == Some(id)).unwrap();
+        k.f64().unwrap().get(i).unwrap()
+    };
+    let (did, dstep, dfac, ddelta) =
+        (pick(&design, "case_id"), pick(&design, "step"), pick(&design, "factor"), pick(&design, "delta"));
+    for factor in ["pads.stiffness", "foundation.stiffness"] {
+        let mut effects = Vec::new();
+        for i in 1..design.height() {
+            if dstep.i64().unwrap().get(i).unwrap() > 0 && dfac.str().unwrap().get(i) == Some(factor) {
+                let (a, b) = (did.str().unwrap().get(i - 1).unwrap(), did.str().unwrap().get(i).unwrap());
+                effects.push((y_of(b) - y_of(a)) / ddelta.f64().unwrap().get(i).unwrap());
+            }
+        }
+        assert_eq!(effects.len(), 3);
+        let mu_star = effects.iter().map(|e| e.abs()).sum::<f64>() / 3.0;
+        let row = (0..s.height())
+            .find(|&i| {
+                s.column("output").unwrap().str().unwrap().get(i) == Some("stiffness_mean_n_per_m")
+                    && s.column("factor").unwrap().str().unwrap().get(i) == Some(factor)
+            })
+            .unwrap();
+        let got = s.column("mu_star").unwrap().f64().unwrap().get(row).unwrap();
+        assert!((got - mu_star).abs() <= 1e-12 * mu_star, "{factor}: {got} vs {mu_star}");
+    }
+    let o = study(&["summary", "out", "--width", "0"], dir.path());
+    let summary = text(&o);
+    assert!(summary.contains("largest effect first") && summary.contains("mu*/range"), "{summary}");
+    let o = study(&["run", "m.yaml", "--out", "out"], dir.path());
+    assert!(text(&o).contains(&format!("{} from cache", cases.height())), "{}", text(&o));
+}
+
+/// Bad sensitivity blocks: each problem located with its path, all reported at once, before
+/// anything runs.
+#[test]
+fn sensitivity_block_errors_are_located() {
+    let head = "study: t\nanalyses: {track_stiffness: {}}\n";
+    let msg = bad(&format!(
+        "{head}sensitivity:\n  method: morris\n  factors:\n    pads.stifness: {{from: 1, to: 2}}\n    \
+         pads.damping: {{from: 20 kg, to: 30 kN s/m}}\n    foundation.stiffness: {{from: 4e8, to: 1e8}}\n    \
+         foundation.damping: {{from: 0, to: 1e5, scale: log}}\n  trajectories: 1\n  levels: 5\n  samples: 64\n"
+    ));
+    assert!(msg.contains("did you mean `pads.stiffness`"), "{msg}");
+    assert!(msg.contains("sensitivity.factors.pads.damping.from"), "{msg}");
+    assert!(msg.contains("sensitivity.factors.foundation.stiffness.to") && msg.contains("must be below"), "{msg}");
+    assert!(msg.contains("log scale needs positive ends"), "{msg}");
+    assert!(msg.contains("sensitivity.trajectories") && msg.contains("[2, 10000]"), "{msg}");
+    assert!(msg.contains("sensitivity.levels") && msg.contains("even"), "{msg}");
+    assert!(msg.contains("sensitivity.samples") && msg.contains("applies to method sobol only"), "{msg}");
+    let lines: Vec<&str> = msg.lines().filter(|l| l.contains(":line ")).collect();
+    assert_eq!(lines.len(), 7, "{msg}");
+    assert!(lines[0].contains("line 6") && lines[6].contains("line 12"), "in file order: {msg}");
+    let msg = bad(&format!(
+        "{head}grid:\n  pads.damping: [1, 2]\nsensitivity:\n  method: oat\n  factors: [pads.stiffness, foundation.formulation]\n"
+    ));
+    assert!(msg.contains("`grid`") && msg.contains("cannot be combined with `sensitivity:`"), "{msg}");
+    assert!(msg.contains("sensitivity.factors.foundation.formulation") && msg.contains("not real-valued"), "{msg}");
+    let msg =
+        bad(&format!("{head}sensitivity:\n  method: sobol\n  factors: {{pads.stiffness: {{from: 1e7, to: 1e8}}}}\n"));
+    assert!(msg.contains("sensitivity.samples") && msg.contains("missing"), "{msg}");
+    let msg = bad(&format!(
+        "{head}sensitivity:\n  method: oat\n  step: 10 %\n  factors: [foundation.random.cov]\nbase: {{foundation.random.cov: 0}}\n"
+    ));
+    assert!(msg.contains("base value is 0"), "{msg}");
+    let msg = bad(&format!("{head}sensitivity:\n  method: oat\n  step: 150 %\n  factors: [pads.stiffness]\n"));
+    assert!(msg.contains("sensitivity.step") && msg.contains("(0 %, 100 %)"), "{msg}");
+    let msg = bad(&format!("{head}sensitivity:\n  method: oat\n  factors: {{pads.stiffness: [40 MN/m, -1 MN/m]}}\n"));
+    assert!(
+        msg.contains("sensitivity.factors.pads.stiffness[1]") && msg.contains("outside the allowed range"),
+        "{msg}"
+    );
+}

@@ -15,6 +15,8 @@ mod low_speed_limits;
 mod modal_track2d;
 #[path = "verification/receptance_resonances.rs"]
 mod receptance_resonances;
+#[path = "verification/sensitivity_functions.rs"]
+mod sensitivity_functions;
 #[path = "verification/slab_fields.rs"]
 mod slab_fields;
 #[path = "verification/solid_cantilever.rs"]

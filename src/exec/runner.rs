@@ -19,7 +19,7 @@ use crate::output::Column;
 use crate::output::cache::{Cache, Cleanup, Damage, Entry};
 use crate::output::folder::{self, Access, FolderLock, Owner};
 use crate::output::{self, CaseOutput, Scalar, Table};
-use crate::study::design::{Matrix, Role};
+use crate::study::design::{Design, Matrix, Role};
 use crate::study::plan::{canonical, canonical_differences};
 use crate::study::{Case, Plan, PlannedDesign};
 use rayon::prelude::*;
@@ -531,7 +531,12 @@ fn case_record(case: &Case, result: &CaseResult) -> Vec<(String, Scalar)> {
 /// role in the design, its unit coordinates (`x_unit.<factor>`, Morris and Sobol') and values
 /// (`x.<factor>`, SI; empty for a choice).
 pub fn design_table(plan: &Plan, planned: &PlannedDesign) -> Table {
-    let d = &planned.design;
+    let ids: Vec<String> = planned.cases.iter().map(|&c| plan.cases[c].id.clone()).collect();
+    design_rows(&planned.design, &ids, &planned.cases)
+}
+
+/// The design table of `d` with the case id and index of each point.
+fn design_rows(d: &Design, case_ids: &[String], case_indices: &[usize]) -> Table {
     let n = d.points.len();
     let number = |v: &Value| match v {
         Value::Real(x) => Some(*x),
@@ -541,8 +546,8 @@ pub fn design_table(plan: &Plan, planned: &PlannedDesign) -> Table {
     let name = |i: Option<usize>| i.map(|i| d.factors[i].clone());
     let mut t = Table::default()
         .i64("point", (0..n as i64).collect())
-        .str("case_id", planned.cases.iter().map(|&c| plan.cases[c].id.clone()).collect())
-        .i64("case_index", planned.cases.iter().map(|&c| c as i64).collect())
+        .str("case_id", case_ids.to_vec())
+        .i64("case_index", case_indices.iter().map(|&c| c as i64).collect())
         .str("method", vec![d.method.name().to_string(); n]);
     let roles = d.points.iter().map(|p| p.role);
     match d.method {
@@ -606,6 +611,35 @@ pub fn design_table(plan: &Plan, planned: &PlannedDesign) -> Table {
         t = t.with(&format!("x.{f}"), Column::F64(d.points.iter().map(|p| number(&p.values[i])).collect()));
     }
     t
+}
+
+/// A design evaluated outside a study (a test function, another program's model): `f` gives
+/// the outputs `names` at each point's values; returns the design table, a cases table (one
+/// case per point, ids `p<point>`) and the indices, as a study would write them.
+pub fn evaluate_design(
+    d: &Design,
+    names: &[&str],
+    f: impl Fn(&[Value]) -> Vec<f64>,
+    seed: u64,
+) -> Result<(Table, Table, output::sensitivity::Indices)> {
+    let ids: Vec<String> = (0..d.points.len()).map(|i| format!("p{i}")).collect();
+    let indices: Vec<usize> = (0..d.points.len()).collect();
+    let design = design_rows(d, &ids, &indices);
+    let records: Vec<Vec<(String, Scalar)>> = d
+        .points
+        .iter()
+        .zip(&ids)
+        .map(|(p, id)| {
+            let mut rec =
+                vec![("case_id".to_string(), Scalar::Str(id.clone())), ("status".into(), Scalar::Str("ok".into()))];
+            rec.push(("error".into(), Scalar::Null));
+            rec.extend(names.iter().zip(f(&p.values)).map(|(n, y)| (n.to_string(), Scalar::F64(y))));
+            rec
+        })
+        .collect();
+    let cases = Table::from_records(&records);
+    let idx = output::sensitivity::indices(&design, &cases, None, seed, Path::new("sensitivity.parquet"))?;
+    Ok((design, cases, idx))
 }
 
 /// Writes the tables; returns the requested sensitivity outputs that are not summaries.

@@ -258,9 +258,9 @@ pub fn indices(design: &Table, cases: &Table, outputs: Option<&[String]>, seed: 
         let values = long_values(&cases_lf, &names, cases).map_err(fail)?;
         let joined = design_lf.join(values, [col("case_id")], [col("case_id")], pl::JoinArgs::new(pl::JoinType::Inner));
         match method.as_str() {
-            "oat" => oat(joined, &factors, &mut rows).map_err(fail)?,
+            "oat" => oat(joined, &mut rows).map_err(fail)?,
             "morris" => morris(joined, &mut rows, seed).map_err(fail)?,
-            "sobol" => sobol(joined, &factors, &mut rows, seed).map_err(fail)?,
+            "sobol" => sobol(joined, &mut rows, seed).map_err(fail)?,
             _ => {}
         }
     }
@@ -268,7 +268,7 @@ pub fn indices(design: &Table, cases: &Table, outputs: Option<&[String]>, seed: 
 }
 
 /// One-at-a-time: per (output, factor), the slope through the levels and the base point.
-fn oat(joined: pl::LazyFrame, factors: &[String], rows: &mut Rows) -> pl::PolarsResult<()> {
+fn oat(joined: pl::LazyFrame, rows: &mut Rows) -> pl::PolarsResult<()> {
     let centre = joined.clone().filter(col("factor").is_null()).select([
         col("output"),
         col("y").alias("y0"),
@@ -320,7 +320,6 @@ fn oat(joined: pl::LazyFrame, factors: &[String], rows: &mut Rows) -> pl::Polars
     let (slope, x0, y0) = (f64s(&df, "slope")?, f64s(&df, "x0")?, f64s(&df, "y0")?);
     let (missing, total, x_missing) = (u32s(&df, "missing")?, u32s(&df, "total")?, u32s(&df, "x_missing")?);
     let (mcase, mreason) = (strs(&df, "missing_case")?, strs(&df, "missing_reason")?);
-    let _ = factors;
     for i in 0..df.height() {
         let (o, f) = (output[i].as_deref().unwrap_or(""), factor[i].as_deref().unwrap_or(""));
         if missing[i] > 0 {
@@ -361,6 +360,7 @@ fn morris(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult
                 .otherwise(col("reason").shift(lit(1)).over([col("output"), col("trajectory")])?)
                 .alias("blame_reason"),
         )
+        .with_column(col("case_id").shift(lit(1)).over([col("output"), col("trajectory")])?.alias("previous_case"))
         .filter(col("step").gt(lit(0)));
     let df = effects
         .group_by([col("output"), col("factor")])
@@ -373,6 +373,8 @@ fn morris(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult
             col("blame_case").filter(col("ee").is_null()).first().alias("missing_case"),
             col("blame_reason").filter(col("ee").is_null()).first().alias("missing_reason"),
             col("ee").drop_nulls().implode(false).alias("effects"),
+            col("case_id").filter(col("ee").is_not_null()).implode(false).alias("cases"),
+            col("previous_case").filter(col("ee").is_not_null()).implode(false).alias("previous_cases"),
         ])
         .join(range, [col("output")], [col("output")], pl::JoinArgs::new(pl::JoinType::Left))
         .sort(["output", "factor"], Default::default())
@@ -383,6 +385,21 @@ fn morris(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult
     let (missing, total) = (u32s(&df, "missing")?, u32s(&df, "total")?);
     let (mcase, mreason) = (strs(&df, "missing_case")?, strs(&df, "missing_reason")?);
     let effects = lists(&df, "effects")?;
+    // Cases behind the effects: both ends of each step (shared ends counted once).
+    let used: Vec<u32> = {
+        let (a, b) = (df.column("cases")?.list()?.clone(), df.column("previous_cases")?.list()?.clone());
+        (0..df.height())
+            .map(|i| {
+                let mut ids = std::collections::HashSet::new();
+                for l in [&a, &b] {
+                    if let Some(s) = l.get_as_series(i) {
+                        ids.extend(s.str()?.iter().flatten().map(String::from));
+                    }
+                }
+                Ok(ids.len() as u32)
+            })
+            .collect::<pl::PolarsResult<_>>()?
+    };
     let conf: Vec<f64> = effects
         .par_iter()
         .enumerate()
@@ -405,7 +422,7 @@ fn morris(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult
                 missing_note(0, 0, mcase[i].as_deref(), mreason[i].as_deref())
                     .trim_start_matches("0 of 0 values missing")
             );
-            rows.push(o, f, Vec::new(), total[i] - missing[i], Some(note));
+            rows.push(o, f, Vec::new(), used[i], Some(note));
             continue;
         }
         let norm = |v: Option<f64>| match (v, range[i]) {
@@ -424,7 +441,7 @@ fn morris(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult
                 ("mu_star_normalised", norm(mu_star[i])),
                 ("sigma_normalised", norm(sigma[i])),
             ],
-            total[i],
+            used[i],
             None,
         );
     }
@@ -432,7 +449,7 @@ fn morris(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult
 }
 
 /// Sobol': first-order and total indices from A, B and AB_i per output.
-fn sobol(joined: pl::LazyFrame, factors: &[String], rows: &mut Rows, seed: u64) -> pl::PolarsResult<()> {
+fn sobol(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult<()> {
     // Centred on the mean over all N (k + 2) points (SALib's standardisation; the estimators
     // are scale-free but S1 is not shift-free).
     let centred = joined.with_column((col("y") - col("y").mean().over([col("output")])?).alias("yc"));
@@ -507,7 +524,6 @@ fn sobol(joined: pl::LazyFrame, factors: &[String], rows: &mut Rows, seed: u64) 
             (s1, st)
         })
         .collect();
-    let _ = factors;
     for i in 0..df.height() {
         let (o, f) = (output[i].as_deref().unwrap_or(""), factor[i].as_deref().unwrap_or(""));
         let h = h_out.iter().position(|x| x.as_deref() == Some(o)).expect("every output has its health row");

@@ -34,3 +34,44 @@ pub fn varied_paths(dir: &Path) -> Result<Vec<String>> {
     })?;
     Ok(json["varied"].as_array().into_iter().flatten().filter_map(|v| v.as_str().map(String::from)).collect())
 }
+
+/// The ranking of a sensitivity study's factors per output, largest effect first (from its
+/// `sensitivity.parquet`; `None` for a study without a design): one-at-a-time by |elasticity|,
+/// Morris by mu* over the output's range, Sobol' by the total index; rows without an index
+/// (their note says why) last.
+pub fn ranking(dir: &Path) -> Result<Option<pl::DataFrame>> {
+    use pl::{IntoLazy, col, lit};
+    let path = dir.join("sensitivity.parquet");
+    if !path.exists() {
+        return Ok(None);
+    }
+    let fail = |cause: TableCause| Error::Table { action: "read", path: path.clone(), cause };
+    let file = std::fs::File::open(&path).map_err(super::files::io("read", &path))?;
+    let df = pl::ParquetReader::new(file).finish().map_err(|e| fail(e.into()))?;
+    let abs = |e: pl::Expr| pl::when(e.clone().lt(lit(0.0))).then(-e.clone()).otherwise(e);
+    let effect = pl::when(col("method").eq(lit("oat")))
+        .then(abs(col("elasticity")))
+        .when(col("method").eq(lit("morris")))
+        .then(col("mu_star_normalised"))
+        .otherwise(col("st"));
+    let (index, shown): (&str, Vec<pl::Expr>) =
+        match df.column("method").ok().and_then(|m| m.str().ok()?.get(0).map(String::from)).as_deref() {
+            Some("oat") => ("|elasticity|", vec![col("elasticity"), col("derivative"), col("factor_unit")]),
+            Some("morris") => ("mu*/range", vec![col("mu_star"), col("sigma"), col("mu_star_conf")]),
+            _ => ("ST", vec![col("s1"), col("s1_conf"), col("st_conf")]),
+        };
+    let mut select = vec![col("output"), col("factor"), col("effect").alias(index)];
+    select.extend(shown);
+    select.extend([col("n_cases"), col("note")]);
+    let ranked = df
+        .lazy()
+        .with_column(effect.alias("effect"))
+        .sort_by_exprs(
+            [col("output"), col("effect")],
+            pl::SortMultipleOptions::default().with_order_descending_multi([false, true]).with_nulls_last(true),
+        )
+        .select(select)
+        .collect()
+        .map_err(|e| fail(e.into()))?;
+    Ok(Some(ranked))
+}

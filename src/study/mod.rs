@@ -43,7 +43,10 @@ pub fn load_str(
     let read_cleanly = issues.is_empty();
     match plan::plan(&spec, &files, memory_bytes) {
         Ok(plan) if read_cleanly => Ok(plan),
-        Ok(_) => Err(Error::Spec { file: file.to_path_buf(), issues }),
+        Ok(_) => {
+            issues.sort_by_key(|i| (i.span.line, i.span.column));
+            Err(Error::Spec { file: file.to_path_buf(), issues })
+        }
         Err(more) => {
             issues.extend(more.into_iter().filter(|i| read_cleanly || !i.message.starts_with("duplicate of case")));
             issues.sort_by_key(|i| (i.span.line, i.span.column));
