@@ -192,9 +192,22 @@ enum Command {
     Compare {
         old: PathBuf,
         new: PathBuf,
-        /// Relative change below which a summary counts as unchanged.
-        #[arg(long, default_value_t = 1e-9)]
-        tolerance: f64,
+        /// Relative change up to which a summary counts as unchanged (default: the study's
+        /// `compare: {relative}`, else 1e-9).
+        #[arg(long)]
+        tolerance: Option<f64>,
+        /// Absolute change up to which a summary counts as unchanged, in its unit (default:
+        /// the study's `compare: {absolute}`, else 0).
+        #[arg(long)]
+        absolute: Option<f64>,
+        /// Tolerance of one output or of a prefix ending in `*`: OUTPUT=RELATIVE[,ABSOLUTE]
+        /// (repeatable; after the study's own).
+        #[arg(long = "tol", value_name = "OUTPUT=REL[,ABS]")]
+        tol: Vec<String>,
+        /// Also write the comparison as JSON to this file (`-`: standard output, instead of
+        /// the text).
+        #[arg(long, value_name = "FILE")]
+        json: Option<PathBuf>,
     },
     /// Print the case table of a finished study (a results folder). A table wider than the
     /// terminal is printed in blocks of columns, each repeating the case and the varied
@@ -281,8 +294,14 @@ fn finish(plan: &Plan, report: &StudyReport, quiet: bool) -> ExitCode {
 fn print_comparison(
     o: &mut dyn Write,
     c: &slabtrack::output::compare::Comparison,
-    tolerance: f64,
+    t: &slabtrack::output::compare::Tolerances,
 ) -> std::io::Result<()> {
+    let tolerance = t.relative;
+    let bounds = if t.absolute > 0.0 || !t.outputs.is_empty() {
+        format!(" (or the absolute and per-output bounds: {} given)", t.outputs.len())
+    } else {
+        String::new()
+    };
     writeln!(
         o,
         "{} case(s) matched on the varied parameters; {} only in the old run, {} only in the new",
@@ -319,20 +338,32 @@ fn print_comparison(
     }
     if c.changes.is_empty() {
         return if c.presence.is_empty() && c.text.is_empty() {
-            writeln!(o, "no summary changed by more than {tolerance:e} (relative)")
+            writeln!(o, "no summary changed by more than {tolerance:e} (relative){bounds}")
         } else {
-            writeln!(o, "no value present in both runs changed by more than {tolerance:e} (relative)")
+            writeln!(o, "no value present in both runs changed by more than {tolerance:e} (relative){bounds}")
         };
     }
-    let mut t = TextTable::new(
-        &["summary", "max change", "old", "new", "case"],
-        &[Align::Left, Align::Right, Align::Right, Align::Right, Align::Left],
+    let mut table = TextTable::new(
+        &["summary", "max change", "old", "new", "tolerance", "case"],
+        &[Align::Left, Align::Right, Align::Right, Align::Right, Align::Right, Align::Left],
     );
     let show = |v: Option<f64>| v.map_or("null".to_string(), |x| format!("{x:.6e}"));
     for ch in &c.changes {
-        t.push(vec![ch.column.clone(), format!("{:.3e}", ch.relative), show(ch.old), show(ch.new), ch.case.clone()]);
+        let tol = if ch.tolerance.1 > 0.0 {
+            format!("{:.0e} or {:.3e}", ch.tolerance.0, ch.tolerance.1)
+        } else {
+            format!("{:.0e}", ch.tolerance.0)
+        };
+        table.push(vec![
+            ch.column.clone(),
+            format!("{:.3e}", ch.relative),
+            show(ch.old),
+            show(ch.new),
+            tol,
+            ch.case.clone(),
+        ]);
     }
-    o.write_all(t.render(None).as_bytes())
+    o.write_all(table.render(None).as_bytes())
 }
 
 fn print_params(o: &mut dyn Write) -> std::io::Result<()> {
@@ -687,9 +718,25 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 })?;
             }
         }
-        Command::Compare { old, new, tolerance } => {
-            let c = slabtrack::output::compare::compare(&old, &new, tolerance)?;
-            emit(|o| print_comparison(o, &c, tolerance))?;
+        Command::Compare { old, new, tolerance, absolute, tol, json } => {
+            use slabtrack::output::compare::{Tolerances, compare, recorded_tolerances, to_json};
+            let mut t: Tolerances = recorded_tolerances(&new)?;
+            t.relative = tolerance.unwrap_or(t.relative);
+            t.absolute = absolute.unwrap_or(t.absolute);
+            for entry in &tol {
+                t.outputs.push(Tolerances::parse_entry(entry).map_err(|m| Failure::Usage(format!("--tol {m}")))?);
+            }
+            let c = compare(&old, &new, &t)?;
+            match json.as_deref() {
+                Some(p) if p == Path::new("-") => {
+                    emit(|o| writeln!(o, "{}", serde_json::to_string_pretty(&to_json(&c)).unwrap_or_default()))?
+                }
+                Some(p) => {
+                    slabtrack::output::files::write_json(p, &to_json(&c))?;
+                    emit(|o| print_comparison(o, &c, &t))?;
+                }
+                None => emit(|o| print_comparison(o, &c, &t))?,
+            }
             return Ok(if c.identical() { ExitCode::SUCCESS } else { ExitCode::from(CASES_FAILED) });
         }
         Command::Collect { spec, out, overwrite } => {

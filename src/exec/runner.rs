@@ -629,9 +629,13 @@ pub fn evaluate_design(
         .points
         .iter()
         .zip(&ids)
-        .map(|(p, id)| {
-            let mut rec =
-                vec![("case_id".to_string(), Scalar::Str(id.clone())), ("status".into(), Scalar::Str("ok".into()))];
+        .enumerate()
+        .map(|(i, (p, id))| {
+            let mut rec = vec![
+                ("case_id".to_string(), Scalar::Str(id.clone())),
+                ("case_index".to_string(), Scalar::I64(i as i64)),
+                ("status".into(), Scalar::Str("ok".into())),
+            ];
             rec.push(("error".into(), Scalar::Null));
             rec.extend(names.iter().zip(f(&p.values)).map(|(n, y)| (n.to_string(), Scalar::F64(y))));
             rec
@@ -718,6 +722,10 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
     let manifest = serde_json::json!({
         "tool": "slabtrack", "study": plan.name, "provenance": provenance, "varied": plan.varied_paths,
         "tables": written, "drawings": drawings, "cases": cases, "sensitivity": sensitivity,
+        "compare": plan.compare.as_ref().map(|c| serde_json::json!({
+            "relative": c.relative, "absolute": c.absolute,
+            "outputs": c.outputs.iter().map(|(o, r, a)| serde_json::json!({"output": o, "relative": r, "absolute": a})).collect::<Vec<_>>(),
+        })),
     });
     output::files::write_json(&dir.join("manifest.json"), &manifest)?;
     Ok(unknown)

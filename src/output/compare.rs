@@ -10,6 +10,62 @@ use crate::model::schema::PARAMS;
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
+/// When a summary counts as changed: |new - old| > max(absolute, relative max(|old|, |new|)),
+/// with a default and per-output bounds (an output name, or a prefix ending in `*`; the last
+/// matching entry wins).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tolerances {
+    pub relative: f64,
+    pub absolute: f64,
+    /// (output or `prefix*`, relative, absolute); `None` keeps the default.
+    pub outputs: Vec<(String, Option<f64>, Option<f64>)>,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Tolerances { relative: 1e-9, absolute: 0.0, outputs: Vec::new() }
+    }
+}
+
+impl Tolerances {
+    /// (relative, absolute) for one summary column.
+    pub fn of(&self, column: &str) -> (f64, f64) {
+        let mut t = (self.relative, self.absolute);
+        for (pattern, r, a) in &self.outputs {
+            let hit = match pattern.strip_suffix('*') {
+                Some(prefix) => column.starts_with(prefix),
+                None => column == pattern,
+            };
+            if hit {
+                t = (r.unwrap_or(t.0), a.unwrap_or(t.1));
+            }
+        }
+        t
+    }
+
+    /// Reads `name=REL` or `name=REL,ABS` (either may be empty): a command-line entry.
+    pub fn parse_entry(text: &str) -> std::result::Result<(String, Option<f64>, Option<f64>), String> {
+        let (name, bounds) = text
+            .split_once('=')
+            .ok_or_else(|| format!("`{text}`: expected OUTPUT=RELATIVE[,ABSOLUTE], e.g. receptance_*=1e-3,0.5"))?;
+        let (r, a) = bounds.split_once(',').unwrap_or((bounds, ""));
+        let number = |s: &str| -> std::result::Result<Option<f64>, String> {
+            let s = s.trim();
+            if s.is_empty() {
+                return Ok(None);
+            }
+            match s.parse::<f64>() {
+                Ok(v) if v >= 0.0 && v.is_finite() => Ok(Some(v)),
+                _ => Err(format!("`{text}`: `{s}` is not a non-negative number")),
+            }
+        };
+        if name.trim().is_empty() {
+            return Err(format!("`{text}`: no output name before `=`"));
+        }
+        Ok((name.trim().to_string(), number(r)?, number(a)?))
+    }
+}
+
 /// The largest change of one summary column over the matched cases where both runs have a
 /// value (a value that appears or disappears is a [`Presence`]).
 #[derive(Debug, Clone, PartialEq)]
@@ -17,6 +73,10 @@ pub struct Change {
     pub column: String,
     /// |new - old| / max(|old|, |new|).
     pub relative: f64,
+    /// |new - old|.
+    pub absolute: f64,
+    /// The bounds it exceeded (relative, absolute).
+    pub tolerance: (f64, f64),
     /// The case where it is largest, by its varied parameters.
     pub case: String,
     pub old: Option<f64>,
@@ -96,7 +156,7 @@ fn is_summary(name: &str) -> bool {
     !PARAMS.iter().any(|p| p.path == name) && !["case_id", "case_index", "elapsed_s", "status", "error"].contains(&name)
 }
 
-pub fn compare(old_dir: &Path, new_dir: &Path, tolerance: f64) -> Result<Comparison> {
+pub fn compare(old_dir: &Path, new_dir: &Path, tolerances: &Tolerances) -> Result<Comparison> {
     let (old, new) = (parquet::read(&old_dir.join("cases.parquet"))?, parquet::read(&new_dir.join("cases.parquet"))?);
     let keys = super::summary::varied_paths(new_dir)?;
     let column = |t: &Table, name: &str| t.columns.iter().find(|(n, _)| n == name).map(|(_, c)| c.clone());
@@ -147,24 +207,74 @@ pub fn compare(old_dir: &Path, new_dir: &Path, tolerance: f64) -> Result<Compari
             column(t, &format!("{base}_status")).map(|c| cell(&c, row))
         };
         let mut worst: Option<Change> = None;
+        let (rel_tol, abs_tol) = tolerances.of(name);
         for &(k, o, n) in &pairs {
             let (Some(x), Some(y)) = (number(&a, o), number(b, n)) else { break };
-            let relative = match (x, y) {
-                (Some(x), Some(y)) if x == y => 0.0,
-                (Some(x), Some(y)) => (y - x).abs() / x.abs().max(y.abs()),
-                (None, None) => 0.0,
+            let (relative, absolute) = match (x, y) {
+                (Some(x), Some(y)) if x == y => (0.0, 0.0),
+                (Some(x), Some(y)) => ((y - x).abs() / x.abs().max(y.abs()), (y - x).abs()),
+                (None, None) => (0.0, 0.0),
                 (Some(_), None) | (None, Some(_)) => {
                     let reason = if y.is_none() { status(&new, n) } else { status(&old, o) };
                     out.presence.push(Presence { column: name.clone(), case: k.clone(), old: x, new: y, reason });
                     continue;
                 }
             };
-            if relative > tolerance && worst.as_ref().is_none_or(|w| relative > w.relative) {
-                worst = Some(Change { column: name.clone(), relative, case: k.clone(), old: x, new: y });
+            let beyond = absolute > abs_tol && relative > rel_tol;
+            if beyond && worst.as_ref().is_none_or(|w| relative > w.relative) {
+                let tolerance = (rel_tol, abs_tol);
+                worst = Some(Change { column: name.clone(), relative, absolute, tolerance, case: k.clone(), old: x, new: y });
             }
         }
         out.changes.extend(worst);
     }
     out.changes.sort_by(|a, b| b.relative.total_cmp(&a.relative));
     Ok(out)
+}
+
+/// The tolerances a study's run recorded (`compare:` in its study file, kept in
+/// `manifest.json`), or the defaults.
+pub fn recorded_tolerances(dir: &Path) -> Result<Tolerances> {
+    let path = dir.join("manifest.json");
+    let text = std::fs::read_to_string(&path).map_err(super::files::io("read", &path))?;
+    let json: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| super::error::Error::Table { action: "read", path: path.clone(), cause: e.into() })?;
+    let c = &json["compare"];
+    let mut t = Tolerances::default();
+    if let Some(r) = c["relative"].as_f64() {
+        t.relative = r;
+    }
+    if let Some(a) = c["absolute"].as_f64() {
+        t.absolute = a;
+    }
+    if let Some(outputs) = c["outputs"].as_array() {
+        for o in outputs {
+            if let Some(name) = o["output"].as_str() {
+                t.outputs.push((name.to_string(), o["relative"].as_f64(), o["absolute"].as_f64()));
+            }
+        }
+    }
+    Ok(t)
+}
+
+/// The comparison as JSON, for scripts (the nightly job).
+pub fn to_json(c: &Comparison) -> serde_json::Value {
+    let num = |v: Option<f64>| v.map_or(serde_json::Value::Null, |x| serde_json::json!(x));
+    serde_json::json!({
+        "identical": c.identical(),
+        "matched": c.matched,
+        "only_old": c.only_old,
+        "only_new": c.only_new,
+        "parameters": c.parameters.iter().map(|(p, a, b)| serde_json::json!({"path": p, "old": a, "new": b})).collect::<Vec<_>>(),
+        "status": c.status.iter().map(|(k, a, b)| serde_json::json!({"case": k, "old": a, "new": b})).collect::<Vec<_>>(),
+        "changes": c.changes.iter().map(|ch| serde_json::json!({
+            "output": ch.column, "case": ch.case, "old": num(ch.old), "new": num(ch.new),
+            "relative": ch.relative, "absolute": ch.absolute,
+            "relative_tolerance": ch.tolerance.0, "absolute_tolerance": ch.tolerance.1,
+        })).collect::<Vec<_>>(),
+        "presence": c.presence.iter().map(|p| serde_json::json!({
+            "output": p.column, "case": p.case, "old": num(p.old), "new": num(p.new), "reason": p.reason,
+        })).collect::<Vec<_>>(),
+        "text": c.text.iter().map(|t| serde_json::json!({"output": t.column, "case": t.case, "old": t.old, "new": t.new})).collect::<Vec<_>>(),
+    })
 }

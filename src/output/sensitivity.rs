@@ -9,12 +9,14 @@
 //!   Delta_k along each trajectory (Delta_k the signed unit step of the factor changed at step
 //!   k), mu = mean EE, mu* = mean |EE|, sigma = std EE (n - 1), in the output's unit per unit
 //!   of the normalised factor, and mu*, sigma divided by the output's range over the design.
-//!   The confidence half-width of mu* is 1.96 times the standard deviation of mu* over 1000
-//!   bootstrap resamples of the effects (SALib's convention, Herman & Usher, JOSS 2 (2017) 97).
+//!   The confidence half-width of mu* is 1.96 times its bootstrap standard error, in closed form
+//!   (the limit of infinitely many resamples of the r effects: s / sqrt(r), s the population
+//!   standard deviation of |EE|), where SALib (Herman & Usher, JOSS 2 (2017) 97) draws 100.
 //! - Sobol' (Saltelli et al. 2010): with y centred on its mean over all N (k + 2) points and
 //!   V = Var([y_A; y_B]), S1_i = mean(y_B (y_ABi - y_A)) / V (Saltelli 2010, Table 2 (b)) and
 //!   ST_i = mean((y_A - y_ABi)^2) / (2 V) (Jansen 1999), with bootstrap confidence half-widths
-//!   over the N samples (1.96 standard deviations of 1000 resamples).
+//!   over the N samples (1.96 standard deviations of 100 resamples, each shared by every factor
+//!   and both indices, as in SALib).
 //!
 //! A missing value (a failed case, or a summary its case could not find) never disappears: a
 //! one-at-a-time or Morris index that needs it is left empty and its note says how many values
@@ -30,8 +32,8 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use std::path::Path;
 
-/// Bootstrap resamples for the confidence half-widths.
-const RESAMPLES: usize = 1000;
+/// Bootstrap resamples for the Sobol' confidence half-widths (SALib's default).
+const RESAMPLES: usize = 100;
 /// Standard normal quantile of 0.975: half-widths of 95 % intervals.
 const Z95: f64 = 1.959_963_984_540_054;
 
@@ -97,7 +99,8 @@ fn missing_note(missing: u32, total: u32, first_case: Option<&str>, first_reason
 fn long_values(cases: &pl::LazyFrame, names: &[String], table: &Table) -> pl::PolarsResult<pl::LazyFrame> {
     let parts: Vec<pl::LazyFrame> = names
         .iter()
-        .map(|name| {
+        .enumerate()
+        .map(|(id, name)| {
             let base = name.strip_suffix("_hz").or_else(|| name.strip_suffix("_m_per_n"));
             let own_status = base
                 .map(|b| format!("{b}_status"))
@@ -112,8 +115,8 @@ fn long_values(cases: &pl::LazyFrame, names: &[String], table: &Table) -> pl::Po
                 .otherwise(pl::when(col(name.as_str()).is_null()).then(status_reason).otherwise(lit(pl::NULL)))
                 .cast(pl::DataType::String);
             cases.clone().select([
-                col("case_id"),
-                lit(name.as_str()).alias("output"),
+                col("case_index"),
+                lit(id as i64).alias("output"),
                 pl::when(col("status").eq(lit("ok")))
                     .then(col(name.as_str()).cast(pl::DataType::Float64))
                     .otherwise(lit(pl::NULL).cast(pl::DataType::Float64))
@@ -149,6 +152,30 @@ fn lists(df: &pl::DataFrame, name: &str) -> pl::PolarsResult<Vec<Vec<f64>>> {
             })
         })
         .collect()
+}
+
+/// The names behind the integer keys of the frames: outputs and factors by index.
+struct Names<'a> {
+    outputs: &'a [String],
+    factors: &'a [String],
+}
+
+impl Names<'_> {
+    fn lookup(df: &pl::DataFrame, column: &str, names: &[String]) -> pl::PolarsResult<Vec<Option<String>>> {
+        Ok(df
+            .column(column)?
+            .cast(&pl::DataType::Int64)?
+            .i64()?
+            .iter()
+            .map(|i| i.and_then(|i| names.get(i as usize).cloned()))
+            .collect())
+    }
+    fn output(&self, df: &pl::DataFrame) -> pl::PolarsResult<Vec<Option<String>>> {
+        Self::lookup(df, "output", self.outputs)
+    }
+    fn factor(&self, df: &pl::DataFrame) -> pl::PolarsResult<Vec<Option<String>>> {
+        Self::lookup(df, "factor", self.factors)
+    }
 }
 
 /// Rows of the output table, built column by column.
@@ -212,22 +239,6 @@ impl Rows {
     }
 }
 
-/// Half-width of the 95 % interval of `statistic` over bootstrap resamples (with replacement)
-/// of `n` items, seeded.
-fn bootstrap(n: usize, seed: u64, statistic: impl Fn(&[usize]) -> f64) -> f64 {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut idx = vec![0usize; n];
-    let samples: Vec<f64> = (0..RESAMPLES)
-        .map(|_| {
-            idx.iter_mut().for_each(|i| *i = rng.random_range(0..n));
-            statistic(&idx)
-        })
-        .collect();
-    let mean = samples.iter().sum::<f64>() / samples.len() as f64;
-    let var = samples.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / (samples.len() - 1) as f64;
-    Z95 * var.sqrt()
-}
-
 /// The indices of a study's design (`design`, as written to `design.parquet`) for the
 /// summaries of `cases` (the `cases.parquet` table): `outputs` or, by default, every numeric
 /// summary. `seed` seeds the bootstrap; `path` names the table in errors.
@@ -253,14 +264,45 @@ pub fn indices(design: &Table, cases: &Table, outputs: Option<&[String]>, seed: 
         }
     }
     if !names.is_empty() {
-        let design_lf = frame(design).map_err(fail)?.lazy();
+        // Integer keys for the joins and group-bys: the factor's index and the matrix.
+        let text = |name: &str| match design.columns.iter().find(|(n, _)| n == name) {
+            Some((_, Column::Str(v))) => v.clone(),
+            _ => vec![None; design.rows()],
+        };
+        let factor_id: Vec<Option<i64>> = text("factor")
+            .iter()
+            .map(|f| f.as_ref().and_then(|f| factors.iter().position(|g| g == f)).map(|i| i as i64))
+            .collect();
+        let matrix_id: Vec<Option<i64>> = text("matrix")
+            .iter()
+            .map(|m| m.as_deref().map(|m| match m {
+                "A" => 0,
+                "B" => 1,
+                _ => 2,
+            }))
+            .collect();
+        let mut keyed = design.clone();
+        keyed.columns.retain(|(n, _)| n != "factor" && n != "matrix");
+        let keyed = keyed.with("factor", Column::I64(factor_id)).with("matrix", Column::I64(matrix_id));
+        let design_lf = frame(&keyed).map_err(fail)?.lazy();
         let cases_lf = frame(cases).map_err(fail)?.lazy();
         let values = long_values(&cases_lf, &names, cases).map_err(fail)?;
-        let joined = design_lf.join(values, [col("case_id")], [col("case_id")], pl::JoinArgs::new(pl::JoinType::Inner));
+        // Only the design columns the method reads travel through the joins (integer keys).
+        let keep: &[&str] = match method.as_str() {
+            "oat" => &["case_index", "factor", "x", "x0"],
+            "morris" => &["point", "case_index", "trajectory", "step", "factor", "delta"],
+            _ => &["case_index", "matrix", "sample", "factor"],
+        };
+        let design_lf = design_lf.select(keep.iter().map(|c| col(*c)).collect::<Vec<_>>());
+        let join = |d: pl::LazyFrame| {
+            d.join(values.clone(), [col("case_index")], [col("case_index")], pl::JoinArgs::new(pl::JoinType::Inner))
+        };
         match method.as_str() {
-            "oat" => oat(joined, &mut rows).map_err(fail)?,
-            "morris" => morris(joined, &mut rows, seed).map_err(fail)?,
-            "sobol" => sobol(joined, &mut rows, seed).map_err(fail)?,
+            "oat" => oat(join(design_lf), &Names { outputs: &names, factors: &factors }, &mut rows).map_err(fail)?,
+            "morris" => morris(design_lf, values.clone(), &Names { outputs: &names, factors: &factors }, &mut rows)
+                .map_err(fail)?,
+            "sobol" => sobol(join(design_lf), &Names { outputs: &names, factors: &factors }, &mut rows, seed)
+                .map_err(fail)?,
             _ => {}
         }
     }
@@ -268,11 +310,11 @@ pub fn indices(design: &Table, cases: &Table, outputs: Option<&[String]>, seed: 
 }
 
 /// One-at-a-time: per (output, factor), the slope through the levels and the base point.
-fn oat(joined: pl::LazyFrame, rows: &mut Rows) -> pl::PolarsResult<()> {
+fn oat(joined: pl::LazyFrame, names: &Names, rows: &mut Rows) -> pl::PolarsResult<()> {
     let centre = joined.clone().filter(col("factor").is_null()).select([
         col("output"),
         col("y").alias("y0"),
-        col("case_id").alias("centre_id"),
+        col("case_index").alias("centre_id"),
         col("reason").alias("centre_reason"),
     ]);
     let levels = joined.filter(col("factor").is_not_null()).select([
@@ -281,7 +323,7 @@ fn oat(joined: pl::LazyFrame, rows: &mut Rows) -> pl::PolarsResult<()> {
         col("x"),
         col("x0"),
         col("y"),
-        col("case_id"),
+        col("case_index"),
         col("reason"),
     ]);
     // The base point belongs to every factor's line.
@@ -294,10 +336,10 @@ fn oat(joined: pl::LazyFrame, rows: &mut Rows) -> pl::PolarsResult<()> {
             col("x0").first().alias("x"),
             col("x0").first(),
             col("y0").first().alias("y"),
-            col("centre_id").first().alias("case_id"),
+            col("centre_id").first().alias("case_index"),
             col("centre_reason").first().alias("reason"),
         ])
-        .select([col("output"), col("factor"), col("x"), col("x0"), col("y"), col("case_id"), col("reason")]);
+        .select([col("output"), col("factor"), col("x"), col("x0"), col("y"), col("case_index"), col("reason")]);
     let points = pl::concat([levels, base_rows], pl::UnionArgs::default())?;
     let dx = col("x") - col("x").mean();
     let dy = col("y") - col("y").mean();
@@ -306,17 +348,16 @@ fn oat(joined: pl::LazyFrame, rows: &mut Rows) -> pl::PolarsResult<()> {
         .agg([
             ((dx.clone() * dy).sum() / (dx.clone() * dx).sum()).alias("slope"),
             col("x0").first(),
-            col("y").filter(col("case_id").eq(col("case_id").first())).first().alias("y_first"),
             col("y").is_null().sum().alias("missing"),
             col("y").len().alias("total"),
             col("x").is_null().sum().alias("x_missing"),
-            col("case_id").filter(col("y").is_null()).first().alias("missing_case"),
+            col("case_index").filter(col("y").is_null()).first().alias("missing_case"),
             col("reason").filter(col("y").is_null()).first().alias("missing_reason"),
         ])
         .join(centre, [col("output")], [col("output")], pl::JoinArgs::new(pl::JoinType::Left))
         .sort(["output", "factor"], Default::default())
         .collect()?;
-    let (output, factor) = (strs(&df, "output")?, strs(&df, "factor")?);
+    let (output, factor) = (names.output(&df)?, names.factor(&df)?);
     let (slope, x0, y0) = (f64s(&df, "slope")?, f64s(&df, "x0")?, f64s(&df, "y0")?);
     let (missing, total, x_missing) = (u32s(&df, "missing")?, u32s(&df, "total")?, u32s(&df, "x_missing")?);
     let (mcase, mreason) = (strs(&df, "missing_case")?, strs(&df, "missing_reason")?);
@@ -341,27 +382,34 @@ fn oat(joined: pl::LazyFrame, rows: &mut Rows) -> pl::PolarsResult<()> {
     Ok(())
 }
 
-/// Morris: elementary effects along the trajectories, then mu, mu*, sigma per factor.
-fn morris(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult<()> {
-    let range = joined.clone().group_by([col("output")]).agg([(col("y").max() - col("y").min()).alias("range")]);
-    let ee = (col("y") - col("y").shift(lit(1)).over([col("output"), col("trajectory")])?) / col("delta");
-    let effects = joined
-        .sort(["output", "trajectory", "step"], Default::default())
-        .with_column(ee.alias("ee"))
-        .with_column(
-            pl::when(col("y").is_null())
-                .then(col("case_id"))
-                .otherwise(col("case_id").shift(lit(1)).over([col("output"), col("trajectory")])?)
-                .alias("blame_case"),
-        )
-        .with_column(
-            pl::when(col("y").is_null())
-                .then(col("reason"))
-                .otherwise(col("reason").shift(lit(1)).over([col("output"), col("trajectory")])?)
-                .alias("blame_reason"),
-        )
-        .with_column(col("case_id").shift(lit(1)).over([col("output"), col("trajectory")])?.alias("previous_case"))
+/// Morris: elementary effects along the trajectories, then mu, mu*, sigma per factor. Each
+/// step joins its point's value and the previous point's (design rows in point order).
+fn morris(design: pl::LazyFrame, values: pl::LazyFrame, names: &Names, rows: &mut Rows) -> pl::PolarsResult<()> {
+    let steps = design
+        .sort(["point"], Default::default())
+        .with_column(col("case_index").shift(lit(1)).alias("previous"))
         .filter(col("step").gt(lit(0)));
+    let previous = values.clone().select([
+        col("case_index").alias("previous"),
+        col("output"),
+        col("y").alias("y_previous"),
+        col("reason").alias("reason_previous"),
+    ]);
+    let inner = || pl::JoinArgs::new(pl::JoinType::Inner);
+    let effects = steps
+        .join(values, [col("case_index")], [col("case_index")], inner())
+        .join(previous, [col("previous"), col("output")], [col("previous"), col("output")], inner())
+        .with_columns([
+            ((col("y") - col("y_previous")) / col("delta")).alias("ee"),
+            pl::when(col("y").is_null()).then(col("case_index")).otherwise(col("previous")).alias("blame_case"),
+            pl::when(col("y").is_null()).then(col("reason")).otherwise(col("reason_previous")).alias("blame_reason"),
+        ]);
+    // The output's range over the design's points (every point is the end of some step but the
+    // first of each trajectory, which starts the next).
+    let larger = |a: pl::Expr, b: pl::Expr| pl::when(a.clone().gt(b.clone())).then(a).otherwise(b);
+    let range = effects.clone().group_by([col("output")]).agg([(larger(col("y").max(), col("y_previous").max())
+        - (-larger(-col("y").min(), -col("y_previous").min())))
+    .alias("range")]);
     let df = effects
         .group_by([col("output"), col("factor")])
         .agg([
@@ -373,13 +421,13 @@ fn morris(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult
             col("blame_case").filter(col("ee").is_null()).first().alias("missing_case"),
             col("blame_reason").filter(col("ee").is_null()).first().alias("missing_reason"),
             col("ee").drop_nulls().implode(false).alias("effects"),
-            col("case_id").filter(col("ee").is_not_null()).implode(false).alias("cases"),
-            col("previous_case").filter(col("ee").is_not_null()).implode(false).alias("previous_cases"),
+            col("case_index").filter(col("ee").is_not_null()).implode(false).alias("cases"),
+            col("previous").filter(col("ee").is_not_null()).implode(false).alias("previous_cases"),
         ])
         .join(range, [col("output")], [col("output")], pl::JoinArgs::new(pl::JoinType::Left))
         .sort(["output", "factor"], Default::default())
         .collect()?;
-    let (output, factor) = (strs(&df, "output")?, strs(&df, "factor")?);
+    let (output, factor) = (names.output(&df)?, names.factor(&df)?);
     let (mu, mu_star, sigma, range) =
         (f64s(&df, "mu")?, f64s(&df, "mu_star")?, f64s(&df, "sigma")?, f64s(&df, "range")?);
     let (missing, total) = (u32s(&df, "missing")?, u32s(&df, "total")?);
@@ -393,23 +441,25 @@ fn morris(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult
                 let mut ids = std::collections::HashSet::new();
                 for l in [&a, &b] {
                     if let Some(s) = l.get_as_series(i) {
-                        ids.extend(s.str()?.iter().flatten().map(String::from));
+                        ids.extend(s.cast(&pl::DataType::Int64)?.i64()?.iter().flatten());
                     }
                 }
                 Ok(ids.len() as u32)
             })
             .collect::<pl::PolarsResult<_>>()?
     };
+    // The bootstrap standard error of a mean in closed form: the limit of infinitely many
+    // resamples, s / sqrt(r) with s the population standard deviation of |EE|.
     let conf: Vec<f64> = effects
-        .par_iter()
-        .enumerate()
-        .map(|(i, e)| {
+        .iter()
+        .map(|e| {
+            let r = e.len() as f64;
             if e.len() < 2 {
                 return f64::NAN;
             }
-            bootstrap(e.len(), seed ^ (i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15), |idx| {
-                idx.iter().map(|&j| e[j].abs()).sum::<f64>() / idx.len() as f64
-            })
+            let m = e.iter().map(|x| x.abs()).sum::<f64>() / r;
+            let var = e.iter().map(|x| (x.abs() - m).powi(2)).sum::<f64>() / r;
+            Z95 * (var / r).sqrt()
         })
         .collect();
     for i in 0..df.height() {
@@ -449,7 +499,7 @@ fn morris(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult
 }
 
 /// Sobol': first-order and total indices from A, B and AB_i per output.
-fn sobol(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult<()> {
+fn sobol(joined: pl::LazyFrame, names: &Names, rows: &mut Rows, seed: u64) -> pl::PolarsResult<()> {
     // Centred on the mean over all N (k + 2) points (SALib's standardisation; the estimators
     // are scale-free but S1 is not shift-free).
     let centred = joined.with_column((col("y") - col("y").mean().over([col("output")])?).alias("yc"));
@@ -459,16 +509,16 @@ fn sobol(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult<
         .agg([
             col("y").is_null().sum().alias("missing"),
             col("y").len().alias("total"),
-            col("case_id").n_unique().alias("cases"),
-            col("case_id").filter(col("y").is_null()).first().alias("missing_case"),
+            col("case_index").n_unique().alias("cases"),
+            col("case_index").filter(col("y").is_null()).first().alias("missing_case"),
             col("reason").filter(col("y").is_null()).first().alias("missing_reason"),
         ])
         .sort(["output"], Default::default())
         .collect()?;
-    let pick = |m: &str, name: &str| {
+    let pick = |m: i64, name: &str| {
         centred.clone().filter(col("matrix").eq(lit(m))).select([col("output"), col("sample"), col("yc").alias(name)])
     };
-    let ab = centred.clone().filter(col("matrix").eq(lit("AB"))).select([
+    let ab = centred.clone().filter(col("matrix").eq(lit(2i64))).select([
         col("output"),
         col("sample"),
         col("factor"),
@@ -476,10 +526,9 @@ fn sobol(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult<
     ]);
     let keys = || [col("output"), col("sample")];
     let df = ab
-        .join(pick("A", "fa"), keys(), keys(), pl::JoinArgs::new(pl::JoinType::Inner))
-        .join(pick("B", "fb"), keys(), keys(), pl::JoinArgs::new(pl::JoinType::Inner))
-        .sort(["output", "factor", "sample"], Default::default())
-        .group_by_stable([col("output"), col("factor")])
+        .join(pick(0i64, "fa"), keys(), keys(), pl::JoinArgs::new(pl::JoinType::Inner))
+        .join(pick(1i64, "fb"), keys(), keys(), pl::JoinArgs::new(pl::JoinType::Inner))
+        .group_by([col("output"), col("factor")])
         .agg([
             (col("fb") * (col("fab") - col("fa"))).mean().alias("s1_num"),
             ((col("fa") - col("fab")) * (col("fa") - col("fab"))).mean().alias("st_num"),
@@ -493,37 +542,81 @@ fn sobol(joined: pl::LazyFrame, rows: &mut Rows, seed: u64) -> pl::PolarsResult<
             col("fa").implode(false),
             col("fb").implode(false),
             col("fab").implode(false),
+            col("sample").implode(false),
         ])
         .sort(["output", "factor"], Default::default())
         .collect()?;
     let (h_out, h_missing, h_total, h_cases) =
-        (strs(&health, "output")?, u32s(&health, "missing")?, u32s(&health, "total")?, u32s(&health, "cases")?);
+        (names.output(&health)?, u32s(&health, "missing")?, u32s(&health, "total")?, u32s(&health, "cases")?);
     let (h_case, h_reason) = (strs(&health, "missing_case")?, strs(&health, "missing_reason")?);
-    let (output, factor) = (strs(&df, "output")?, strs(&df, "factor")?);
+    let (output, factor) = (names.output(&df)?, names.factor(&df)?);
     let (s1n, stn, v) = (f64s(&df, "s1_num")?, f64s(&df, "st_num")?, f64s(&df, "v")?);
-    let (fa, fb, fab) = (lists(&df, "fa")?, lists(&df, "fb")?, lists(&df, "fab")?);
-    let confs: Vec<(f64, f64)> = (0..df.height())
-        .into_par_iter()
-        .map(|i| {
-            let (a, b, ab) = (&fa[i], &fb[i], &fab[i]);
-            let n = a.len();
-            if n < 2 {
-                return (f64::NAN, f64::NAN);
+    let (mut fa, mut fb, mut fab) = (lists(&df, "fa")?, lists(&df, "fb")?, lists(&df, "fab")?);
+    // Each group's values in sample order, so that one resample picks the same samples for
+    // every factor.
+    for (i, order) in lists(&df, "sample")?.into_iter().enumerate() {
+        let mut perm: Vec<usize> = (0..order.len()).collect();
+        perm.sort_by(|&a, &b| order[a].total_cmp(&order[b]));
+        for v in [&mut fa[i], &mut fb[i], &mut fab[i]] {
+            if v.len() == perm.len() {
+                *v = perm.iter().map(|&j| v[j]).collect();
             }
-            let var = |idx: &[usize]| {
-                let m = idx.iter().map(|&j| a[j] + b[j]).sum::<f64>() / (2 * idx.len()) as f64;
-                idx.iter().map(|&j| (a[j] - m).powi(2) + (b[j] - m).powi(2)).sum::<f64>() / (2 * idx.len()) as f64
+        }
+    }
+    // Bootstrap per output: each resample of the N samples serves every factor and both
+    // indices (as in SALib), and Var([A; B]) is computed once per resample.
+    let groups: Vec<(usize, usize)> = {
+        let mut g = Vec::new();
+        let mut start = 0;
+        for i in 1..=df.height() {
+            if i == df.height() || output[i] != output[start] {
+                g.push((start, i));
+                start = i;
+            }
+        }
+        g
+    };
+    let mut confs = vec![(f64::NAN, f64::NAN); df.height()];
+    let per_group: Vec<Vec<(f64, f64)>> = groups
+        .par_iter()
+        .map(|&(lo, hi)| {
+            let (a, b) = (&fa[lo], &fb[lo]);
+            let n = a.len();
+            let k = hi - lo;
+            if n < 2 || (lo..hi).any(|i| fab[i].len() != n) {
+                return vec![(f64::NAN, f64::NAN); k];
+            }
+            let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (lo as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
+            let mut idx = vec![0usize; n];
+            let mut s1 = vec![Vec::with_capacity(RESAMPLES); k];
+            let mut st = vec![Vec::with_capacity(RESAMPLES); k];
+            for _ in 0..RESAMPLES {
+                idx.iter_mut().for_each(|i| *i = rng.random_range(0..n));
+                let mean = idx.iter().map(|&j| a[j] + b[j]).sum::<f64>() / (2 * n) as f64;
+                let v = idx.iter().map(|&j| (a[j] - mean).powi(2) + (b[j] - mean).powi(2)).sum::<f64>() / (2 * n) as f64;
+                for f in 0..k {
+                    let ab = &fab[lo + f];
+                    let (mut x, mut y) = (0.0, 0.0);
+                    for &j in &idx {
+                        x += b[j] * (ab[j] - a[j]);
+                        y += (a[j] - ab[j]) * (a[j] - ab[j]);
+                    }
+                    s1[f].push(x / n as f64 / v);
+                    st[f].push(y / n as f64 / (2.0 * v));
+                }
+            }
+            let half = |s: &[f64]| {
+                let m = s.iter().sum::<f64>() / s.len() as f64;
+                Z95 * (s.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (s.len() - 1) as f64).sqrt()
             };
-            let s = seed ^ (i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
-            let s1 = bootstrap(n, s, |idx| {
-                idx.iter().map(|&j| b[j] * (ab[j] - a[j])).sum::<f64>() / idx.len() as f64 / var(idx)
-            });
-            let st = bootstrap(n, s.wrapping_add(1), |idx| {
-                idx.iter().map(|&j| (a[j] - ab[j]).powi(2)).sum::<f64>() / idx.len() as f64 / (2.0 * var(idx))
-            });
-            (s1, st)
+            (0..k).map(|f| (half(&s1[f]), half(&st[f]))).collect()
         })
         .collect();
+    for (&(lo, _), values) in groups.iter().zip(per_group) {
+        for (f, v) in values.into_iter().enumerate() {
+            confs[lo + f] = v;
+        }
+    }
     for i in 0..df.height() {
         let (o, f) = (output[i].as_deref().unwrap_or(""), factor[i].as_deref().unwrap_or(""));
         let h = h_out.iter().position(|x| x.as_deref() == Some(o)).expect("every output has its health row");

@@ -35,6 +35,8 @@ pub struct Plan {
     pub warnings: Vec<String>,
     /// A sensitivity study's design.
     pub design: Option<PlannedDesign>,
+    /// Tolerances for `study compare` of its runs.
+    pub compare: Option<super::spec::CompareSpec>,
 }
 
 /// A sensitivity study's design and the case each point runs as.
@@ -431,7 +433,7 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
         seed: sens.seed,
     });
     if issues.is_empty() {
-        Ok(Plan { name: spec.name.clone(), cases, varied_paths, warnings, design })
+        Ok(Plan { name: spec.name.clone(), cases, varied_paths, warnings, design, compare: spec.compare.clone() })
     } else {
         Err(issues)
     }

@@ -62,7 +62,18 @@ pub struct StudySpec {
     pub axes: Vec<Axis>,
     /// A sensitivity design (then `axes` holds only the extra `cases:`).
     pub sensitivity: Option<SensitivitySpec>,
+    /// Tolerances for `study compare` of this study's runs (`compare:`).
+    pub compare: Option<CompareSpec>,
     pub span: Span,
+}
+
+/// `compare: {relative, absolute, outputs: {name or prefix*: relative | {relative, absolute}}}`:
+/// when a summary counts as changed between two runs of the study.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CompareSpec {
+    pub relative: Option<f64>,
+    pub absolute: Option<f64>,
+    pub outputs: Vec<(String, Option<f64>, Option<f64>)>,
 }
 
 /// How a factor of a one-at-a-time design moves.
@@ -385,6 +396,58 @@ impl Reader {
             });
         }
         axes
+    }
+
+    /// A tolerance: a non-negative number.
+    fn tolerance(&mut self, node: &Node, shown: &str) -> Option<f64> {
+        match node.kind {
+            NodeKind::Int(i) if i >= 0 => Some(i as f64),
+            NodeKind::Float(f) if f >= 0.0 && f.is_finite() => Some(f),
+            _ => {
+                self.issue(node.span, shown, format!("expected a non-negative number, found {}", node.kind.describe()));
+                None
+            }
+        }
+    }
+
+    fn compare(&mut self, node: &Node) -> Option<CompareSpec> {
+        let entries = self.map(node, "compare")?;
+        let mut out = CompareSpec::default();
+        let start = self.issues.len();
+        for (key, child) in entries {
+            let shown = join("compare", &key.name);
+            match key.name.as_str() {
+                "relative" => out.relative = self.tolerance(child, &shown),
+                "absolute" => out.absolute = self.tolerance(child, &shown),
+                "outputs" => {
+                    for (name, bounds) in self.map(child, &shown).unwrap_or(&[]) {
+                        let p = join(&shown, &name.name);
+                        match &bounds.kind {
+                            NodeKind::Map(m) => {
+                                let (mut r, mut a) = (None, None);
+                                for (k, v) in m {
+                                    match k.name.as_str() {
+                                        "relative" => r = self.tolerance(v, &join(&p, "relative")),
+                                        "absolute" => a = self.tolerance(v, &join(&p, "absolute")),
+                                        other => self.issue(k.span, join(&p, other), "unknown key; a tolerance has relative, absolute"),
+                                    }
+                                }
+                                out.outputs.push((name.name.clone(), r, a));
+                            }
+                            _ => {
+                                let r = self.tolerance(bounds, &p);
+                                out.outputs.push((name.name.clone(), r, None));
+                            }
+                        }
+                    }
+                }
+                other => {
+                    let hint = suggestion(other, ["relative", "absolute", "outputs"]);
+                    self.issue(key.span, shown, format!("unknown key{hint}; compare has relative, absolute, outputs"));
+                }
+            }
+        }
+        (self.issues.len() == start).then_some(out)
     }
 
     /// A non-negative integer of the `sensitivity:` block within `[lo, hi]`.
@@ -900,6 +963,7 @@ pub fn read_partial(doc: &Node) -> (StudySpec, Vec<SpecIssue>) {
         analyses: Vec::new(),
         axes: Vec::new(),
         sensitivity: None,
+        compare: None,
         span: doc.span,
     };
     let mut crossed: Vec<(&str, Span)> = Vec::new();
@@ -949,6 +1013,7 @@ pub fn read_partial(doc: &Node) -> (StudySpec, Vec<SpecIssue>) {
                 spec.axes.extend(r.zip(child));
             }
             "sensitivity" => spec.sensitivity = r.sensitivity(child),
+            "compare" => spec.compare = r.compare(child),
             "cases" => spec.axes.extend(r.cases(child)),
             other => {
                 let hint = suggestion(other, TOP_KEYS.iter().copied());
