@@ -1,6 +1,7 @@
 //! The 3D half track (thesis section 3.2.2) with the default solid section (10 bays, medium
 //! mesh unless `SLABTRACK_PRESET` says otherwise), on the machine's threads: each phase timed
-//! `SLABTRACK_RUNS` times (default 3), medians printed. A one-off driver, not criterion: the
+//! `SLABTRACK_RUNS` times (default 3), medians printed; `SLABTRACK_SLICE` sets the Lanczos slice
+//! size, `SLABTRACK_ONLY=breakdown` times the basis phase's pieces on the modes. A one-off driver, not criterion: the
 //! phases take seconds to minutes.
 
 use slabtrack::analysis::modal::modal_basis;
@@ -13,6 +14,7 @@ use slabtrack::model::CaseConfig;
 use slabtrack::model::analyses::{ModalSettings, ReceptanceMethod, ReceptanceSettings, StiffnessWindow};
 use slabtrack::model::track3d::MeshPreset;
 use slabtrack::solve::lanczos::{self, EigenOptions};
+use slabtrack::solve::modal;
 use std::time::Instant;
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -54,9 +56,14 @@ fn main() {
     }
     let s = model.system();
     let lambda_max = (2.0 * std::f64::consts::PI * 1500.0f64).powi(2);
-    if want("modes") {
+    let mut eigen_options = EigenOptions::default();
+    if let Some(size) = std::env::var("SLABTRACK_SLICE").ok().and_then(|s| s.parse().ok()) {
+        eigen_options.slice_size = size;
+    }
+    let mut real = None;
+    if want("modes") || want("breakdown") {
         let m = time("real modes below 1500 Hz", runs, || {
-            lanczos::modes_below(&s.stiffness, &s.mass, lambda_max, &EigenOptions::default()).unwrap()
+            lanczos::modes_below(&s.stiffness, &s.mass, lambda_max, &eigen_options).unwrap()
         });
         println!(
             "  {} modes, {} slices, {} factorizations, {} Lanczos steps, max residual {:.1e}",
@@ -66,6 +73,24 @@ fn main() {
             m.lanczos_steps,
             m.max_residual
         );
+        real = Some(m);
+    }
+    if want("breakdown") {
+        // The basis phase piece by piece on the modes above: C_r, the complex modes, and faer's
+        // dense eigensolver alone on the state matrix (with and without eigenvectors).
+        let real = real.as_ref().expect("modes computed");
+        let c_r = time("  damping projection C_r", runs, || modal::project(&s.damping, &real.vectors));
+        time("  complex modes (state-space eigenproblem)", runs, || modal::complex_modes(&real.values, &c_r).unwrap());
+        let m = real.values.len();
+        let state = faer::Mat::<f64>::from_fn(2 * m, 2 * m, |i, j| match (i < m, j < m) {
+            (true, false) if j - m == i => real.values[i].sqrt(),
+            (false, true) if j == i - m => -real.values[j].sqrt(),
+            (false, false) => -c_r[(i - m, j - m)],
+            _ => 0.0,
+        });
+        println!("  state matrix order {}", 2 * m);
+        time("  faer eigen (values and vectors) alone", runs, || state.eigen().unwrap());
+        time("  faer eigenvalues alone", runs, || state.eigenvalues().unwrap());
     }
     if !want("basis") && !want("modal_receptance") && !want("contact") {
         return;

@@ -12,8 +12,10 @@
 
 use super::error::{Error, Result, Slice};
 use super::ldlt::{Ldlt, LdltSymbolic};
+use faer::linalg::matmul::matmul;
+use faer::linalg::matmul::triangular::{self, BlockStructure};
 use faer::sparse::{SparseColMat, SparseColMatRef};
-use faer::{Mat, Side};
+use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
@@ -48,16 +50,59 @@ pub struct Modes {
     pub max_orthogonality_error: f64,
 }
 
-/// y = A x for a CSC matrix holding both triangles.
+/// y = A x for a symmetric CSC matrix holding both triangles: column j of A is its row j, so
+/// y_j = Σ_i a_ij x_i is a gather over column j, each y_j written once (no scatter into y).
 fn matvec(a: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
-    y.fill(0.0);
-    for (j, &xj) in x.iter().enumerate() {
-        if xj != 0.0 {
-            for (i, &v) in a.row_idx_of_col(j).zip(a.val_of_col(j)) {
-                y[i] += v * xj;
-            }
-        }
+    let val = a.val();
+    for (j, yj) in y.iter_mut().enumerate() {
+        let rows = a.row_idx_of_col_raw(j);
+        *yj = rows.iter().zip(&val[a.col_range(j)]).map(|(&i, &v)| v * x[i]).sum();
     }
+}
+
+/// Columns of a dense matrix multiplied at once by [`apply`]: each entry of A read from memory
+/// serves this many columns.
+const BLOCK: usize = 8;
+
+/// Y = A X for a symmetric CSC matrix A holding both triangles, `BLOCK` columns of X at a
+/// time: the block is copied row by row, so that the gather y_j = Σ_i a_ij x_i reads the
+/// `BLOCK` entries of row i of X together. The blocks run side by side on the rayon pool.
+fn apply(a: SparseColMatRef<'_, usize, f64>, x: &Mat<f64>) -> Mat<f64> {
+    let n = x.nrows();
+    let val = a.val();
+    let mut y = Mat::<f64>::zeros(n, x.ncols());
+    y.par_col_chunks_mut(BLOCK).enumerate().for_each(|(b, mut yb)| {
+        let mut xb = vec![[0.0; BLOCK]; n];
+        for c in 0..yb.ncols() {
+            xb.iter_mut().zip(col(x, b * BLOCK + c)).for_each(|(row, &v)| row[c] = v);
+        }
+        let mut rows_out = vec![[0.0; BLOCK]; n];
+        for (j, out) in rows_out.iter_mut().enumerate() {
+            let mut acc = [0.0; BLOCK];
+            for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(&val[a.col_range(j)]) {
+                let xi = &xb[i];
+                for c in 0..BLOCK {
+                    acc[c] += v * xi[c];
+                }
+            }
+            *out = acc;
+        }
+        for c in 0..yb.ncols() {
+            let column = yb.as_mut().col_mut(c).try_as_col_major_mut().expect("a column of a Mat is contiguous");
+            column.as_slice_mut().iter_mut().zip(&rows_out).for_each(|(o, row)| *o = row[c]);
+        }
+    });
+    y
+}
+
+/// Column j of a `Mat` as a slice.
+fn col(x: &Mat<f64>, j: usize) -> &[f64] {
+    x.col(j).try_as_col_major().expect("a column of a Mat is contiguous").as_slice()
+}
+
+/// Column j of a `Mat` as a mutable slice.
+fn col_mut(x: &mut Mat<f64>, j: usize) -> &mut [f64] {
+    x.col_mut(j).try_as_col_major_mut().expect("a column of a Mat is contiguous").as_slice_mut()
 }
 
 /// The columns as a matrix, copied column by column (`Mat::from_fn` fills by rows and would
@@ -166,27 +211,22 @@ pub fn modes_below(
     let steps = results.iter().map(|r| r.1).sum();
     let mut pairs: Pairs = results.into_iter().flat_map(|r| r.0).collect();
     pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
-    orthonormalize_clusters(m.as_ref(), &mut pairs);
+    let mut values: Vec<f64> = pairs.iter().map(|p| p.0).collect();
     let mut vectors = to_mat(n, pairs.iter().map(|p| p.1.as_slice()));
+    drop(pairs);
+    let mut mx = orthonormalize_clusters(m.as_ref(), &values, &mut vectors);
     // Rayleigh quotients xᵀ K x (xᵀ M x = 1): accurate to the square of the vector error,
     // where sigma + 1/theta loses digits when the shift lies close to an eigenvalue.
-    let mut values: Vec<f64> = pairs
-        .iter()
-        .map(|(_, x)| {
-            let mut kx = vec![0.0; n];
-            matvec(k.as_ref(), x, &mut kx);
-            dot(x, &kx)
-        })
-        .collect();
-    resolve_clusters(k, m, &mut values, &mut vectors)?;
-    if refine_inaccurate(&pencil, &mut values, &mut vectors, 0.1 * opts.residual_tol)? {
-        let mut refined: Vec<(f64, Vec<f64>)> =
-            values.iter().enumerate().map(|(j, &l)| (l, (0..n).map(|i| vectors[(i, j)]).collect())).collect();
-        orthonormalize_clusters(m.as_ref(), &mut refined);
-        vectors = to_mat(n, refined.iter().map(|p| p.1.as_slice()));
-        resolve_clusters(k, m, &mut values, &mut vectors)?;
+    let mut kx = apply(k.as_ref(), &vectors);
+    values.iter_mut().enumerate().for_each(|(j, l)| *l = dot(col(&vectors, j), col(&kx, j)));
+    resolve_clusters(k, m, &mut values, &mut vectors, &mut [&mut kx, &mut mx])?;
+    if refine_inaccurate(&pencil, &mut values, &mut vectors, (&kx, &mx), 0.1 * opts.residual_tol)? {
+        mx = orthonormalize_clusters(m.as_ref(), &values, &mut vectors);
+        resolve_clusters(k, m, &mut values, &mut vectors, &mut [&mut mx])?;
     }
-    lowdin(m, &mut vectors);
+    drop(kx);
+    lowdin(&mut vectors, &mx);
+    drop(mx);
     let (max_residual, max_orthogonality_error) = check(k, m, &values, &vectors);
     if max_residual > opts.residual_tol || max_orthogonality_error > opts.orthogonality_tol {
         return Err(Error::ModesFailChecks {
@@ -212,20 +252,9 @@ fn apply_both(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, x: &Ma
     (apply(k.as_ref(), x), apply(m.as_ref(), x))
 }
 
-/// A X column by column (contiguous reads of each column of X; faer's product walks X by rows),
-/// the columns side by side on the rayon pool.
-fn apply(a: SparseColMatRef<'_, usize, f64>, x: &Mat<f64>) -> Mat<f64> {
-    let n = x.nrows();
-    let columns: Vec<Vec<f64>> = (0..x.ncols())
-        .into_par_iter()
-        .map(|j| {
-            let mut y = vec![0.0; n];
-            matvec(a, x.col(j).try_as_col_major().expect("a column of a Mat is contiguous").as_slice(), &mut y);
-            y
-        })
-        .collect();
-    to_mat(n, columns.iter().map(Vec::as_slice))
-}
+/// Lanczos steps between two convergence tests of a slice (each an eigendecomposition of the
+/// tridiagonal matrix, small beside a step).
+const RITZ_EVERY: usize = 5;
 
 /// Convergence of a Ritz value: |beta_m s_m| <= RITZ_TOL |theta|.
 const RITZ_TOL: f64 = 1e-11;
@@ -233,51 +262,54 @@ const RITZ_TOL: f64 = 1e-11;
 /// Relative width of the eigenvalue window within which vectors are M-orthogonalized.
 const CLUSTER: f64 = 0.05;
 
-/// Modified Gram–Schmidt in the M inner product of each vector against the earlier ones whose
-/// eigenvalue lies within `CLUSTER` of its own. Loss of orthogonality between computed
-/// eigenvectors grows as residual / gap, so only near neighbours (clusters, and neighbours
-/// from adjacent slices) need it; mixing vectors of nearly equal eigenvalues keeps residuals.
-fn orthonormalize_clusters(m: SparseColMatRef<'_, usize, f64>, pairs: &mut [(f64, Vec<f64>)]) {
-    let n = pairs.first().map_or(0, |p| p.1.len());
-    let mut mx: Vec<Vec<f64>> = Vec::with_capacity(pairs.len());
+/// Modified Gram–Schmidt in the M inner product of each vector (column of `x`, eigenvalues
+/// `values` ascending) against the earlier ones whose eigenvalue lies within `CLUSTER` of its
+/// own. Loss of orthogonality between computed eigenvectors grows as residual / gap, so only
+/// near neighbours (clusters, and neighbours from adjacent slices) need it; mixing vectors of
+/// nearly equal eigenvalues keeps residuals. M X is formed once and carried along
+/// (M x_i <- M x_i - c M x_j with every update of x_i); returns it.
+fn orthonormalize_clusters(m: SparseColMatRef<'_, usize, f64>, values: &[f64], x: &mut Mat<f64>) -> Mat<f64> {
+    let mut mx = apply(m, x);
     let mut first = 0;
-    for i in 0..pairs.len() {
-        while pairs[first].0 < pairs[i].0 * (1.0 - CLUSTER) {
+    for i in 0..values.len() {
+        while values[first] < values[i] * (1.0 - CLUSTER) {
             first += 1;
         }
-        let (done, rest) = pairs.split_at_mut(i);
-        let x = &mut rest[0].1;
+        let (mut xi, mut mxi) = (col(x, i).to_vec(), col(&mx, i).to_vec());
         for _ in 0..2 {
-            for (j, (_, xj)) in done.iter().enumerate().skip(first) {
-                let c = dot(&mx[j], x);
-                x.iter_mut().zip(xj).for_each(|(a, b)| *a -= c * b);
+            for j in first..i {
+                let c = dot(col(&mx, j), &xi);
+                xi.iter_mut().zip(col(x, j)).for_each(|(a, b)| *a -= c * b);
+                mxi.iter_mut().zip(col(&mx, j)).for_each(|(a, b)| *a -= c * b);
             }
         }
-        let mut y = vec![0.0; n];
-        matvec(m, x, &mut y);
-        let norm = dot(x, &y).sqrt();
-        x.iter_mut().for_each(|a| *a /= norm);
-        y.iter_mut().for_each(|a| *a /= norm);
-        mx.push(y);
+        let norm = dot(&xi, &mxi).sqrt();
+        col_mut(x, i).iter_mut().zip(&xi).for_each(|(o, a)| *o = a / norm);
+        col_mut(&mut mx, i).iter_mut().zip(&mxi).for_each(|(o, a)| *o = a / norm);
     }
+    mx
+}
+
+/// ||K x - lambda M x|| / ||K x|| from the columns K x and M x.
+fn relative_residual(kx: &[f64], mx: &[f64], lambda: f64) -> f64 {
+    let (r, norm) =
+        kx.iter().zip(mx).fold((0.0, 0.0), |(r, norm), (&k, &m)| (r + (k - lambda * m).powi(2), norm + k * k));
+    (r / norm).sqrt()
 }
 
 /// Inverse iteration, shifted just off its own Rayleigh quotient, for every pair whose residual
-/// exceeds `tol` (Lanczos vectors of eigenvalues far from the slice's shift can carry a small
+/// (from the columns K X and M X given) exceeds `tol` (Lanczos vectors of eigenvalues far from the slice's shift can carry a small
 /// error that the Ritz estimate does not show). Returns whether any pair was refined.
-fn refine_inaccurate(pencil: &Pencil, values: &mut [f64], vectors: &mut Mat<f64>, tol: f64) -> Result<bool> {
+fn refine_inaccurate(
+    pencil: &Pencil,
+    values: &mut [f64],
+    vectors: &mut Mat<f64>,
+    (kx, mx): (&Mat<f64>, &Mat<f64>),
+    tol: f64,
+) -> Result<bool> {
     let n = vectors.nrows();
-    let (kx, mx) = apply_both(pencil.k, pencil.m, vectors);
-    let inaccurate: Vec<usize> = (0..values.len())
-        .filter(|&j| {
-            let (mut r, mut norm) = (0.0, 0.0);
-            for i in 0..n {
-                r += (kx[(i, j)] - values[j] * mx[(i, j)]).powi(2);
-                norm += kx[(i, j)].powi(2);
-            }
-            (r / norm).sqrt() > tol
-        })
-        .collect();
+    let inaccurate: Vec<usize> =
+        (0..values.len()).filter(|&j| relative_residual(col(kx, j), col(mx, j), values[j]) > tol).collect();
     // Independent pairs, refined side by side on the rayon pool.
     let refined: Vec<(usize, f64, Vec<f64>)> = inaccurate
         .par_iter()
@@ -310,22 +342,40 @@ fn refine_inaccurate(pencil: &Pencil, values: &mut [f64], vectors: &mut Mat<f64>
 }
 
 /// Symmetric (Löwdin) M-orthonormalization to first order, Phi <- Phi (I - E/2) with
-/// E = Phiᵀ M Phi - I: the smallest change of every vector that removes the remaining
-/// non-orthogonality (of order 1e-10, so the neglected second-order term is below 1e-19).
-fn lowdin(m: &SparseColMat<usize, f64>, phi: &mut Mat<f64>) {
+/// E = Phiᵀ M Phi - I (`mphi` = M Phi): the smallest change of every vector that removes the
+/// remaining non-orthogonality (of order 1e-10, so the neglected second-order term is below
+/// 1e-19). E is symmetric: its lower triangle is formed (half the n m² products) and mirrored.
+fn lowdin(phi: &mut Mat<f64>, mphi: &Mat<f64>) {
     if phi.ncols() == 0 {
         return;
     }
-    let mut e = phi.transpose() * apply(m.as_ref(), phi);
-    for i in 0..e.nrows() {
-        e[(i, i)] -= 1.0;
-    }
-    let correction = &*phi * &e;
-    for j in 0..phi.ncols() {
-        for i in 0..phi.nrows() {
-            phi[(i, j)] -= 0.5 * correction[(i, j)];
+    let mut e = gram_lower(phi, mphi);
+    for j in 0..e.ncols() {
+        e[(j, j)] -= 1.0;
+        for i in j + 1..e.nrows() {
+            e[(j, i)] = e[(i, j)];
         }
     }
+    let correction = &*phi * &e;
+    *phi -= 0.5 * correction;
+}
+
+/// The lower triangle (diagonal included) of Xᵀ Y, for Xᵀ Y symmetric (X and Y = M X with
+/// M symmetric); the strict upper triangle is zero.
+fn gram_lower(x: &Mat<f64>, y: &Mat<f64>) -> Mat<f64> {
+    let mut g = Mat::<f64>::zeros(x.ncols(), y.ncols());
+    triangular::matmul(
+        g.as_mut(),
+        BlockStructure::TriangularLower,
+        Accum::Replace,
+        x.transpose(),
+        BlockStructure::Rectangular,
+        y,
+        BlockStructure::Rectangular,
+        1.0,
+        faer::get_global_parallelism(),
+    );
+    g
 }
 
 /// Eigenvalues closer than this (relative) form a cluster, whose Ritz vectors may be mixtures.
@@ -333,12 +383,14 @@ const TIGHT: f64 = 1e-3;
 
 /// Rayleigh–Ritz inside each cluster of nearly equal eigenvalues: the small pencil
 /// (X_cᵀ K X_c, X_cᵀ M X_c) separates the eigenvectors that Lanczos returned mixed. The
-/// rotation stays in the cluster's span, so orthogonality to the other vectors is kept.
+/// rotation stays in the cluster's span, so orthogonality to the other vectors is kept; the
+/// matrices `along` (products A X of the vectors) are rotated with them.
 fn resolve_clusters(
     k: &SparseColMat<usize, f64>,
     m: &SparseColMat<usize, f64>,
     values: &mut [f64],
     vectors: &mut Mat<f64>,
+    along: &mut [&mut Mat<f64>],
 ) -> Result<()> {
     let mut start = 0;
     while start < values.len() {
@@ -353,6 +405,10 @@ fn resolve_clusters(
             let (v, y) = super::eigen::dense_generalized(&sym(x.transpose() * &kx), &sym(x.transpose() * &mx))?;
             let refined = &x * &y;
             vectors.subcols_mut(start, end - start).copy_from(&refined);
+            for a in along.iter_mut() {
+                let rotated = a.subcols(start, end - start) * &y;
+                a.subcols_mut(start, end - start).copy_from(&rotated);
+            }
             values[start..end].copy_from_slice(&v);
         }
         start = end;
@@ -363,19 +419,14 @@ fn resolve_clusters(
 /// Largest relative residual and largest deviation of Phiᵀ M Phi from the identity.
 pub fn check(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, values: &[f64], phi: &Mat<f64>) -> (f64, f64) {
     let (kphi, mphi) = apply_both(k, m, phi);
-    let mut residual: f64 = 0.0;
-    for j in 0..phi.ncols() {
-        let (mut r, mut norm) = (0.0, 0.0);
-        for i in 0..phi.nrows() {
-            r += (kphi[(i, j)] - values[j] * mphi[(i, j)]).powi(2);
-            norm += kphi[(i, j)].powi(2);
-        }
-        residual = residual.max((r / norm).sqrt());
-    }
-    let g = phi.transpose() * &mphi;
+    let residual =
+        (0..phi.ncols()).map(|j| relative_residual(col(&kphi, j), col(&mphi, j), values[j])).fold(0.0, f64::max);
+    drop(kphi);
+    // Phiᵀ M Phi is symmetric: its lower triangle holds every entry.
+    let g = gram_lower(phi, &mphi);
     let mut orth: f64 = 0.0;
-    for i in 0..g.nrows() {
-        for j in 0..g.ncols() {
+    for j in 0..g.ncols() {
+        for i in j..g.nrows() {
             orth = orth.max((g[(i, j)] - if i == j { 1.0 } else { 0.0 }).abs());
         }
     }
@@ -394,40 +445,24 @@ fn slice(pencil: &Pencil, a: f64, b: f64, want: usize, seed: u64) -> Result<(Pai
     let max_steps = n.min(4 * want + 80);
     let mut rng = ChaCha8Rng::seed_from_u64(0x5eed ^ seed);
     // Lanczos vectors and their M-images as columns, for classical Gram–Schmidt with the DGKS
-    // second pass when the first removed most of the vector (Daniel, Gragg, Kaufman & Stewart,
-    // Math. Comp. 30 (1976) 772), done with matrix–vector kernels.
+    // second pass (reorthogonalize), done with matrix–vector kernels.
     // Columns are allocated as the basis grows (most slices converge in under 2 want + 20 steps).
     let mut q = Mat::<f64>::zeros(n, max_steps.min(2 * want + 20));
     let mut mq = Mat::<f64>::zeros(n, q.ncols());
     let mut len = 0;
     let (mut alpha, mut beta) = (Vec::new(), Vec::new());
-    let mut v = Mat::<f64>::from_fn(n, 1, |_, _| StandardNormal.sample(&mut rng));
+    let mut v: Vec<f64> = (0..n).map(|_| StandardNormal.sample(&mut rng)).collect();
     let mut mv = vec![0.0; n];
+    matvec(m, &v, &mut mv);
     loop {
-        let m_norm = |v: &Mat<f64>, mv: &mut Vec<f64>| {
-            let vs: Vec<f64> = (0..n).map(|i| v[(i, 0)]).collect();
-            matvec(m, &vs, mv);
-            (dot(&vs, mv).sqrt(), vs)
-        };
-        let (mut norm, mut vs) = m_norm(&v, &mut mv);
-        for _ in 0..2 {
-            if len == 0 {
-                break;
-            }
-            let c = mq.subcols(0, len).transpose() * &v;
-            v -= q.subcols(0, len) * &c;
-            let before = norm;
-            (norm, vs) = m_norm(&v, &mut mv);
-            if norm > std::f64::consts::FRAC_1_SQRT_2 * before {
-                break;
-            }
-        }
+        let mut norm = dot(&v, &mv).sqrt();
         if len > 0 {
+            norm = reorthogonalize(m, q.subcols(0, len), mq.subcols(0, len), &mut v, &mut mv, norm);
             beta.push(norm);
         }
         let steps = len;
         let invariant = norm <= 1e-12 * alpha.iter().fold(1e-300_f64, |s: f64, x: &f64| s.max(x.abs()));
-        if steps >= want && (steps % 10 == 0 || invariant || steps == max_steps) {
+        if steps >= want && (steps % RITZ_EVERY == 0 || invariant || steps == max_steps) {
             let (found, residual) = ritz(&alpha, &beta, sigma, a, b, invariant);
             let converged = found.len();
             if converged == want {
@@ -451,24 +486,54 @@ fn slice(pencil: &Pencil, a: f64, b: f64, want: usize, seed: u64) -> Result<(Pai
             q.resize_with(n, cols, |_, _| 0.0);
             mq.resize_with(n, cols, |_, _| 0.0);
         }
-        for i in 0..n {
-            q[(i, len)] = vs[i] / norm;
-            mq[(i, len)] = mv[i] / norm;
-        }
-        // w = (K - sigma M)⁻¹ M q_j, then the three-term recurrence.
-        let mut w = mq.subcols(0, len + 1).col(len).to_owned().as_mat().to_owned();
-        ldlt.solve_in_place(w.as_mut());
-        let a_j: f64 = (0..n).map(|i| mq[(i, len)] * w[(i, 0)]).sum();
+        col_mut(&mut q, len).iter_mut().zip(&v).for_each(|(o, &x)| *o = x / norm);
+        col_mut(&mut mq, len).iter_mut().zip(&mv).for_each(|(o, &x)| *o = x / norm);
+        // w = (K - sigma M)⁻¹ M q_j, then the three-term recurrence; w becomes the next v.
+        v.copy_from_slice(col(&mq, len));
+        ldlt.solve_in_place(MatMut::from_column_major_slice_mut(&mut v, n, 1));
+        let a_j = dot(col(&mq, len), &v);
         alpha.push(a_j);
-        for i in 0..n {
-            w[(i, 0)] -= a_j * q[(i, len)];
-            if len > 0 {
-                w[(i, 0)] -= beta[len - 1] * q[(i, len - 1)];
-            }
+        let q_j = col(&q, len);
+        if len > 0 {
+            let (b_j, q_prev) = (beta[len - 1], col(&q, len - 1));
+            v.iter_mut().zip(q_j.iter().zip(q_prev)).for_each(|(w, (&x, &y))| *w = *w - a_j * x - b_j * y);
+        } else {
+            v.iter_mut().zip(q_j).for_each(|(w, &x)| *w -= a_j * x);
         }
         len += 1;
-        v = w;
+        matvec(m, &v, &mut mv);
     }
+}
+
+/// Classical Gram–Schmidt of v against the Lanczos vectors Q in the M inner product,
+/// v <- v - Q c with c = (M Q)ᵀ v, repeated once when the pass removed most of v (the DGKS
+/// criterion ||v'||_M <= ||v||_M / √2; Daniel, Gragg, Kaufman & Stewart, Math. Comp. 30 (1976)
+/// 772). M v is carried along as M v - (M Q) c, so that a Lanczos step needs one product with M;
+/// after a pass that removed most of v the update has lost the digits that cancelled, and M v
+/// is formed again. `norm` is ||v||_M on entry; returns ||v||_M after.
+fn reorthogonalize(
+    m: SparseColMatRef<'_, usize, f64>,
+    q: MatRef<'_, f64>,
+    mq: MatRef<'_, f64>,
+    v: &mut [f64],
+    mv: &mut [f64],
+    mut norm: f64,
+) -> f64 {
+    let n = v.len();
+    let mut c = Mat::<f64>::zeros(q.ncols(), 1);
+    for _ in 0..2 {
+        matmul(c.as_mut(), Accum::Replace, mq.transpose(), MatRef::from_column_major_slice(v, n, 1), 1.0, Par::Seq);
+        matmul(MatMut::from_column_major_slice_mut(v, n, 1), Accum::Add, q, &c, -1.0, Par::Seq);
+        matmul(MatMut::from_column_major_slice_mut(mv, n, 1), Accum::Add, mq, &c, -1.0, Par::Seq);
+        let before = norm;
+        norm = dot(v, mv).sqrt();
+        if norm > std::f64::consts::FRAC_1_SQRT_2 * before {
+            break;
+        }
+        matvec(m, v, mv);
+        norm = dot(v, mv).sqrt();
+    }
+    norm
 }
 
 /// Purifies the converged vectors of a slice: one application of (K - sigma M)⁻¹ M, which damps
@@ -481,14 +546,7 @@ fn purify(pencil: &Pencil, ldlt: &Ldlt, found: Vec<(f64, Vec<f64>)>) -> Result<V
     if found.is_empty() {
         return Ok(found);
     }
-    let mut x = Mat::<f64>::zeros(n, found.len());
-    let mut mx = vec![0.0; n];
-    for (j, (_, v)) in found.iter().enumerate() {
-        matvec(pencil.m.as_ref(), v, &mut mx);
-        for i in 0..n {
-            x[(i, j)] = mx[i];
-        }
-    }
+    let mut x = apply(pencil.m.as_ref(), &to_mat(n, found.iter().map(|p| p.1.as_slice())));
     ldlt.solve_in_place(x.as_mut());
     let (kx, mxx) = apply_both(pencil.k, pencil.m, &x);
     let sym = |a: Mat<f64>| Mat::from_fn(a.nrows(), a.ncols(), |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
