@@ -253,8 +253,9 @@ fn apply_both(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, x: &Ma
 }
 
 /// Lanczos steps between two convergence tests of a slice (each an eigendecomposition of the
-/// tridiagonal matrix, small beside a step).
-const RITZ_EVERY: usize = 5;
+/// tridiagonal matrix, small beside a step; testing every 5 steps saves ~3 % of the steps but
+/// moves the converged vectors by more than rounding).
+const RITZ_EVERY: usize = 10;
 
 /// Convergence of a Ritz value: |beta_m s_m| <= RITZ_TOL |theta|.
 const RITZ_TOL: f64 = 1e-11;
