@@ -304,8 +304,9 @@ fn print_comparison(
     };
     writeln!(
         o,
-        "{} case(s) matched on the varied parameters; {} only in the old run, {} only in the new",
+        "{} case(s) matched on {}; {} only in the old run, {} only in the new",
         c.matched,
+        if c.by_design { "their design points (and the varied parameters)" } else { "the varied parameters" },
         c.only_old.len(),
         c.only_new.len()
     )?;

@@ -1570,3 +1570,66 @@ fn sensitivity_block_errors_are_located() {
         "{msg}"
     );
 }
+
+/// The nightly job as cron runs it: the first night has nothing to compare with, the second
+/// (same study) reports no change and exits 0, the third (a stiffer pad in the base) reports
+/// the changed parameter and summaries and exits 1; only the last two nights are kept.
+#[test]
+fn nightly_script_reports_no_change_then_the_change() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = |pad: &str| {
+        format!(
+            "study: tiny_nightly\nbase:\n  geometry: {{bays: 40}}\n  mesh: {{elements_per_bay: 2}}\n  pads: {{stiffness: {pad}}}\n\
+             analyses:\n  track_stiffness: {{first_seat: 19, last_seat: 23}}\nsensitivity:\n  method: oat\n  step: 10 %\n\
+             \x20 factors: [pads.stiffness, foundation.stiffness]\ncompare: {{relative: 1e-9, outputs: {{stiffness_max_x_m: {{absolute: 0.01}}}}}}\n"
+        )
+    };
+    let night = |name: &str, pad: &str| {
+        std::fs::write(dir.path().join("n.yaml"), spec(pad)).unwrap();
+        Command::new("bash")
+            .args([
+                repo("scripts/nightly.sh").to_str().unwrap(),
+                "--spec",
+                "n.yaml",
+                "--root",
+                "nights",
+                "--keep",
+                "2",
+                "--night",
+                name,
+                "--study",
+                env!("CARGO_BIN_EXE_study"),
+            ])
+            .current_dir(dir.path())
+            .output()
+            .unwrap()
+    };
+    let report = |name: &str| std::fs::read_to_string(dir.path().join("nights").join(name).join("report.md")).unwrap();
+    let o = night("2026-01-01", "40 MN/m");
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(report("2026-01-01").contains("compared with: nothing"), "{}", report("2026-01-01"));
+    let o = night("2026-01-02", "40 MN/m");
+    assert!(o.status.success(), "{}", text(&o));
+    let r = report("2026-01-02");
+    assert!(r.contains("compared with 2026-01-01: no change beyond tolerance"), "{r}");
+    assert!(r.contains("5 case(s) ok") && r.contains("Sensitivities, largest effect first"), "{r}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("nights/2026-01-02/compare.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["identical"], true);
+    let o = night("2026-01-03", "50 MN/m");
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let r = report("2026-01-03");
+    assert!(r.contains("changes beyond tolerance") && r.contains("parameter pads.stiffness"), "{r}");
+    assert!(r.contains("stiffness_mean_n_per_m"), "{r}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("nights/2026-01-03/compare.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["identical"], false);
+    assert!(json["changes"].as_array().unwrap().iter().any(|c| c["output"] == "stiffness_mean_n_per_m"));
+    let kept: Vec<String> = std::fs::read_dir(dir.path().join("nights"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(!kept.contains(&"2026-01-01".to_string()) && kept.len() == 2, "{kept:?}");
+}

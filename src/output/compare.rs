@@ -107,6 +107,8 @@ pub struct TextChange {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Comparison {
     pub matched: usize,
+    /// Whether the cases were matched by their place in a sensitivity design.
+    pub by_design: bool,
     /// Cases (by varied parameters) found in one run only.
     pub only_old: Vec<String>,
     pub only_new: Vec<String>,
@@ -132,6 +134,38 @@ impl Comparison {
             && self.presence.is_empty()
             && self.text.is_empty()
     }
+}
+
+/// The place in its design of every case of a sensitivity study (`design.parquet`): `design
+/// point: base`, `design point: pads.stiffness level 1`, `trajectory 3 step 2`, `sample 17
+/// AB pads.stiffness`; empty for other studies.
+fn design_points(dir: &Path) -> Result<HashMap<String, String>> {
+    let path = dir.join("design.parquet");
+    if !path.exists() {
+        return Ok(HashMap::new());
+    }
+    let t = parquet::read(&path)?;
+    let get = |name: &str| t.columns.iter().find(|(n, _)| n == name).map(|(_, c)| c.clone());
+    let text = |c: &Option<Column>, r: usize| c.as_ref().map_or("null".to_string(), |c| cell(c, r));
+    let (id, method) = (get("case_id"), get("method"));
+    let (factor, level, trajectory, step, matrix, sample) =
+        (get("factor"), get("level"), get("trajectory"), get("step"), get("matrix"), get("sample"));
+    let mut out = HashMap::new();
+    for r in 0..t.rows() {
+        let point = match text(&method, r).as_str() {
+            "oat" if text(&factor, r) == "null" => "design point: base".to_string(),
+            "oat" => format!("design point: {} level {}", text(&factor, r), text(&level, r)),
+            "morris" => format!("design point: trajectory {} step {}", text(&trajectory, r), text(&step, r)),
+            _ => {
+                let f = text(&factor, r);
+                let f = if f == "null" { String::new() } else { format!(" {f}") };
+                format!("design point: sample {} {}{f}", text(&sample, r), text(&matrix, r))
+            }
+        };
+        // A case at several points (they coincide) is named by its first.
+        out.entry(text(&id, r)).or_insert(point);
+    }
+    Ok(out)
 }
 
 /// Text of a cell, for keys and parameter values.
@@ -160,13 +194,23 @@ pub fn compare(old_dir: &Path, new_dir: &Path, tolerances: &Tolerances) -> Resul
     let (old, new) = (parquet::read(&old_dir.join("cases.parquet"))?, parquet::read(&new_dir.join("cases.parquet"))?);
     let keys = super::summary::varied_paths(new_dir)?;
     let column = |t: &Table, name: &str| t.columns.iter().find(|(n, _)| n == name).map(|(_, c)| c.clone());
-    let key_of = |t: &Table, row: usize| -> String {
+    // Cases of a sensitivity design match by their place in the design (a moved base moves
+    // every factor's levels), the others by their varied parameters.
+    let (old_points, new_points) = (design_points(old_dir)?, design_points(new_dir)?);
+    let by_design = !old_points.is_empty() && !new_points.is_empty();
+    let key_of = |t: &Table, row: usize, points: &HashMap<String, String>| -> String {
+        let id = column(t, "case_id").map(|c| cell(&c, row)).unwrap_or_default();
+        if by_design && let Some(point) = points.get(&id) {
+            return point.clone();
+        }
         let parts: Vec<String> =
             keys.iter().map(|k| format!("{k}={}", column(t, k).map_or("absent".into(), |c| cell(&c, row)))).collect();
         if parts.is_empty() { "the case".into() } else { parts.join(", ") }
     };
-    let index = |t: &Table| -> BTreeMap<String, usize> { (0..t.rows()).map(|r| (key_of(t, r), r)).collect() };
-    let (old_rows, new_rows) = (index(&old), index(&new));
+    let index = |t: &Table, points: &HashMap<String, String>| -> BTreeMap<String, usize> {
+        (0..t.rows()).map(|r| (key_of(t, r, points), r)).collect()
+    };
+    let (old_rows, new_rows) = (index(&old, &old_points), index(&new, &new_points));
     let mut out = Comparison {
         only_old: old_rows.keys().filter(|k| !new_rows.contains_key(*k)).cloned().collect(),
         only_new: new_rows.keys().filter(|k| !old_rows.contains_key(*k)).cloned().collect(),
@@ -175,7 +219,8 @@ pub fn compare(old_dir: &Path, new_dir: &Path, tolerances: &Tolerances) -> Resul
     let pairs: Vec<(&String, usize, usize)> =
         new_rows.iter().filter_map(|(k, &n)| old_rows.get(k).map(|&o| (k, o, n))).collect();
     out.matched = pairs.len();
-    for p in PARAMS.iter().filter(|p| !keys.iter().any(|k| k == p.path)) {
+    out.by_design = by_design;
+    for p in PARAMS.iter().filter(|p| by_design || !keys.iter().any(|k| k == p.path)) {
         if let (Some(a), Some(b)) = (column(&old, p.path), column(&new, p.path)) {
             let values: HashMap<String, String> = pairs.iter().map(|&(_, o, n)| (cell(&a, o), cell(&b, n))).collect();
             for (x, y) in values.into_iter().filter(|(x, y)| x != y) {
@@ -223,7 +268,15 @@ pub fn compare(old_dir: &Path, new_dir: &Path, tolerances: &Tolerances) -> Resul
             let beyond = absolute > abs_tol && relative > rel_tol;
             if beyond && worst.as_ref().is_none_or(|w| relative > w.relative) {
                 let tolerance = (rel_tol, abs_tol);
-                worst = Some(Change { column: name.clone(), relative, absolute, tolerance, case: k.clone(), old: x, new: y });
+                worst = Some(Change {
+                    column: name.clone(),
+                    relative,
+                    absolute,
+                    tolerance,
+                    case: k.clone(),
+                    old: x,
+                    new: y,
+                });
             }
         }
         out.changes.extend(worst);
@@ -237,8 +290,11 @@ pub fn compare(old_dir: &Path, new_dir: &Path, tolerances: &Tolerances) -> Resul
 pub fn recorded_tolerances(dir: &Path) -> Result<Tolerances> {
     let path = dir.join("manifest.json");
     let text = std::fs::read_to_string(&path).map_err(super::files::io("read", &path))?;
-    let json: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| super::error::Error::Table { action: "read", path: path.clone(), cause: e.into() })?;
+    let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| super::error::Error::Table {
+        action: "read",
+        path: path.clone(),
+        cause: e.into(),
+    })?;
     let c = &json["compare"];
     let mut t = Tolerances::default();
     if let Some(r) = c["relative"].as_f64() {
@@ -263,6 +319,7 @@ pub fn to_json(c: &Comparison) -> serde_json::Value {
     serde_json::json!({
         "identical": c.identical(),
         "matched": c.matched,
+        "matched_by_design": c.by_design,
         "only_old": c.only_old,
         "only_new": c.only_new,
         "parameters": c.parameters.iter().map(|(p, a, b)| serde_json::json!({"path": p, "old": a, "new": b})).collect::<Vec<_>>(),

@@ -275,11 +275,13 @@ pub fn indices(design: &Table, cases: &Table, outputs: Option<&[String]>, seed: 
             .collect();
         let matrix_id: Vec<Option<i64>> = text("matrix")
             .iter()
-            .map(|m| m.as_deref().map(|m| match m {
-                "A" => 0,
-                "B" => 1,
-                _ => 2,
-            }))
+            .map(|m| {
+                m.as_deref().map(|m| match m {
+                    "A" => 0,
+                    "B" => 1,
+                    _ => 2,
+                })
+            })
             .collect();
         let mut keyed = design.clone();
         keyed.columns.retain(|(n, _)| n != "factor" && n != "matrix");
@@ -301,8 +303,9 @@ pub fn indices(design: &Table, cases: &Table, outputs: Option<&[String]>, seed: 
             "oat" => oat(join(design_lf), &Names { outputs: &names, factors: &factors }, &mut rows).map_err(fail)?,
             "morris" => morris(design_lf, values.clone(), &Names { outputs: &names, factors: &factors }, &mut rows)
                 .map_err(fail)?,
-            "sobol" => sobol(join(design_lf), &Names { outputs: &names, factors: &factors }, &mut rows, seed)
-                .map_err(fail)?,
+            "sobol" => {
+                sobol(join(design_lf), &Names { outputs: &names, factors: &factors }, &mut rows, seed).map_err(fail)?
+            }
             _ => {}
         }
     }
@@ -593,7 +596,8 @@ fn sobol(joined: pl::LazyFrame, names: &Names, rows: &mut Rows, seed: u64) -> pl
             for _ in 0..RESAMPLES {
                 idx.iter_mut().for_each(|i| *i = rng.random_range(0..n));
                 let mean = idx.iter().map(|&j| a[j] + b[j]).sum::<f64>() / (2 * n) as f64;
-                let v = idx.iter().map(|&j| (a[j] - mean).powi(2) + (b[j] - mean).powi(2)).sum::<f64>() / (2 * n) as f64;
+                let v =
+                    idx.iter().map(|&j| (a[j] - mean).powi(2) + (b[j] - mean).powi(2)).sum::<f64>() / (2 * n) as f64;
                 for f in 0..k {
                     let ab = &fab[lo + f];
                     let (mut x, mut y) = (0.0, 0.0);

@@ -429,7 +429,11 @@ impl Reader {
                                     match k.name.as_str() {
                                         "relative" => r = self.tolerance(v, &join(&p, "relative")),
                                         "absolute" => a = self.tolerance(v, &join(&p, "absolute")),
-                                        other => self.issue(k.span, join(&p, other), "unknown key; a tolerance has relative, absolute"),
+                                        other => self.issue(
+                                            k.span,
+                                            join(&p, other),
+                                            "unknown key; a tolerance has relative, absolute",
+                                        ),
                                     }
                                 }
                                 out.outputs.push((name.name.clone(), r, a));

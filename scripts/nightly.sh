@@ -1,0 +1,128 @@
+#!/usr/bin/env bash
+# The nightly sensitivity sweep, unattended: runs a study into a folder named after the night,
+# compares it with the previous night's folder (`study compare`, with the study's own
+# `compare:` tolerances and any given here), writes report.md (cases run, cached and failed;
+# what changed beyond tolerance and in which case; the sensitivities ranked) and compare.json
+# beside the tables, keeps the last N nights, and exits non-zero only when a case failed or a
+# result moved beyond tolerance (1), or the study could not run at all (its own code, >= 2).
+#
+# Usage: scripts/nightly.sh [--spec studies/nightly.yaml] [--root results/nightly] [--keep 14]
+#                           [--night YYYY-MM-DD] [--study PATH] [-- COMPARE OPTIONS...]
+# (--night defaults to today's UTC date; COMPARE OPTIONS go to `study compare`, e.g.
+#  --tol 'receptance_*=1e-6'.)
+#
+# crontab (02:30 every night):
+#   30 2 * * * cd /srv/slabtrack && scripts/nightly.sh >> results/nightly/cron.log 2>&1
+# systemd: slabtrack-nightly.service (Type=oneshot, WorkingDirectory=/srv/slabtrack,
+#   ExecStart=/srv/slabtrack/scripts/nightly.sh) with slabtrack-nightly.timer
+#   ([Timer] OnCalendar=*-*-* 02:30:00, Persistent=true).
+set -uo pipefail
+
+spec=studies/nightly.yaml
+root=results/nightly
+keep=14
+night=$(date -u +%Y-%m-%d)
+study=study
+compare_args=()
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --spec) spec=$2; shift 2 ;;
+        --root) root=$2; shift 2 ;;
+        --keep) keep=$2; shift 2 ;;
+        --night) night=$2; shift 2 ;;
+        --study) study=$2; shift 2 ;;
+        --) shift; compare_args=("$@"); break ;;
+        *) echo "nightly.sh: unknown option $1 (see the header of $0)" >&2; exit 2 ;;
+    esac
+done
+case "$keep" in ''|*[!0-9]*) echo "nightly.sh: --keep needs a whole number, got '$keep'" >&2; exit 2 ;; esac
+if [ "$keep" -lt 2 ]; then
+    echo "nightly.sh: --keep $keep: keep at least 2 nights (tonight and the one to compare with)" >&2
+    exit 2
+fi
+if ! command -v "$study" >/dev/null 2>&1; then
+    echo "nightly.sh: the study binary '$study' is not found (--study PATH)" >&2
+    exit 2
+fi
+
+mkdir -p "$root"
+out="$root/$night"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# The previous night: the latest other results folder of this root, by name.
+prev=""
+for d in $(ls -1 "$root" | sort); do
+    if [ -f "$root/$d/manifest.json" ] && [ "$root/$d" != "$out" ] && [[ "$d" < "$night" ]]; then
+        prev="$root/$d"
+    fi
+done
+
+"$study" run "$spec" --out "$out" >"$tmp/run.txt" 2>"$tmp/run.err"
+run_rc=$?
+if [ "$run_rc" -ge 2 ]; then
+    echo "nightly.sh: $spec did not run (exit $run_rc):" >&2
+    cat "$tmp/run.err" >&2
+    exit "$run_rc"
+fi
+
+cmp_rc=0
+if [ -n "$prev" ]; then
+    "$study" compare "$prev" "$out" --json "$out/compare.json" "${compare_args[@]}" >"$tmp/compare.txt" 2>&1
+    cmp_rc=$?
+    if [ "$cmp_rc" -ge 2 ]; then
+        echo "nightly.sh: cannot compare $prev with $out (exit $cmp_rc):" >&2
+        cat "$tmp/compare.txt" >&2
+        exit "$cmp_rc"
+    fi
+fi
+"$study" summary "$out" --width 0 >"$tmp/summary.txt" 2>&1 || true
+
+{
+    echo "# Nightly $night: $(basename "$spec")"
+    echo
+    echo "- run: $(grep -m1 'case(s) ok' "$tmp/run.txt" || echo 'no summary line')"
+    if [ "$run_rc" -ne 0 ]; then
+        echo "- **failed cases**:"
+        grep '^  case ' "$tmp/run.err" | sed 's/^  /  - /'
+    fi
+    if [ -z "$prev" ]; then
+        echo "- compared with: nothing (first night in $root)"
+    elif [ "$cmp_rc" -eq 0 ]; then
+        echo "- compared with $(basename "$prev"): no change beyond tolerance"
+    else
+        echo "- compared with $(basename "$prev"): **changes beyond tolerance** (compare.json has them all)"
+    fi
+    if [ -n "$prev" ]; then
+        echo
+        echo "## Changes since $(basename "$prev")"
+        echo
+        echo '```text'
+        cat "$tmp/compare.txt"
+        echo '```'
+    fi
+    if grep -q '^sensitivity.parquet:' "$tmp/summary.txt"; then
+        echo
+        echo "## Sensitivities, largest effect first"
+        echo
+        echo '```text'
+        sed -n '/^sensitivity.parquet:/,$p' "$tmp/summary.txt" | tail -n +2
+        echo '```'
+    fi
+} >"$out/report.md"
+
+# Keep the last $keep nights (folders with a manifest, by name).
+nights=()
+for d in $(ls -1 "$root" | sort); do
+    [ -f "$root/$d/manifest.json" ] && nights+=("$d")
+done
+excess=$(( ${#nights[@]} - keep ))
+for ((i = 0; i < excess; i++)); do
+    rm -rf "${root:?}/${nights[$i]}"
+done
+
+echo "nightly $night: $(grep -m1 'case(s) ok' "$tmp/run.txt"); report: $out/report.md"
+if [ "$run_rc" -ne 0 ] || [ "$cmp_rc" -ne 0 ]; then
+    exit 1
+fi
+exit 0
