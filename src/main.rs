@@ -281,6 +281,12 @@ fn finish(plan: &Plan, report: &StudyReport, quiet: bool) -> ExitCode {
             );
         }
     }
+    if !report.unknown_outputs.is_empty() {
+        tell!(
+            "warning: sensitivity.outputs: {} not a numeric summary of this study (see the notes in sensitivity.parquet)",
+            report.unknown_outputs.iter().map(|o| format!("`{o}`")).collect::<Vec<_>>().join(", ")
+        );
+    }
     if report.failed.is_empty() {
         return ExitCode::SUCCESS;
     }

@@ -276,7 +276,7 @@ fn summary_of(out: &slabtrack::exec::CaseOutput, name: &str) -> (Option<f64>, St
 /// maximum above 400 Hz) got wrong, run as `study run` runs them (cases.parquet columns):
 /// `foundation` case 12 (pads 20 MN/m, bed 400 MN/m^3) has no out-of-phase resonance (old
 /// value 699.9 Hz, a ripple crest of 1.2e-9 m/N), nor has `pads` case 0 (10 MN/m, 5 kN s/m;
-/// old 238.6 Hz); `nightly` case 3 (pads 5 kN s/m) has its pinned–pinned peak at the midspan
+/// old 238.6 Hz); the track with 5 kN s/m pads has its pinned–pinned peak at the midspan
 /// maximum near the 943 Hz span frequency, 945.6 Hz (old 407.7 Hz, a crest far below).
 #[test]
 fn bundled_study_cases_of_the_ripple_report() {
@@ -294,17 +294,22 @@ fn bundled_study_cases_of_the_ripple_report() {
     assert!(s1 == "found" && (100.0..110.0).contains(&f1.unwrap()), "{f1:?} {s1}");
     let pads0 = case("pads.yaml", 0);
     assert_eq!(summary_of(&pads0, "receptance_peak2"), (None, "none_in_window".to_string()));
-    let nightly3 = case("nightly.yaml", 3);
-    let (pp, status) = summary_of(&nightly3, "pinned_pinned");
+    // The light pad damping of the former one-at-a-time nightly study (5 kN s/m).
+    let text = "study: light_pads\nbase: {pads: {damping: 5 kN s/m}}\n\
+                analyses:\n  receptance: {excitations: [seat, midspan], f_max: 1500 Hz, f_step: 1 Hz}\n";
+    let path = std::path::Path::new("light_pads.yaml");
+    let plan = slabtrack::study::load_str(text, path, &slabtrack::output::profile::read_profile_csv, None).unwrap();
+    let light_pads = run_case(&plan.cases[0].config, &ModalStore::default()).unwrap();
+    let (pp, status) = summary_of(&light_pads, "pinned_pinned");
     assert!(status == "found" && (pp.unwrap() - 945.63).abs() < 0.01, "{pp:?} {status}");
-    println!("foundation 12: peak1 {f1:?}; nightly 3: pinned-pinned {pp:?}");
+    println!("foundation 12: peak1 {f1:?}; pads 5 kN s/m: pinned-pinned {pp:?}");
 }
 
 /// Resonances are properties of the track's section and supports, not of its length; the
 /// ripple of the reflections from the track ends is not: its crests are c_g / 2L apart (about
 /// 25 Hz near 950 Hz on 120 bays, 17 Hz on 180) and move by a fair part of that. On a track of
 /// 180 bays instead of 120 every summary keeps its decision and moves by less than 0.5 %, for
-/// the default track, light pad damping (5 kN s/m, `nightly` case 3), light bed damping
+/// the default track, light pad damping (5 kN s/m), light bed damping
 /// (10 kN s/m^3) and stiff pads (1 GN/m). Measured: in-phase below 1e-6 Hz (below the cut-on
 /// frequency the waves do not reach the ends); out-of-phase up to 0.76 Hz (0.45 %, light bed
 /// damping); pinned–pinned peak up to 4.3 Hz (0.46 %, light pad damping) and dip up to 2.5 Hz
