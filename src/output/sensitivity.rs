@@ -94,26 +94,13 @@ fn missing_note(missing: u32, total: u32, first_case: Option<&str>, first_reason
     format!("{missing} of {total} values missing{example}")
 }
 
-/// Per design point and output: y, and why it is missing when it is (the case's status and
-/// error, or the summary's own `<name>_status`).
-fn long_values(cases: &pl::LazyFrame, names: &[String], table: &Table) -> pl::PolarsResult<pl::LazyFrame> {
+/// Per case and output (by index): y, null where the case failed or lacks the summary (why is
+/// looked up afterwards, for the notes, by [`reason`]).
+fn long_values(cases: &pl::LazyFrame, names: &[String]) -> pl::PolarsResult<pl::LazyFrame> {
     let parts: Vec<pl::LazyFrame> = names
         .iter()
         .enumerate()
         .map(|(id, name)| {
-            let base = name.strip_suffix("_hz").or_else(|| name.strip_suffix("_m_per_n"));
-            let own_status = base
-                .map(|b| format!("{b}_status"))
-                .or_else(|| Some(format!("{name}_status")))
-                .filter(|s| table.columns.iter().any(|(n, _)| n == s));
-            let status_reason = match own_status {
-                Some(s) => col(s.as_str()),
-                None => lit(pl::NULL).cast(pl::DataType::String),
-            };
-            let reason = pl::when(col("status").neq(lit("ok")))
-                .then(pl::when(col("error").is_not_null()).then(col("error")).otherwise(col("status")))
-                .otherwise(pl::when(col(name.as_str()).is_null()).then(status_reason).otherwise(lit(pl::NULL)))
-                .cast(pl::DataType::String);
             cases.clone().select([
                 col("case_index"),
                 lit(id as i64).alias("output"),
@@ -121,11 +108,30 @@ fn long_values(cases: &pl::LazyFrame, names: &[String], table: &Table) -> pl::Po
                     .then(col(name.as_str()).cast(pl::DataType::Float64))
                     .otherwise(lit(pl::NULL).cast(pl::DataType::Float64))
                     .alias("y"),
-                reason.alias("reason"),
             ])
         })
         .collect();
     pl::concat(parts, pl::UnionArgs::default())
+}
+
+/// Why case `case_index` has no value of `output`: its error (or status) if it did not finish,
+/// else the summary's own `<name>_status` (e.g. a resonance outside its window).
+fn reason(cases: &Table, case_index: Option<&str>, output: &str) -> Option<String> {
+    let index: i64 = case_index?.parse().ok()?;
+    let get = |name: &str| cases.columns.iter().find(|(n, _)| n == name).map(|(_, c)| c);
+    let row = match get("case_index")? {
+        Column::I64(v) => v.iter().position(|&i| i == Some(index))?,
+        _ => return None,
+    };
+    let text = |name: &str| match get(name) {
+        Some(Column::Str(v)) => v[row].clone(),
+        _ => None,
+    };
+    if text("status").as_deref() != Some("ok") {
+        return text("error").or_else(|| text("status"));
+    }
+    let base = output.strip_suffix("_hz").or_else(|| output.strip_suffix("_m_per_n")).unwrap_or(output);
+    text(&format!("{base}_status")).or_else(|| text(&format!("{output}_status")))
 }
 
 fn abs(e: pl::Expr) -> pl::Expr {
@@ -158,6 +164,7 @@ fn lists(df: &pl::DataFrame, name: &str) -> pl::PolarsResult<Vec<Vec<f64>>> {
 struct Names<'a> {
     outputs: &'a [String],
     factors: &'a [String],
+    cases: &'a Table,
 }
 
 impl Names<'_> {
@@ -288,7 +295,7 @@ pub fn indices(design: &Table, cases: &Table, outputs: Option<&[String]>, seed: 
         let keyed = keyed.with("factor", Column::I64(factor_id)).with("matrix", Column::I64(matrix_id));
         let design_lf = frame(&keyed).map_err(fail)?.lazy();
         let cases_lf = frame(cases).map_err(fail)?.lazy();
-        let values = long_values(&cases_lf, &names, cases).map_err(fail)?;
+        let values = long_values(&cases_lf, &names).map_err(fail)?;
         // Only the design columns the method reads travel through the joins (integer keys).
         let keep: &[&str] = match method.as_str() {
             "oat" => &["case_index", "factor", "x", "x0"],
@@ -300,12 +307,15 @@ pub fn indices(design: &Table, cases: &Table, outputs: Option<&[String]>, seed: 
             d.join(values.clone(), [col("case_index")], [col("case_index")], pl::JoinArgs::new(pl::JoinType::Inner))
         };
         match method.as_str() {
-            "oat" => oat(join(design_lf), &Names { outputs: &names, factors: &factors }, &mut rows).map_err(fail)?,
-            "morris" => morris(design_lf, values.clone(), &Names { outputs: &names, factors: &factors }, &mut rows)
-                .map_err(fail)?,
-            "sobol" => {
-                sobol(join(design_lf), &Names { outputs: &names, factors: &factors }, &mut rows, seed).map_err(fail)?
+            "oat" => {
+                oat(join(design_lf), &Names { outputs: &names, factors: &factors, cases }, &mut rows).map_err(fail)?
             }
+            "morris" => {
+                morris(design_lf, values.clone(), &Names { outputs: &names, factors: &factors, cases }, &mut rows)
+                    .map_err(fail)?
+            }
+            "sobol" => sobol(join(design_lf), &Names { outputs: &names, factors: &factors, cases }, &mut rows, seed)
+                .map_err(fail)?,
             _ => {}
         }
     }
@@ -318,7 +328,6 @@ fn oat(joined: pl::LazyFrame, names: &Names, rows: &mut Rows) -> pl::PolarsResul
         col("output"),
         col("y").alias("y0"),
         col("case_index").alias("centre_id"),
-        col("reason").alias("centre_reason"),
     ]);
     let levels = joined.filter(col("factor").is_not_null()).select([
         col("output"),
@@ -327,7 +336,6 @@ fn oat(joined: pl::LazyFrame, names: &Names, rows: &mut Rows) -> pl::PolarsResul
         col("x0"),
         col("y"),
         col("case_index"),
-        col("reason"),
     ]);
     // The base point belongs to every factor's line.
     let with_centre =
@@ -340,9 +348,8 @@ fn oat(joined: pl::LazyFrame, names: &Names, rows: &mut Rows) -> pl::PolarsResul
             col("x0").first(),
             col("y0").first().alias("y"),
             col("centre_id").first().alias("case_index"),
-            col("centre_reason").first().alias("reason"),
         ])
-        .select([col("output"), col("factor"), col("x"), col("x0"), col("y"), col("case_index"), col("reason")]);
+        .select([col("output"), col("factor"), col("x"), col("x0"), col("y"), col("case_index")]);
     let points = pl::concat([levels, base_rows], pl::UnionArgs::default())?;
     let dx = col("x") - col("x").mean();
     let dy = col("y") - col("y").mean();
@@ -355,7 +362,6 @@ fn oat(joined: pl::LazyFrame, names: &Names, rows: &mut Rows) -> pl::PolarsResul
             col("y").len().alias("total"),
             col("x").is_null().sum().alias("x_missing"),
             col("case_index").filter(col("y").is_null()).first().alias("missing_case"),
-            col("reason").filter(col("y").is_null()).first().alias("missing_reason"),
         ])
         .join(centre, [col("output")], [col("output")], pl::JoinArgs::new(pl::JoinType::Left))
         .sort(["output", "factor"], Default::default())
@@ -363,7 +369,10 @@ fn oat(joined: pl::LazyFrame, names: &Names, rows: &mut Rows) -> pl::PolarsResul
     let (output, factor) = (names.output(&df)?, names.factor(&df)?);
     let (slope, x0, y0) = (f64s(&df, "slope")?, f64s(&df, "x0")?, f64s(&df, "y0")?);
     let (missing, total, x_missing) = (u32s(&df, "missing")?, u32s(&df, "total")?, u32s(&df, "x_missing")?);
-    let (mcase, mreason) = (strs(&df, "missing_case")?, strs(&df, "missing_reason")?);
+    let mcase = strs(&df, "missing_case")?;
+    let mreason: Vec<Option<String>> = (0..df.height())
+        .map(|i| reason(names.cases, mcase[i].as_deref(), output[i].as_deref().unwrap_or("")))
+        .collect();
     for i in 0..df.height() {
         let (o, f) = (output[i].as_deref().unwrap_or(""), factor[i].as_deref().unwrap_or(""));
         if missing[i] > 0 {
@@ -392,12 +401,8 @@ fn morris(design: pl::LazyFrame, values: pl::LazyFrame, names: &Names, rows: &mu
         .sort(["point"], Default::default())
         .with_column(col("case_index").shift(lit(1)).alias("previous"))
         .filter(col("step").gt(lit(0)));
-    let previous = values.clone().select([
-        col("case_index").alias("previous"),
-        col("output"),
-        col("y").alias("y_previous"),
-        col("reason").alias("reason_previous"),
-    ]);
+    let previous =
+        values.clone().select([col("case_index").alias("previous"), col("output"), col("y").alias("y_previous")]);
     let inner = || pl::JoinArgs::new(pl::JoinType::Inner);
     let effects = steps
         .join(values, [col("case_index")], [col("case_index")], inner())
@@ -405,7 +410,6 @@ fn morris(design: pl::LazyFrame, values: pl::LazyFrame, names: &Names, rows: &mu
         .with_columns([
             ((col("y") - col("y_previous")) / col("delta")).alias("ee"),
             pl::when(col("y").is_null()).then(col("case_index")).otherwise(col("previous")).alias("blame_case"),
-            pl::when(col("y").is_null()).then(col("reason")).otherwise(col("reason_previous")).alias("blame_reason"),
         ]);
     // The output's range over the design's points (every point is the end of some step but the
     // first of each trajectory, which starts the next).
@@ -422,7 +426,6 @@ fn morris(design: pl::LazyFrame, values: pl::LazyFrame, names: &Names, rows: &mu
             col("ee").is_null().sum().alias("missing"),
             col("ee").len().alias("total"),
             col("blame_case").filter(col("ee").is_null()).first().alias("missing_case"),
-            col("blame_reason").filter(col("ee").is_null()).first().alias("missing_reason"),
             col("ee").drop_nulls().implode(false).alias("effects"),
             col("case_index").filter(col("ee").is_not_null()).implode(false).alias("cases"),
             col("previous").filter(col("ee").is_not_null()).implode(false).alias("previous_cases"),
@@ -434,7 +437,10 @@ fn morris(design: pl::LazyFrame, values: pl::LazyFrame, names: &Names, rows: &mu
     let (mu, mu_star, sigma, range) =
         (f64s(&df, "mu")?, f64s(&df, "mu_star")?, f64s(&df, "sigma")?, f64s(&df, "range")?);
     let (missing, total) = (u32s(&df, "missing")?, u32s(&df, "total")?);
-    let (mcase, mreason) = (strs(&df, "missing_case")?, strs(&df, "missing_reason")?);
+    let mcase = strs(&df, "missing_case")?;
+    let mreason: Vec<Option<String>> = (0..df.height())
+        .map(|i| reason(names.cases, mcase[i].as_deref(), output[i].as_deref().unwrap_or("")))
+        .collect();
     let effects = lists(&df, "effects")?;
     // Cases behind the effects: both ends of each step (shared ends counted once).
     let used: Vec<u32> = {
@@ -514,7 +520,6 @@ fn sobol(joined: pl::LazyFrame, names: &Names, rows: &mut Rows, seed: u64) -> pl
             col("y").len().alias("total"),
             col("case_index").n_unique().alias("cases"),
             col("case_index").filter(col("y").is_null()).first().alias("missing_case"),
-            col("reason").filter(col("y").is_null()).first().alias("missing_reason"),
         ])
         .sort(["output"], Default::default())
         .collect()?;
@@ -551,7 +556,10 @@ fn sobol(joined: pl::LazyFrame, names: &Names, rows: &mut Rows, seed: u64) -> pl
         .collect()?;
     let (h_out, h_missing, h_total, h_cases) =
         (names.output(&health)?, u32s(&health, "missing")?, u32s(&health, "total")?, u32s(&health, "cases")?);
-    let (h_case, h_reason) = (strs(&health, "missing_case")?, strs(&health, "missing_reason")?);
+    let h_case = strs(&health, "missing_case")?;
+    let h_reason: Vec<Option<String>> = (0..health.height())
+        .map(|i| reason(names.cases, h_case[i].as_deref(), h_out[i].as_deref().unwrap_or("")))
+        .collect();
     let (output, factor) = (names.output(&df)?, names.factor(&df)?);
     let (s1n, stn, v) = (f64s(&df, "s1_num")?, f64s(&df, "st_num")?, f64s(&df, "v")?);
     let (mut fa, mut fb, mut fab) = (lists(&df, "fa")?, lists(&df, "fb")?, lists(&df, "fab")?);
