@@ -447,12 +447,14 @@ fn morris(design: pl::LazyFrame, values: pl::LazyFrame, names: &Names, rows: &mu
         let (a, b) = (df.column("cases")?.list()?.clone(), df.column("previous_cases")?.list()?.clone());
         (0..df.height())
             .map(|i| {
-                let mut ids = std::collections::HashSet::new();
+                let mut ids: Vec<i64> = Vec::new();
                 for l in [&a, &b] {
                     if let Some(s) = l.get_as_series(i) {
                         ids.extend(s.cast(&pl::DataType::Int64)?.i64()?.iter().flatten());
                     }
                 }
+                ids.sort_unstable();
+                ids.dedup();
                 Ok(ids.len() as u32)
             })
             .collect::<pl::PolarsResult<_>>()?
