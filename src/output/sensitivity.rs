@@ -384,12 +384,16 @@ fn oat(joined: pl::LazyFrame, names: &Names, rows: &mut Rows) -> pl::PolarsResul
             rows.push(o, f, Vec::new(), total[i], Some("the levels are not numeric: compare the cases".into()));
             continue;
         }
-        let elasticity = match (slope[i], x0[i], y0[i]) {
-            (Some(s), Some(x), Some(y)) if y != 0.0 => Some(s * x / y),
+        let Some(slope_i) = slope[i].filter(|s| s.is_finite()) else {
+            rows.push(o, f, Vec::new(), total[i], Some("no derivative: the levels do not move the factor".into()));
+            continue;
+        };
+        let elasticity = match (x0[i], y0[i]) {
+            (Some(x), Some(y)) if y != 0.0 => Some(slope_i * x / y),
             _ => None,
         };
         let note = (elasticity.is_none()).then(|| "no elasticity: the base value of the output is 0".to_string());
-        rows.push(o, f, vec![("derivative", slope[i]), ("elasticity", elasticity)], total[i], note);
+        rows.push(o, f, vec![("derivative", Some(slope_i)), ("elasticity", elasticity)], total[i], note);
     }
     Ok(())
 }

@@ -281,6 +281,8 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
         }
     };
     let mut point_case: Vec<usize> = Vec::with_capacity(points);
+    // Case index by id: designs have up to 10^5 points.
+    let mut by_id: HashMap<String, usize> = HashMap::new();
     let mut varied_paths: Vec<&'static str> = Vec::new();
     for axis in &axes {
         for alt in &axis.alternatives {
@@ -373,25 +375,27 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
         let id = case_id(&config);
         // Design points that coincide (a Morris trajectory crossing another, a given level equal
         // to the base) are one case; elsewhere two equal cases are a mistake.
+        let same = by_id.get(&id).copied();
         if design.is_some()
-            && let Some(other) = cases.iter().find(|c| c.id == id)
+            && let Some(other) = same
         {
             if index < points {
-                point_case.push(other.index);
+                point_case.push(other);
             }
             continue;
         }
         if index < points {
             point_case.push(cases.len());
         }
-        if let Some(other) = cases.iter().find(|c| c.id == id) {
+        if let Some(other) = same {
             let span = settings.last().map_or(spec.span, |s| s.span);
             issues.push(SpecIssue {
                 span,
                 path: format!("case {index}"),
-                message: format!("duplicate of case {}: both expand to the same parameters", other.index),
+                message: format!("duplicate of case {other}: both expand to the same parameters"),
             });
         }
+        by_id.entry(id.clone()).or_insert(cases.len());
         cases.push(Case { index: cases.len(), id, config, varied });
     }
     // A 3D parameter in `base` is for the study's 3D cases; with none, it is a mistake.

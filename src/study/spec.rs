@@ -276,6 +276,19 @@ impl Reader {
         Some(items.into_iter().map(|(value, span)| Setting { path: def.path, value, span }).collect())
     }
 
+    /// `scale: linear | log` of a range: whether it is logarithmic.
+    fn log_scale(&mut self, node: &Node, shown: &str) -> Option<bool> {
+        match self.text(node, shown).as_deref() {
+            Some("linear") => Some(false),
+            Some("log") => Some(true),
+            Some(other) => {
+                self.issue(node.span, shown, format!("`{other}` is not one of linear, log"));
+                None
+            }
+            None => None,
+        }
+    }
+
     fn range(&mut self, def: &'static ParamDef, node: &Node, shown: &str) -> Option<Vec<Value>> {
         let Kind::Real { dim, .. } = def.kind else {
             self.issue(node.span, shown, "a range {from, to, num, scale} needs a real-valued parameter");
@@ -300,12 +313,11 @@ impl Reader {
                         format!("expected an integer in [2, 100000], found {}", child.kind.describe()),
                     ),
                 },
-                "scale" => match self.text(child, &p).as_deref() {
-                    Some("linear") => log = false,
-                    Some("log") => log = true,
-                    Some(other) => self.issue(child.span, p, format!("`{other}` is not one of linear, log")),
-                    None => {}
-                },
+                "scale" => {
+                    if let Some(l) = self.log_scale(child, &p) {
+                        log = l;
+                    }
+                }
                 other => {
                     let hint = suggestion(other, ["from", "to", "num", "scale"]);
                     self.issue(key.span, p, format!("unknown range key{hint}; a range has from, to, num, scale"));
@@ -541,12 +553,11 @@ impl Reader {
                         *(if key.name == "from" { &mut from } else { &mut to }) = Some((v, child.span));
                     }
                 }
-                "scale" => match self.text(child, &p).as_deref() {
-                    Some("linear") => log = false,
-                    Some("log") => log = true,
-                    Some(other) => self.issue(child.span, p, format!("`{other}` is not one of linear, log")),
-                    None => {}
-                },
+                "scale" => {
+                    if let Some(l) = self.log_scale(child, &p) {
+                        log = l;
+                    }
+                }
                 other => {
                     let hint = suggestion(other, ["from", "to", "scale", "values"]);
                     self.issue(key.span, p, format!("unknown key{hint}; a factor has from, to, scale (or values)"));
