@@ -56,7 +56,7 @@ pub fn transfer(
     let rhs = Mat::<c64>::from_fn(real.nrows(), real.ncols(), |i, j| c64::new(real[(i, j)], 0.0));
     let solver = HarmonicSolver::new(model.system())?;
     Ok(solver.sweep(frequencies, &rhs, |u| {
-        (0..inputs.len()).map(|j| outputs.iter().map(|op| apply(op, |eq| u[(eq, j)])).collect()).collect()
+        (0..inputs.len()).map(|j| outputs.iter().map(|op| apply(op, |eq| u.get(eq, j))).collect()).collect()
     })?)
 }
 

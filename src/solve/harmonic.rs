@@ -1,8 +1,11 @@
 //! Steady-state harmonic response (K + i omega C - omega^2 M) u = F (thesis eq. 3.3), one
 //! factorization per frequency for all right-hand sides. A thin banded system (the 2D track)
 //! goes to the banded LU of [`super::banded`]; any other to faer's sparse LU, whose symbolic
-//! analysis is done once for all frequencies.
+//! analysis is done once for all frequencies. A sweep over a thin symmetric band factors eight
+//! frequencies at a time by the band LDLᵀ of [`super::band_ldlt`], and solves any frequency
+//! whose LDLᵀ it does not accept by the pivoted LU.
 
+use super::band_ldlt::{LANES, SymmetricBand, Z};
 use super::banded::{BandLu, bandwidths};
 use super::error::{Error, HarmonicCause, Result, Symbolic};
 use crate::assembly::System;
@@ -32,6 +35,8 @@ enum Factorization {
 pub struct HarmonicSolver<'a> {
     system: &'a System,
     factorization: Factorization,
+    /// The band of K, M and C for the batched LDLᵀ of [`Self::sweep`] (banded and symmetric).
+    ldlt: Option<SymmetricBand>,
 }
 
 /// Per-thread storage reused from one frequency to the next.
@@ -60,7 +65,13 @@ impl<'a> HarmonicSolver<'a> {
                     .map_err(|source| Error::Symbolic { operation: Symbolic::Lu, source })?,
             )
         };
-        Ok(HarmonicSolver { system, factorization })
+        let ldlt = match (&factorization, method) {
+            (Factorization::Banded { kl, ku }, Method::Auto) if kl == ku => {
+                SymmetricBand::new(system.stiffness.as_ref(), system.mass.as_ref(), system.damping.as_ref(), *kl)
+            }
+            _ => None,
+        };
+        Ok(HarmonicSolver { system, factorization, ldlt })
     }
 
     pub fn workspace(&self) -> Workspace {
@@ -104,16 +115,74 @@ impl<'a> HarmonicSolver<'a> {
         Ok(u)
     }
 
-    /// Responses `observe(u)` over many frequencies, computed in parallel, in frequency order.
+    /// Responses `observe(u)` over many frequencies, computed in parallel, in frequency order;
+    /// `observe` reads the solution through [`Solution::get`].
     pub fn sweep<T: Send>(
         &self,
         frequencies: &[f64],
         rhs: &Mat<c64>,
-        observe: impl Fn(&Mat<c64>) -> T + Sync,
+        observe: impl Fn(&Solution<'_>) -> T + Sync,
     ) -> Result<Vec<T>> {
-        frequencies
-            .par_iter()
-            .map_init(|| self.workspace(), |ws, &f| self.solve(ws, f, rhs).map(|u| observe(&u)))
-            .collect()
+        let Some(band) = &self.ldlt else {
+            return frequencies
+                .par_iter()
+                .map_init(|| self.workspace(), |ws, &f| self.solve(ws, f, rhs).map(|u| observe(&Solution::Full(&u))))
+                .collect();
+        };
+        let (n, columns) = (rhs.nrows(), rhs.ncols());
+        let columns_of_rhs: Vec<(Vec<f64>, Vec<f64>)> = (0..columns)
+            .map(|j| ((0..n).map(|i| rhs[(i, j)].re).collect(), (0..n).map(|i| rhs[(i, j)].im).collect()))
+            .collect();
+        // rayon calls the init once per split task, not per thread: the pivoted LU's storage
+        // is made only when a frequency falls back to it.
+        let chunks: Vec<Vec<T>> = frequencies
+            .par_chunks(LANES)
+            .map_init(
+                || (None, band.batch()),
+                |(ws, batch), chunk| -> Result<Vec<T>> {
+                    // The last chunk repeats its last frequency in the unused lanes.
+                    let omega: [f64; LANES] =
+                        std::array::from_fn(|l| 2.0 * std::f64::consts::PI * chunk[l.min(chunk.len() - 1)]);
+                    let accepted = band.factor(batch, &omega);
+                    band.solve(batch, &columns_of_rhs);
+                    let mut out = Vec::with_capacity(chunk.len());
+                    for (lane, &f) in chunk.iter().enumerate() {
+                        let finite = batch.x.iter().all(|z| z.re[lane].is_finite() && z.im[lane].is_finite());
+                        if accepted[lane] && finite {
+                            out.push(observe(&Solution::Lane { x: &batch.x, columns, lane }));
+                        } else {
+                            let ws = ws.get_or_insert_with(|| self.workspace());
+                            out.push(observe(&Solution::Full(&self.solve(ws, f, rhs)?)));
+                        }
+                    }
+                    Ok(out)
+                },
+            )
+            .collect::<Result<_>>()?;
+        Ok(chunks.into_iter().flatten().collect())
+    }
+}
+
+/// The solution u of one frequency of a sweep, for every right-hand side.
+pub enum Solution<'a> {
+    Full(&'a Mat<c64>),
+    /// One lane of the batched LDLᵀ solutions: row i, column j at `x[i * columns + j]`.
+    Lane {
+        x: &'a [Z],
+        columns: usize,
+        lane: usize,
+    },
+}
+
+impl Solution<'_> {
+    /// u[equation] of right-hand side `column`.
+    pub fn get(&self, equation: usize, column: usize) -> c64 {
+        match self {
+            Solution::Full(u) => u[(equation, column)],
+            Solution::Lane { x, columns, lane } => {
+                let z = &x[equation * columns + column];
+                c64::new(z.re[*lane], z.im[*lane])
+            }
+        }
     }
 }

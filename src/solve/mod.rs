@@ -1,5 +1,6 @@
 //! Linear-algebra algorithms on assembled matrices. Knows nothing of railways.
 
+pub mod band_ldlt;
 pub mod banded;
 pub mod eigen;
 pub mod error;
