@@ -2,7 +2,8 @@
 # The nightly sensitivity sweep, unattended: runs a study into a folder named after the night,
 # compares it with the previous night's folder (`study compare`, with the study's own
 # `compare:` tolerances and any given here), writes report.md (cases run, cached and failed;
-# what changed beyond tolerance and in which case; the sensitivities ranked) and compare.json
+# what changed beyond tolerance and in which case; the sensitivities ranked), report.html (the
+# figures, `study report --compare` with the previous night) and compare.json
 # beside the tables, keeps the last N nights, and exits non-zero only when a case failed or a
 # result moved beyond tolerance (1), or the study could not run at all (its own code, >= 2).
 #
@@ -77,11 +78,19 @@ if [ -n "$prev" ]; then
     fi
 fi
 "$study" summary "$out" --width 0 >"$tmp/summary.txt" 2>&1 || true
+# The page with the figures (and the changes against the previous night).
+report_note="report.html"
+if [ -n "$prev" ]; then
+    "$study" report "$out" --compare "$prev" >"$tmp/report.txt" 2>&1 || report_note="not written: $(tail -n 1 "$tmp/report.txt")"
+else
+    "$study" report "$out" >"$tmp/report.txt" 2>&1 || report_note="not written: $(tail -n 1 "$tmp/report.txt")"
+fi
 
 {
     echo "# Nightly $night: $(basename "$spec")"
     echo
     echo "- run: $(grep -m1 'case(s) ok' "$tmp/run.txt" || echo 'no summary line')"
+    echo "- figures and case table: [report.html](report.html) ($report_note)"
     if [ "$run_rc" -ne 0 ]; then
         echo "- **failed cases**:"
         grep '^  case ' "$tmp/run.err" | sed 's/^  /  - /'

@@ -88,9 +88,8 @@ impl Error {
             | Error::ModalBasis(_)
             | Error::StepControl { .. }
             | Error::Panic { .. } => ErrorKind::Computation,
-            Error::Output(output::Error::Io { .. } | output::Error::Table { .. }) | Error::ThreadPool(_) => {
-                ErrorKind::Storage
-            }
+            Error::Output(output::Error::Io { .. } | output::Error::Table { .. } | output::Error::Figure { .. })
+            | Error::ThreadPool(_) => ErrorKind::Storage,
             Error::Output(output::Error::Locked { .. } | output::Error::ForeignStudy { .. }) => ErrorKind::Conflict,
         }
     }

@@ -221,6 +221,38 @@ enum Command {
     },
     /// List every parameter: path, unit, default, allowed range, meaning.
     Params,
+    /// Draw the figures of a results folder into <results>/figures: receptance magnitude and
+    /// phase, track stiffness along the track, contact force and its spectrum, slab and
+    /// foundation envelopes, modes, each summary against each varied parameter, and the
+    /// factors of a sensitivity design ranked per output.
+    Plot {
+        results: PathBuf,
+        /// Only these cases (indices or ids, comma-separated).
+        #[arg(long, value_delimiter = ',')]
+        cases: Vec<String>,
+        /// svg or png.
+        #[arg(long, default_value = "svg")]
+        format: String,
+        /// Folder for the figures (default: <results>/figures; figures of an earlier plot that
+        /// this one does not draw are removed from it).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Write one self-contained report.html of a results folder: study file, provenance, case
+    /// table, failed cases, figures (inline SVG), and the changes against an earlier run.
+    Report {
+        results: PathBuf,
+        /// An earlier results folder of the study: its changes are reported as by `study
+        /// compare` (with the tolerances the study records).
+        #[arg(long)]
+        compare: Option<PathBuf>,
+        /// Only these cases (indices or ids, comma-separated).
+        #[arg(long, value_delimiter = ',')]
+        cases: Vec<String>,
+        /// Path of the page (default: <results>/report.html).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 fn load(spec: &Path) -> Result<(Plan, String)> {
@@ -724,6 +756,44 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     o.write_all(text.render(width).as_bytes())
                 })?;
             }
+        }
+        Command::Plot { results, cases, format, out } => {
+            use slabtrack::output::{chart::Format, figures};
+            let format = match format.as_str() {
+                "svg" => Format::Svg,
+                "png" => Format::Png,
+                other => return Err(Failure::Usage(format!("--format `{other}`: allowed are svg and png"))),
+            };
+            let _lock =
+                slabtrack::output::folder::lock(&results, slabtrack::output::folder::Access::Shared, "`study plot`")?;
+            let selected = figures::cases(&results, &cases)?;
+            if selected.list.is_empty() {
+                return Err(Failure::Usage(format!(
+                    "--cases {}: no case of {} has that index or id (see `study summary`)",
+                    cases.join(","),
+                    results.display()
+                )));
+            }
+            let own = out.is_none();
+            let dir = out.unwrap_or_else(|| results.join("figures"));
+            let all = figures::figures(&results, &selected)?;
+            let written = figures::write_figures(&all, format, &dir)?;
+            if own {
+                figures::remove_other_figures(&dir, &written)?;
+            }
+            emit(|o| writeln!(o, "{} figures in {}", written.len(), dir.display()))?;
+        }
+        Command::Report { results, compare, cases, out } => {
+            use slabtrack::output::{chart, figures, report};
+            let _lock =
+                slabtrack::output::folder::lock(&results, slabtrack::output::folder::Access::Shared, "`study report`")?;
+            let selected = figures::cases(&results, &cases)?;
+            let all = figures::figures(&results, &selected)?;
+            let drawn = figures::draw_all(&all, chart::Format::Svg)?;
+            let page = report::report(&results, &selected, &drawn, compare.as_deref(), &timestamp())?;
+            let path = out.unwrap_or_else(|| results.join("report.html"));
+            slabtrack::output::files::write_atomic(&path, page.as_bytes())?;
+            emit(|o| writeln!(o, "{} ({} figures)", path.display(), drawn.len()))?;
         }
         Command::Compare { old, new, tolerance, absolute, tol, json } => {
             use slabtrack::output::compare::{Tolerances, compare, recorded_tolerances, to_json};

@@ -1633,3 +1633,190 @@ fn nightly_script_reports_no_change_then_the_change() {
         .collect();
     assert!(!kept.contains(&"2026-01-01".to_string()) && kept.len() == 2, "{kept:?}");
 }
+
+/// A small study with every table a figure is drawn from (stiffness, receptance at both
+/// excitations, modes, a modal contact run with the slab envelopes), four cases of a 2 x 2 grid
+/// of bed modulus and pad stiffness, and a fifth that fails (a model over the size limit).
+fn plotted_study(dir: &Path) -> PathBuf {
+    let spec = write_spec(
+        dir,
+        "plots.yaml",
+        "study: plots\nbase:\n  geometry: {bays: 40}\n  mesh: {elements_per_bay: 2}\n  vehicle: {speed: 200 km/h}\n\
+         analyses:\n  track_stiffness: {first_seat: 19, last_seat: 23}\n  receptance: {seat: 21, f_max: 1200 Hz, f_step: 10 Hz}\n\
+         \x20 modes: {}\n  contact: {distance: 4 m, method: modal, slab_response: on}\n\
+         cases:\n  - {foundation.stiffness: 50 MN/m^3, pads.stiffness: 40 MN/m}\n  - {foundation.stiffness: 50 MN/m^3, pads.stiffness: 80 MN/m}\n\
+         \x20 - {foundation.stiffness: 200 MN/m^3, pads.stiffness: 40 MN/m}\n  - {foundation.stiffness: 200 MN/m^3, pads.stiffness: 80 MN/m}\n\
+         \x20 - {geometry.bays: 4000, mesh.elements_per_bay: 256}\n",
+    );
+    let o = study(&["run", spec.to_str().unwrap(), "--out", "out", "--quiet"], dir);
+    assert_eq!(o.status.code(), Some(1), "one case fails: {}", text(&o));
+    dir.join("out")
+}
+
+/// The data lines of an SVG: polylines drawn 2 px wide (as lines are when they have a legend;
+/// axes and grid are 1 px) with more than `min_points` points, spanning more than 30 px in x
+/// (the legend's samples are 18 px wide); and its text, after checking that it parses as XML.
+fn svg_lines(path: &Path, min_points: usize) -> (usize, String) {
+    let svg = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut reader = quick_xml::Reader::from_str(&svg);
+    let (mut lines, mut texts) = (0, String::new());
+    loop {
+        match reader.read_event() {
+            Ok(quick_xml::events::Event::Eof) => break,
+            Ok(quick_xml::events::Event::Empty(e) | quick_xml::events::Event::Start(e))
+                if e.name().as_ref() == b"polyline" =>
+            {
+                let points = e
+                    .try_get_attribute("points")
+                    .unwrap()
+                    .map(|a| a.unescape_value().unwrap().to_string())
+                    .unwrap_or_default();
+                let xs: Vec<f64> =
+                    points.split_whitespace().filter_map(|p| p.split(',').next()?.parse().ok()).collect();
+                let extent = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                    - xs.iter().copied().fold(f64::INFINITY, f64::min);
+                let wide = e.try_get_attribute("stroke-width").unwrap().is_some_and(|a| a.value.as_ref() == b"2");
+                if xs.len() > min_points && extent > 30.0 && wide {
+                    lines += 1;
+                }
+            }
+            Ok(quick_xml::events::Event::Text(t)) => {
+                texts.push_str(&t.decode().unwrap());
+                texts.push('\n');
+            }
+            Ok(_) => {}
+            Err(e) => panic!("{} is not well-formed XML at {}: {e}", path.display(), reader.buffer_position()),
+        }
+    }
+    (lines, texts)
+}
+
+/// `study plot` draws every figure kind from a study's tables: each SVG is well-formed XML with
+/// one data line per case and panel (a failed case is named in a note instead); PNGs decode to
+/// the chart's size; a selection of only the failed case gives figures with notes, not an error;
+/// a second plot with fewer cases removes the figures it no longer draws.
+#[test]
+fn plot_draws_every_figure_kind_from_the_tables() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = plotted_study(dir.path());
+    let o = study(&["plot", "out"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let figures = out.join("figures");
+    for name in [
+        "receptance_rail_direct",
+        "receptance_slab_cross",
+        "track_stiffness",
+        "contact_force",
+        "contact_spectrum",
+        "slab_envelopes",
+        "modes",
+    ] {
+        assert!(figures.join(format!("{name}.svg")).exists(), "{name}.svg missing: {}", text(&o));
+    }
+    // Receptance: 4 cases x 2 excitations, in the magnitude and the phase panel (121 points).
+    let (lines, texts) = svg_lines(&figures.join("receptance_rail_direct.svg"), 100);
+    assert_eq!(lines, 16, "{texts}");
+    assert!(
+        texts.contains("case 4 failed") && texts.contains("|H| [m/N]") && texts.contains("frequency [Hz]"),
+        "{texts}"
+    );
+    assert!(texts.contains("pinned-pinned"), "resonances marked: {texts}");
+    // Track stiffness: one line per case over seats 19-23 (more than 2 points each).
+    let (lines, texts) = svg_lines(&figures.join("track_stiffness.svg"), 4);
+    assert_eq!(lines, 4, "{texts}");
+    assert!(texts.contains("track stiffness [MN/m]"), "{texts}");
+    // Contact force: two wheelsets, four cases.
+    let (lines, _) = svg_lines(&figures.join("contact_force.svg"), 20);
+    assert_eq!(lines, 8);
+    let (_, texts) = svg_lines(&figures.join("contact_spectrum.svg"), 20);
+    assert!(texts.contains("v/a = 85 Hz"), "seat passing at 200 km/h over 0.65 m: {texts}");
+    // Grid: the track stiffness against the bed modulus, one line per pad stiffness (and one
+    // point for the failed case's geometry, which has none).
+    let grid = figures.join("summary_stiffness_min_n_per_m_vs_foundation_stiffness.svg");
+    let (lines, texts) = svg_lines(&grid, 1);
+    assert_eq!(lines, 2, "{texts}");
+    assert!(texts.contains("pads.stiffness") || texts.contains("stiffness = 4e7"), "{texts}");
+
+    let o = study(&["plot", "out", "--format", "png", "--out", "png"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let png = image::open(dir.path().join("png/receptance_rail_direct.png")).unwrap();
+    assert_eq!((png.width(), png.height()), (1000, 70 + 2 * 330));
+    let png = image::open(dir.path().join("png/track_stiffness.png")).unwrap();
+    assert_eq!((png.width(), png.height()), (1000, 70 + 330));
+
+    let o = study(&["plot", "out", "--cases", "4"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let (lines, texts) = svg_lines(&figures.join("track_stiffness.svg"), 1);
+    assert_eq!(lines, 0);
+    assert!(texts.contains("no data") && texts.contains("failed"), "{texts}");
+
+    let o = study(&["plot", "out", "--cases", "9"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("--cases 9"), "{}", text(&o));
+    let o = study(&["plot", "out", "--format", "pdf"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("allowed are svg and png"), "{}", text(&o));
+}
+
+/// `study report` writes one self-contained page: well-formed, with the provenance, the study
+/// file, the case table (five rows), the failed case with its error, every figure inline as SVG
+/// and nothing loaded from elsewhere; with --compare, the changes against another run.
+#[test]
+fn report_is_one_self_contained_page() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = plotted_study(dir.path());
+    let o = study(&["report", "out"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let mut reader = quick_xml::Reader::from_str(&html);
+    let (mut sections, mut figures, mut svgs, mut case_rows, mut in_cases, mut depth) = (Vec::new(), 0, 0, 0, false, 0);
+    loop {
+        match reader.read_event() {
+            Ok(quick_xml::events::Event::Eof) => break,
+            Ok(quick_xml::events::Event::Start(e)) => {
+                let name = e.name().as_ref().to_vec();
+                let id = e.try_get_attribute("id").unwrap().map(|a| a.unescape_value().unwrap().to_string());
+                for attr in ["src", "href"] {
+                    if let Some(v) = e.try_get_attribute(attr).unwrap() {
+                        let v = v.unescape_value().unwrap();
+                        assert!(
+                            v.starts_with('#') || v.starts_with("data:") || v.starts_with("http://www.w3.org"),
+                            "external {attr}={v}"
+                        );
+                    }
+                }
+                match name.as_slice() {
+                    b"section" => {
+                        in_cases = id.as_deref() == Some("cases");
+                        sections.push(id.unwrap_or_default());
+                    }
+                    b"figure" => figures += 1,
+                    b"svg" => svgs += 1,
+                    b"tbody" if in_cases => depth = 1,
+                    b"tr" if in_cases && depth == 1 => case_rows += 1,
+                    _ => {}
+                }
+            }
+            Ok(quick_xml::events::Event::End(e)) if e.name().as_ref() == b"tbody" => depth = 0,
+            Ok(_) => {}
+            Err(e) => panic!("report.html is not well-formed at {}: {e}", reader.buffer_position()),
+        }
+    }
+    assert_eq!(sections, ["provenance", "study-file", "cases", "failed", "figures"]);
+    assert_eq!(case_rows, 5);
+    assert!(figures >= 8 && svgs == figures, "{figures} figures, {svgs} svg");
+    assert!(html.contains("more than the limit") && html.contains("study: plots"), "failed case and study file");
+    assert!(!html.contains("<script"), "no scripts");
+
+    // Against a run with softer pads everywhere: the comparison section lists the changes.
+    let spec = std::fs::read_to_string(dir.path().join("plots.yaml"))
+        .unwrap()
+        .replace("pads.stiffness: 80 MN/m}", "pads.stiffness: 81 MN/m}");
+    let spec = write_spec(dir.path(), "plots.yaml", &spec);
+    let o = study(&["run", spec.to_str().unwrap(), "--out", "new", "--quiet"], dir.path());
+    assert_eq!(o.status.code(), Some(1));
+    let o = study(&["report", "new", "--compare", "out", "--out", "new.html"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let html = std::fs::read_to_string(dir.path().join("new.html")).unwrap();
+    assert!(html.contains("id=\"comparison\"") && html.contains("Cases only in the new run"), "comparison section");
+}

@@ -34,6 +34,10 @@ pub enum Error {
     #[error("results folder {} is in use by {holder}; {advice}", dir.display())]
     Locked { dir: PathBuf, holder: String, advice: &'static str },
 
+    /// A figure could not be drawn (the plotting library's message).
+    #[error("cannot draw figure `{name}`: {message}")]
+    Figure { name: String, message: String },
+
     /// The results folder holds the tables of another study.
     #[error(
         "results folder {} holds the tables of study `{found}` (its manifest.json), not of `{study}`: choose another --out, or pass --overwrite to replace them",

@@ -2,12 +2,15 @@
 //! results folder's lock and manifest; the 3D cases' ParaView drawings.
 
 pub mod cache;
+pub mod chart;
 pub mod compare;
 pub mod error;
+pub mod figures;
 pub mod files;
 pub mod folder;
 pub mod parquet;
 pub mod profile;
+pub mod report;
 pub mod sensitivity;
 pub mod summary;
 pub mod table;
