@@ -82,7 +82,7 @@ def not_blank(png):
     img = Image.open(png).convert("RGB")
     w, h = img.size
     small = img.resize((w // 4, h // 4))
-    pixels = list(small.getdata())
+    pixels = list(small.get_flattened_data() if hasattr(small, "get_flattened_data") else small.getdata())
     ink = sum(1 for p in pixels if sum(p) < 3 * 235) / len(pixels)
     colours = len(set(pixels))
     return w, h, ink, colours
