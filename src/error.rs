@@ -38,6 +38,13 @@ pub enum Error {
     #[error("cannot start the worker threads: {0}")]
     ThreadPool(#[source] rayon::ThreadPoolBuildError),
 
+    /// A case named on the command line is not in the study.
+    #[error(
+        "study `{study}` has no case `{given}`: give a case index 0 to {} or a case id, as `study plan` lists them",
+        cases.saturating_sub(1)
+    )]
+    UnknownCase { study: String, given: String, cases: usize },
+
     /// A case panicked (a bug); `message` is the panic's payload.
     #[error("internal error (panic): {message}")]
     Panic { message: String },
@@ -78,7 +85,7 @@ fn analysis_kind(e: &analysis::Error) -> ErrorKind {
 impl Error {
     pub fn kind(&self) -> ErrorKind {
         match self {
-            Error::Study(_) => ErrorKind::Input,
+            Error::Study(_) | Error::UnknownCase { .. } => ErrorKind::Input,
             Error::Solve(e) => solve_kind(e),
             Error::Analysis(e) => analysis_kind(e),
             Error::Dynamics(dynamics::Error::Analysis(e)) => analysis_kind(e),

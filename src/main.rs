@@ -221,6 +221,42 @@ enum Command {
     },
     /// List every parameter: path, unit, default, allowed range, meaning.
     Params,
+    /// Write one case's model for other codes (README, "Exporting a model"): K, M and C after
+    /// the constraints as Matrix Market files with the DOF table and the receptance's point
+    /// operators (mtx), the mesh for ParaView (vtu), the model as ABAQUS input (inp).
+    Export {
+        spec: PathBuf,
+        /// The case: its index or its id, as `study plan` lists them.
+        #[arg(long)]
+        case: String,
+        /// Formats to write (repeatable or comma-separated; default: all).
+        #[arg(long, value_enum, value_delimiter = ',')]
+        format: Vec<ExportFormat>,
+        /// Output folder (default: results/<study name>/export/<case id>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+/// The formats of `study export`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum ExportFormat {
+    /// K.mtx, M.mtx, C.mtx, operators.mtx/.csv, dofs.csv/.parquet, README.txt.
+    Mtx,
+    /// mesh.vtu.
+    Vtu,
+    /// model.inp (ABAQUS).
+    Inp,
+}
+
+impl ExportFormat {
+    fn format(self) -> slabtrack::exec::export::Format {
+        match self {
+            ExportFormat::Mtx => slabtrack::exec::export::Format::Mtx,
+            ExportFormat::Vtu => slabtrack::exec::export::Format::Vtu,
+            ExportFormat::Inp => slabtrack::exec::export::Format::Inp,
+        }
+    }
 }
 
 fn load(spec: &Path) -> Result<(Plan, String)> {
@@ -245,15 +281,20 @@ fn shell_quote(word: &str) -> String {
     format!("'{}'", word.replace('\'', r"'\''"))
 }
 
+/// What every table and export records of where it came from.
+fn provenance(spec: &Path, spec_hash: String) -> Vec<(String, String)> {
+    vec![
+        ("git_commit".to_string(), slabtrack::GIT_COMMIT.to_string()),
+        ("spec_file".to_string(), spec.display().to_string()),
+        ("spec_sha256".to_string(), spec_hash),
+    ]
+}
+
 fn options(plan: &Plan, spec: &Path, spec_hash: String, out: Option<PathBuf>, overwrite: bool) -> RunOptions {
     RunOptions {
         overwrite,
         out_dir: out.unwrap_or_else(|| Path::new("results").join(&plan.name)),
-        provenance: vec![
-            ("git_commit".to_string(), slabtrack::GIT_COMMIT.to_string()),
-            ("spec_file".to_string(), spec.display().to_string()),
-            ("spec_sha256".to_string(), spec_hash),
-        ],
+        provenance: provenance(spec, spec_hash),
         ..RunOptions::default()
     }
 }
@@ -752,6 +793,27 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let progress = Progress::new(true, false);
             return Ok(finish(&plan, &collect(&plan, &opts, &|e| progress.event(e))?, false));
         }
+        Command::Export { spec, case, format, out } => {
+            let (plan, spec_hash) = load(&spec)?;
+            let case = slabtrack::exec::export::find_case(&plan, &case)?;
+            let mut formats: Vec<_> =
+                if format.is_empty() { vec![ExportFormat::Mtx, ExportFormat::Vtu, ExportFormat::Inp] } else { format }
+                    .into_iter()
+                    .map(ExportFormat::format)
+                    .collect();
+            formats.sort();
+            formats.dedup();
+            let dir = out.unwrap_or_else(|| Path::new("results").join(&plan.name).join("export").join(&case.id));
+            let written =
+                slabtrack::exec::export::export_case(&plan, case, &formats, &dir, &provenance(&spec, spec_hash))?;
+            emit(|o| {
+                writeln!(o, "{}: case {} ({}) exported to {}", plan.name, case.index, case.id, dir.display())?;
+                for p in &written {
+                    writeln!(o, "  {}", p.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned()))?;
+                }
+                Ok(())
+            })?;
+        }
         Command::Slurm { spec, shards, out, cpus_per_task, time, mem, partition } => {
             let script = slurm_script(&spec, shards, out, cpus_per_task, &time, &mem, partition)?;
             emit(|o| o.write_all(script.as_bytes()))?;
@@ -770,6 +832,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
             progress.exit_on_interrupt(opts.out_dir.clone(), rerun.join(" "));
             let report = run_study(&plan, &opts, &|e| progress.event(e));
             progress.finish();
+            if let Ok(r) = &report {
+                let exported = slabtrack::exec::export::export_study(&plan, r, &opts.provenance)?;
+                if exported > 0 && !quiet {
+                    say!("{}: {exported} case(s) exported to {}", plan.name, r.out_dir.join("export").display());
+                }
+            }
             // A shard always ends its log with what it ran (a Slurm task's log says so).
             let quiet = quiet && opts.shard.is_none();
             return Ok(finish(&plan, &report?, quiet));

@@ -3,6 +3,7 @@
 //! basis, receptances with their summaries and the slab fields.
 
 pub mod error;
+pub mod export;
 pub mod modal;
 pub mod model2d;
 pub mod model3d;

@@ -99,6 +99,77 @@ impl super::track_model::TrackModel for TrackModel2d {
     fn system(&self) -> &System {
         &self.system
     }
+    fn dofs(&self) -> &crate::mesh::DofMap {
+        &self.mesh.dofs
+    }
+    fn mesh(&self) -> super::export::ModelMesh {
+        use super::visual::{CellKind, Part};
+        let m = &self.mesh;
+        let h = self.track.slab.height;
+        let mut nodes = vec![[0.0; 3]; m.dofs.n_nodes()];
+        for (i, &x) in m.x.iter().enumerate() {
+            nodes[m.rail_nodes[i]] = [x, 0.0, h + super::export::RAIL_CENTROID_HEIGHT];
+            nodes[m.slab_nodes[i]] = [x, 0.0, 0.5 * h];
+        }
+        let mut cells = Vec::new();
+        for (elements, part) in [(&m.rail_elements, Part::Rail), (&m.slab_elements, Part::PanelBeam)] {
+            cells.extend(elements.iter().map(|e| (CellKind::Line, e.nodes.to_vec(), part)));
+        }
+        cells.extend(m.seat_index.iter().map(|&i| (CellKind::Line, vec![m.rail_nodes[i], m.slab_nodes[i]], Part::Pad)));
+        super::export::ModelMesh { nodes, cells }
+    }
+    fn fe_model(&self) -> super::export::FeModel {
+        use super::export::{BeamSet, FeModel, Spring, fixed_dofs, ground_springs};
+        use crate::model::track2d::FoundationFormulation;
+        let (m, t) = (&self.mesh, &self.track);
+        let planar = |s: &BeamSection| crate::fem::beam3d::Section3d {
+            axial_stiffness: 0.0,
+            torsional_stiffness: 0.0,
+            bending_stiffness_y: s.bending_stiffness,
+            bending_stiffness_z: 0.0,
+            shear_stiffness_y: 0.0,
+            shear_stiffness_z: s.shear_stiffness,
+            mass_per_length: s.mass_per_length,
+            rotary_inertia_y: s.rotary_inertia,
+            rotary_inertia_z: 0.0,
+            polar_inertia: 0.0,
+        };
+        let line = |elements: &[BeamElement]| -> Vec<[usize; 2]> { elements.iter().map(|e| e.nodes).collect() };
+        let slab_young = 12.0 * t.slab.bending_stiffness / (t.slab.width * t.slab.height.powi(3));
+        let beams = vec![
+            BeamSet { name: "RAIL", elements: line(&m.rail_elements), section: planar(&t.rail), young: 210e9 },
+            BeamSet {
+                name: "SLAB",
+                elements: line(&m.slab_elements),
+                section: planar(&t.slab.section()),
+                young: slab_young,
+            },
+        ];
+        let mut springs: Vec<Spring> = m
+            .seat_index
+            .iter()
+            .map(|&i| Spring {
+                part: "pad",
+                node: m.rail_nodes[i],
+                other: Some(m.slab_nodes[i]),
+                dof: Dof::Uz,
+                stiffness: t.pads.stiffness,
+                damping: t.pads.damping,
+            })
+            .collect();
+        let slab: Vec<Option<usize>> = m.slab_nodes.iter().map(|&n| Some(n)).collect();
+        let bed = assembly::track2d::Bed::new(t);
+        springs.extend(ground_springs(&assembly::track2d::lumped_bed_blocks(&bed, &m.x, m.element_length, &slab)));
+        FeModel {
+            planar: true,
+            beams,
+            solids: Vec::new(),
+            springs,
+            rigid: Vec::new(),
+            fixed: fixed_dofs(&m.dofs, &[]),
+            bed_lumped_from_consistent: t.foundation.formulation == FoundationFormulation::Consistent,
+        }
+    }
     fn point(&self, line: Line, x: f64) -> Result<PointOperator> {
         TrackModel2d::point(self, line, x)
     }

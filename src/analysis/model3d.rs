@@ -9,6 +9,7 @@
 //! the sign of its u_z terms flipped.
 
 use super::error::{Error, Result};
+use super::export::{BeamSet, FeModel, ModelMesh, SolidSet, Spring, fixed_dofs, ground_springs};
 use super::slab::SlabProbe;
 use super::track_model::{Line, TrackModel};
 use super::visual::{CellKind, Part, Visual};
@@ -387,48 +388,108 @@ impl TrackModel for TrackModel3d {
         super::track_model::locate_error(&self.mesh.dofs, e)
     }
     fn visual(&self) -> Option<Visual> {
+        let mesh = self.mesh();
+        let dofs = &self.mesh.dofs;
+        let displacement =
+            (0..mesh.nodes.len()).map(|n| [Dof::Ux, Dof::Uy, Dof::Uz].map(|d| dofs.terms(n, d).to_vec())).collect();
+        Some(Visual { points: mesh.nodes, cells: mesh.cells, displacement })
+    }
+    fn dofs(&self) -> &crate::mesh::DofMap {
+        &self.mesh.dofs
+    }
+    fn mesh(&self) -> ModelMesh {
         let (m, p, t) = (&self.mesh, &self.params.panel, &self.params.track);
         let (h, top) = (t.slab.height, t.slab.height + p.seat_height);
-        let mut v = Visual::default();
-        let dofs = &m.dofs;
-        let add = |v: &mut Visual, point: [f64; 3], node: crate::mesh::NodeId| {
-            v.points.push(point);
-            v.displacement.push([Dof::Ux, Dof::Uy, Dof::Uz].map(|d| dofs.terms(node, d).to_vec()));
-            v.points.len() - 1
-        };
-        // The rail drawn at its centroid, 81 mm above its foot on the seat (60E1).
-        let rail: Vec<usize> =
-            m.rail_nodes.iter().zip(&m.x).map(|(&n, &x)| add(&mut v, [x, p.rail_y, top + 0.081], n)).collect();
-        let panel: Vec<Option<usize>> =
-            m.panel_nodes.iter().zip(&m.x).map(|(n, &x)| n.map(|n| add(&mut v, [x, 0.0, 0.5 * h], n))).collect();
-        for w in rail.windows(2) {
-            v.cells.push((CellKind::Line, w.to_vec(), Part::Rail));
+        let mut nodes = vec![[0.0; 3]; m.dofs.n_nodes()];
+        let mut cells = Vec::new();
+        // The rail drawn at its centroid above its foot on the seat.
+        for (&n, &x) in m.rail_nodes.iter().zip(&m.x) {
+            nodes[n] = [x, p.rail_y, top + super::export::RAIL_CENTROID_HEIGHT];
         }
-        for w in panel.windows(2) {
+        for (n, &x) in m.panel_nodes.iter().zip(&m.x).filter_map(|(n, x)| n.map(|n| (n, x))) {
+            nodes[n] = [x, 0.0, 0.5 * h];
+        }
+        for w in m.rail_nodes.windows(2) {
+            cells.push((CellKind::Line, w.to_vec(), Part::Rail));
+        }
+        for w in m.panel_nodes.windows(2) {
             if let (Some(a), Some(b)) = (w[0], w[1]) {
-                v.cells.push((CellKind::Line, vec![a, b], Part::PanelBeam));
+                cells.push((CellKind::Line, vec![a, b], Part::PanelBeam));
             }
         }
-        let mut seat_points = Vec::new();
         if let Some(solid) = &m.solid {
             for &(i, r) in &solid.seats {
-                seat_points.push((i, add(&mut v, [m.x[i], p.rail_y, top], r)));
+                nodes[r] = [m.x[i], p.rail_y, top];
             }
-            let first = v.points.len();
             for (k, q) in solid.mesh.nodes.iter().enumerate() {
-                add(&mut v, *q, solid.ids[k]);
+                nodes[solid.ids[k]] = *q;
             }
             for e in &solid.mesh.elements {
-                v.cells.push((CellKind::QuadraticTetra, e.iter().map(|&n| first + n).collect(), Part::Solid));
+                cells.push((CellKind::QuadraticTetra, e.iter().map(|&n| solid.ids[n]).collect(), Part::Solid));
             }
         }
         for &i in &m.seat_index {
-            let below = panel[i].or_else(|| seat_points.iter().find(|(j, _)| *j == i).map(|&(_, q)| q));
+            let below = m.panel_nodes[i]
+                .or_else(|| m.solid.as_ref().and_then(|s| s.seats.iter().find(|(j, _)| *j == i)).map(|&(_, r)| r));
             if let Some(q) = below {
-                v.cells.push((CellKind::Line, vec![rail[i], q], Part::Pad));
+                cells.push((CellKind::Line, vec![m.rail_nodes[i], q], Part::Pad));
             }
         }
-        Some(v)
+        ModelMesh { nodes, cells }
+    }
+    fn fe_model(&self) -> FeModel {
+        use crate::assembly::track2d::Bed;
+        use crate::assembly::track3d::{pad_nodes, panel_section, rail_section, solid_bed};
+        use crate::model::track2d::FoundationFormulation;
+        let (m, p) = (&self.mesh, &self.params);
+        let t = &p.track;
+        let pairs = |nodes: &[Option<usize>]| -> Vec<[usize; 2]> {
+            nodes.windows(2).filter_map(|w| Some([w[0]?, w[1]?])).collect()
+        };
+        let rail: Vec<Option<usize>> = m.rail_nodes.iter().map(|&n| Some(n)).collect();
+        let beams = vec![
+            BeamSet { name: "RAIL", elements: pairs(&rail), section: rail_section(p), young: 210e9 },
+            BeamSet {
+                name: "PANEL_BEAM",
+                elements: pairs(&m.panel_nodes),
+                section: panel_section(p),
+                young: p.panel.young,
+            },
+        ];
+        let mut springs = Vec::new();
+        for (r, s, held) in pad_nodes(m) {
+            let spring =
+                |dof, stiffness, damping, other| Spring { part: "pad", node: r, other, dof, stiffness, damping };
+            springs.push(spring(Dof::Uz, t.pads.stiffness, t.pads.damping, Some(s)));
+            springs.push(spring(Dof::Ux, p.pads.longitudinal, 0.0, Some(s)));
+            springs.push(spring(Dof::Uy, p.pads.lateral, 0.0, (!held).then_some(s)));
+            springs.push(spring(Dof::Rx, p.pads.torsional, 0.0, (!held).then_some(s)));
+        }
+        let bed = Bed::new(t);
+        let mut bed_blocks = crate::assembly::track2d::lumped_bed_blocks(&bed, &m.x, m.element_length, &m.panel_nodes);
+        let mut solids = Vec::new();
+        let mut rigid = Vec::new();
+        if let Some(solid) = &m.solid {
+            bed_blocks.extend(solid_bed(p, solid, &bed, FoundationFormulation::Lumped));
+            let material = crate::assembly::elements3d::Elastic {
+                young: p.panel.young,
+                poisson: p.panel.poisson,
+                density: p.panel.density,
+            };
+            let elements = solid.mesh.elements.iter().map(|e| e.iter().map(|&n| solid.ids[n]).collect()).collect();
+            solids.push(SolidSet { name: "PANEL_SOLID", elements, material });
+            rigid = solid.ties.clone();
+        }
+        springs.extend(ground_springs(&bed_blocks));
+        FeModel {
+            planar: false,
+            beams,
+            solids,
+            springs,
+            fixed: fixed_dofs(&m.dofs, &rigid),
+            rigid,
+            bed_lumped_from_consistent: t.foundation.formulation == FoundationFormulation::Consistent,
+        }
     }
     fn solid_nodes_per_bay(&self) -> Option<usize> {
         self.mesh.solid.as_ref().map(|_| nodes_per_bay(&self.params))

@@ -37,6 +37,14 @@ pub trait TrackModel: Sync {
     fn track(&self) -> &Track2d;
     /// K, C and M after the constraints, on one pattern.
     fn system(&self) -> &System;
+    /// The DOF map: the node and DOF of each equation of [`Self::system`].
+    fn dofs(&self) -> &crate::mesh::DofMap;
+    /// Every node of the DOF map with its position, and the cells over them (beams, pads,
+    /// ten-node tetrahedra), for the exported files.
+    fn mesh(&self) -> super::export::ModelMesh;
+    /// The model as a finite-element program takes it (elements, springs, rigid links,
+    /// prescribed DOFs), for the ABAQUS input file.
+    fn fe_model(&self) -> super::export::FeModel;
     /// Vertical displacement at x on a line (rail: at the rail head's centre line; slab: under
     /// the rail, for the cross receptance).
     fn point(&self, line: Line, x: f64) -> Result<PointOperator>;

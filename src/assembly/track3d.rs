@@ -90,7 +90,12 @@ fn pad(t: &Track3d, r: NodeId, s: NodeId, seat_held: bool) -> Vec<Block> {
 
 /// The Winkler bed on the solid's bottom faces (z = 0): each face of a tetrahedron whose three
 /// corners lie there, a six-node triangle ([`tri6`]), consistent or HRZ-lumped as the 2D bed.
-fn solid_bed(t: &Track3d, solid: &crate::mesh::track3d::SolidPart, bed: &Bed) -> Vec<Block> {
+pub fn solid_bed(
+    t: &Track3d,
+    solid: &crate::mesh::track3d::SolidPart,
+    bed: &Bed,
+    formulation: FoundationFormulation,
+) -> Vec<Block> {
     let f = &t.track.foundation;
     let mut out = Vec::new();
     for element in &solid.mesh.elements {
@@ -115,7 +120,7 @@ fn solid_bed(t: &Track3d, solid: &crate::mesh::track3d::SolidPart, bed: &Bed) ->
             let dofs: Vec<(NodeId, Dof)> = nodes.iter().map(|&n| (solid.ids[n], Dof::Uz)).collect();
             let k = tri6::winkler(&points, |p| f.stiffness * bed.factor.at(p[0]));
             let c = tri6::winkler(&points, |_| f.damping);
-            out.push(match f.formulation {
+            out.push(match formulation {
                 FoundationFormulation::Consistent => Block::new(dofs).with_stiffness(&k).with_damping(&c),
                 FoundationFormulation::Lumped => {
                     let (dk, dc) = (tri6::lumped(&k), tri6::lumped(&c));
@@ -130,26 +135,38 @@ fn solid_bed(t: &Track3d, solid: &crate::mesh::track3d::SolidPart, bed: &Bed) ->
     out
 }
 
+/// The node under the rail at each seat the pads connect to, with whether it is a panel beam
+/// node (held laterally and in torsion by the symmetry plane) or a solid seat's reference node:
+/// (rail node, seat node, held).
+pub fn pad_nodes(mesh: &Track3dMesh) -> Vec<(NodeId, NodeId, bool)> {
+    mesh.seat_index
+        .iter()
+        .filter_map(|&i| {
+            let seat = match mesh.panel_nodes[i] {
+                Some(p) => Some((p, true)),
+                None => {
+                    mesh.solid.as_ref().and_then(|s| s.seats.iter().find(|(j, _)| *j == i)).map(|&(_, r)| (r, false))
+                }
+            };
+            seat.map(|(s, held)| (mesh.rail_nodes[i], s, held))
+        })
+        .collect()
+}
+
 /// All blocks of the 3D half track.
 pub fn blocks(t: &Track3d, mesh: &Track3dMesh) -> Vec<Block> {
     let track = &t.track;
     let rail: Vec<Option<NodeId>> = mesh.rail_nodes.iter().map(|&n| Some(n)).collect();
     let mut out = beam_line(&rail, mesh, &rail_section(t), t.panel.rail_y);
     out.extend(beam_line(&mesh.panel_nodes, mesh, &panel_section(t), 0.0));
-    for &i in &mesh.seat_index {
-        let seat = match mesh.panel_nodes[i] {
-            Some(p) => Some((p, true)),
-            None => mesh.solid.as_ref().and_then(|s| s.seats.iter().find(|(j, _)| *j == i)).map(|&(_, r)| (r, false)),
-        };
-        if let Some((s, held)) = seat {
-            out.extend(pad(t, mesh.rail_nodes[i], s, held));
-        }
+    for (r, s, held) in pad_nodes(mesh) {
+        out.extend(pad(t, r, s, held));
     }
     if let Some(solid) = &mesh.solid {
         let concrete =
             super::elements3d::Elastic { young: t.panel.young, poisson: t.panel.poisson, density: t.panel.density };
         out.extend(super::elements3d::tet10_blocks(&solid.mesh, &solid.ids, &concrete));
-        out.extend(solid_bed(t, solid, &Bed::new(track)));
+        out.extend(solid_bed(t, solid, &Bed::new(track), track.foundation.formulation));
     }
     let bed = Bed::new(track);
     let le = mesh.element_length;

@@ -2,6 +2,7 @@
 //! runs a planned study and writes its tables.
 
 pub mod case;
+pub mod export;
 pub mod runner;
 
 pub use case::{CaseOutput, ModalStore, run_case};

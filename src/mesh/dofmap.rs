@@ -17,6 +17,20 @@ pub enum Dof {
     Rz,
 }
 
+impl Dof {
+    /// The DOF's name as the exported tables write it (`ux` … `rz`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Dof::Ux => "ux",
+            Dof::Uy => "uy",
+            Dof::Uz => "uz",
+            Dof::Rx => "rx",
+            Dof::Ry => "ry",
+            Dof::Rz => "rz",
+        }
+    }
+}
+
 /// DOF sets of the node kinds used by the models.
 pub mod kinds {
     use super::Dof;
@@ -106,10 +120,12 @@ impl DofMapBuilder {
         let mut offsets = Vec::with_capacity(self.node_dofs.len() + 1);
         let mut equation = Vec::new();
         let mut n_eq = 0;
+        let mut owners = Vec::new();
         offsets.push(0);
-        for st in &self.status {
-            for s in st {
+        for (node, st) in self.status.iter().enumerate() {
+            for (k, s) in st.iter().enumerate() {
                 equation.push(if *s == Status::Free {
+                    owners.push((node, self.node_dofs[node][k]));
                     n_eq += 1;
                     Some(n_eq - 1)
                 } else {
@@ -143,7 +159,7 @@ impl DofMapBuilder {
                 terms.push(t);
             }
         }
-        Ok(DofMap { node_dofs: self.node_dofs, offsets, terms, n_eq })
+        Ok(DofMap { node_dofs: self.node_dofs, offsets, terms, n_eq, owners })
     }
 }
 
@@ -154,6 +170,8 @@ pub struct DofMap {
     offsets: Vec<usize>,
     terms: Vec<Vec<(usize, f64)>>,
     n_eq: usize,
+    /// The node and DOF of each equation (its own free DOF).
+    owners: Vec<(NodeId, Dof)>,
 }
 
 impl DofMap {
@@ -176,12 +194,17 @@ impl DofMap {
 
     /// The node and DOF whose own (free) equation is `equation`.
     pub fn locate(&self, equation: usize) -> Option<(NodeId, Dof)> {
-        (0..self.n_nodes()).find_map(|node| {
-            self.node_dofs[node].iter().enumerate().find_map(|(k, &dof)| {
-                let t = &self.terms[self.offsets[node] + k];
-                (t.len() == 1 && t[0] == (equation, 1.0)).then_some((node, dof))
-            })
-        })
+        self.owners.get(equation).copied()
+    }
+
+    /// The node and DOF of every equation, in equation order.
+    pub fn owners(&self) -> &[(NodeId, Dof)] {
+        &self.owners
+    }
+
+    /// The DOFs node `node` carries.
+    pub fn node_dofs(&self, node: NodeId) -> &'static [Dof] {
+        self.node_dofs[node]
     }
 
     /// u(node, dof) from a solution vector of the equations.

@@ -51,6 +51,9 @@ pub struct SolidPart {
     /// (line index, reference node) of each seat inside: the node at the middle of the seat's
     /// top, to which the top's nodes are tied rigidly and the pad connects (thesis Fig. 3.11).
     pub seats: Vec<(usize, NodeId)>,
+    /// (node, master) of every rigid link: the end faces' nodes to the panel's beam nodes, the
+    /// seat tops' nodes to the seats' reference nodes.
+    pub ties: Vec<(NodeId, NodeId)>,
 }
 
 /// Coordinates are equal within this [m].
@@ -106,11 +109,13 @@ impl Track3dMesh {
             let (top, z_mid) = (shape.height + shape.seat_height, 0.5 * shape.height);
             let seats: Vec<(usize, NodeId)> =
                 seat_index.iter().filter(|&&i| i > i0 && i < i1).map(|&i| (i, b.add_node(kinds::BEAM_3D))).collect();
+            let mut ties = Vec::new();
             for (k, p) in mesh.nodes.iter().enumerate() {
                 let end = [i0, i1].into_iter().find(|&i| (p[0] - x[i]).abs() < SAME);
                 if let Some(i) = end {
                     let master = panel_nodes[i].expect("beam nodes at the section's ends");
                     b.tie_rigid_to_held(ids[k], master, [p[0] - x[i], p[1], p[2] - z_mid]).expect("a solid node");
+                    ties.push((ids[k], master));
                     continue;
                 }
                 let seat = seats.iter().find(|(i, _)| {
@@ -120,11 +125,12 @@ impl Track3dMesh {
                 });
                 if let Some(&(i, r)) = seat {
                     b.tie_rigid(ids[k], r, [p[0] - x[i], p[1] - shape.rail_y, 0.0]).expect("a solid node");
+                    ties.push((ids[k], r));
                 } else if p[1].abs() < SAME {
                     b.fix(ids[k], Dof::Uy).expect("a solid node");
                 }
             }
-            SolidPart { shape, mesh, ids, ends: (i0, i1), seats }
+            SolidPart { shape, mesh, ids, ends: (i0, i1), seats, ties }
         });
         let dofs = b.build().expect("ties only to free DOFs or to DOFs held by symmetry");
         Track3dMesh { dofs, x, rail_nodes, panel_nodes, seat_index, element_length: le, solid }

@@ -14,6 +14,9 @@ pub enum TableCause {
     Polars(#[from] polars::prelude::PolarsError),
     #[error(transparent)]
     Json(#[from] serde_json::Error),
+    /// A file that does not follow its format (a Matrix Market file we did not write).
+    #[error("{message}")]
+    Format { message: String },
     /// A column of a type the tables do not use (only Float64, Int64 and Utf8).
     #[error("column `{name}` has unsupported type {data_type}")]
     UnsupportedColumn { name: String, data_type: arrow::datatypes::DataType },

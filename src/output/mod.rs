@@ -1,11 +1,14 @@
 //! The only layer that touches files: Parquet tables, written atomically; the case cache; the
 //! results folder's lock and manifest; the 3D cases' ParaView drawings.
 
+pub mod abaqus;
 pub mod cache;
 pub mod compare;
 pub mod error;
+pub mod export;
 pub mod files;
 pub mod folder;
+pub mod mtx;
 pub mod parquet;
 pub mod profile;
 pub mod sensitivity;

@@ -37,6 +37,8 @@ pub struct Plan {
     pub design: Option<PlannedDesign>,
     /// Tolerances for `study compare` of its runs.
     pub compare: Option<super::spec::CompareSpec>,
+    /// Formats a run exports every case's model in (`export:`), into `<out>/export/<case id>/`.
+    pub export: Option<Vec<&'static str>>,
 }
 
 /// A sensitivity study's design and the case each point runs as.
@@ -437,7 +439,15 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
         seed: sens.seed,
     });
     if issues.is_empty() {
-        Ok(Plan { name: spec.name.clone(), cases, varied_paths, warnings, design, compare: spec.compare.clone() })
+        Ok(Plan {
+            name: spec.name.clone(),
+            cases,
+            varied_paths,
+            warnings,
+            design,
+            compare: spec.compare.clone(),
+            export: spec.export.clone(),
+        })
     } else {
         Err(issues)
     }

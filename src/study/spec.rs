@@ -64,8 +64,13 @@ pub struct StudySpec {
     pub sensitivity: Option<SensitivitySpec>,
     /// Tolerances for `study compare` of this study's runs (`compare:`).
     pub compare: Option<CompareSpec>,
+    /// Formats every case's model is exported in by a run (`export: {formats: [...]}`).
+    pub export: Option<Vec<&'static str>>,
     pub span: Span,
 }
+
+/// The formats of `export: {formats: [...]}` (and of `study export --format`).
+pub const EXPORT_FORMATS: &[&str] = &["mtx", "vtu", "inp"];
 
 /// `compare: {relative, absolute, outputs: {name or prefix*: relative | {relative, absolute}}}`:
 /// when a summary counts as changed between two runs of the study.
@@ -116,7 +121,8 @@ pub struct SensitivitySpec {
     pub span: Span,
 }
 
-const TOP_KEYS: &[&str] = &["study", "description", "model", "base", "analyses", "grid", "zip", "cases", "sensitivity"];
+const TOP_KEYS: &[&str] =
+    &["study", "description", "model", "base", "analyses", "grid", "zip", "cases", "sensitivity", "compare", "export"];
 
 const SENSITIVITY_KEYS: &[&str] =
     &["method", "factors", "trajectories", "levels", "samples", "step", "seed", "outputs"];
@@ -464,6 +470,45 @@ impl Reader {
             }
         }
         (self.issues.len() == start).then_some(out)
+    }
+
+    /// `export: {formats: [mtx, vtu, inp]}`: the formats every case of a run is exported in.
+    fn export(&mut self, node: &Node) -> Option<Vec<&'static str>> {
+        let entries = self.map(node, "export")?;
+        let start = self.issues.len();
+        let mut formats = Vec::new();
+        for (key, child) in entries {
+            let shown = join("export", &key.name);
+            if key.name != "formats" {
+                let hint = suggestion(&key.name, ["formats"]);
+                self.issue(key.span, shown, format!("unknown key{hint}; export has formats"));
+                continue;
+            }
+            let items: Vec<&Node> = match &child.kind {
+                NodeKind::List(items) => items.iter().collect(),
+                _ => vec![child],
+            };
+            for item in items {
+                let Some(name) = self.text(item, &shown) else { continue };
+                match EXPORT_FORMATS.iter().find(|&&f| f == name) {
+                    Some(f) if !formats.contains(f) => formats.push(*f),
+                    Some(_) => {}
+                    None => self.issue(
+                        item.span,
+                        shown.clone(),
+                        format!("unknown format `{name}`; choose from {}", EXPORT_FORMATS.join(", ")),
+                    ),
+                }
+            }
+        }
+        if formats.is_empty() && self.issues.len() == start {
+            self.issue(
+                node.span,
+                "export",
+                format!("no format given: export: {{formats: [{}]}}", EXPORT_FORMATS.join(", ")),
+            );
+        }
+        (self.issues.len() == start).then_some(formats)
     }
 
     /// A non-negative integer of the `sensitivity:` block within `[lo, hi]`.
@@ -979,6 +1024,7 @@ pub fn read_partial(doc: &Node) -> (StudySpec, Vec<SpecIssue>) {
         axes: Vec::new(),
         sensitivity: None,
         compare: None,
+        export: None,
         span: doc.span,
     };
     let mut crossed: Vec<(&str, Span)> = Vec::new();
@@ -1029,6 +1075,7 @@ pub fn read_partial(doc: &Node) -> (StudySpec, Vec<SpecIssue>) {
             }
             "sensitivity" => spec.sensitivity = r.sensitivity(child),
             "compare" => spec.compare = r.compare(child),
+            "export" => spec.export = r.export(child),
             "cases" => spec.axes.extend(r.cases(child)),
             other => {
                 let hint = suggestion(other, TOP_KEYS.iter().copied());

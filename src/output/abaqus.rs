@@ -1,0 +1,253 @@
+//! ABAQUS input files (`.inp`, ABAQUS Keywords Reference) of a track model, as the thesis built
+//! its models in ABAQUS (section 3.2, exported to MATLAB in section 3.3, Figure 3.15): nodes,
+//! B21 (2D) or B31 (3D) Timoshenko beams with general sections and their transverse shear
+//! stiffness, C3D10 tetrahedra of an elastic material with density, SPRING1/2 and DASHPOT1/2
+//! elements for the pads and the bed, MPC BEAM for the rigid links, the prescribed DOFs, a
+//! *FREQUENCY step to the modal basis's top frequency and a direct *STEADY STATE DYNAMICS
+//! step under a unit downward *CLOAD on the rail over the receptance's seat.
+//!
+//! What ABAQUS does not express exactly as the program models it is written as comments at
+//! the top of the file ([`limits`]).
+
+use crate::analysis::export::{FeModel, ModelMesh, Spring};
+use crate::mesh::{Dof, NodeId};
+use std::fmt::Write;
+
+/// The analysis steps of the file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Steps {
+    /// Every mode below this [Hz].
+    pub modes_f_max: f64,
+    /// The receptance's first and last frequency [Hz] and number of points.
+    pub receptance: (f64, f64, usize),
+    /// The rail node over the receptance's seat.
+    pub load_node: NodeId,
+}
+
+/// Element counts by ABAQUS type and the names of the node and element sets, as written.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Written {
+    pub elements: std::collections::BTreeMap<&'static str, usize>,
+    pub node_sets: Vec<String>,
+    pub element_sets: Vec<String>,
+}
+
+/// ABAQUS's number of a DOF: in 3D 1-3 translations, 4-6 rotations; the 2D model's (w, psi)
+/// in the x–y plane of planar beams are DOFs 2 and 6.
+fn dof_number(planar: bool, dof: Dof) -> u8 {
+    match (planar, dof) {
+        (true, Dof::Uz) => 2,
+        (true, Dof::Ry) => 6,
+        (_, Dof::Ux) => 1,
+        (_, Dof::Uy) => 2,
+        (_, Dof::Uz) => 3,
+        (_, Dof::Rx) => 4,
+        (_, Dof::Ry) => 5,
+        (_, Dof::Rz) => 6,
+    }
+}
+
+/// The comments on what the file cannot express exactly.
+pub fn limits(m: &FeModel) -> Vec<String> {
+    let mut out = vec![
+        "Not run through ABAQUS by the program's tests (read back by meshio): check it before relying on it.".into(),
+        "Timoshenko beams: *BEAM GENERAL SECTION with E and G of the material and areas chosen so that EA, EI".into(),
+        "  and GJ are the program's; *TRANSVERSE SHEAR STIFFNESS gives kGA directly (K23 vertical, K13 lateral)."
+            .into(),
+        "Masses: the section's DENSITY is m / A, so ABAQUS's rotary inertia is rho I; the program's values".into(),
+        "  are listed per section below where they differ. ABAQUS's beam mass matrix is its own".into(),
+        "  (consistent for B21/B31), not the program's exact-interpolation Timoshenko mass: the modes agree".into(),
+        "  to discretisation error, not to round-off.".into(),
+    ];
+    if m.planar {
+        out.push("2D: the program's x-z plane is ABAQUS's x-y plane; w (positive downwards) is -U2, psi is UR3".into());
+        out.push("  up to sign; the program's beams carry no axial DOF: U1 is held at every node.".into());
+    }
+    if m.bed_lumped_from_consistent {
+        out.push("The case's Winkler bed is CONSISTENT (integral of k N^T N): ABAQUS springs to ground cannot".into());
+        out.push("  express it, so it is written as its lumped nodal equivalent (tributary lengths on the beam".into());
+        out.push("  lines, HRZ lumping on the solid's bottom faces: the program's `lumped` formulation); this".into());
+        out.push("  file is therefore NOT the case's K and C exactly (the .mtx export is).".into());
+    } else {
+        out.push("The Winkler bed is lumped, as the case: one SPRING1 and DASHPOT1 per node (exact).".into());
+    }
+    if !m.rigid.is_empty() {
+        out.push("Rigid links: MPC BEAM from each solid node of the end faces and seat tops to its beam node.".into());
+    }
+    out
+}
+
+fn push_ids(out: &mut String, ids: impl Iterator<Item = usize>) {
+    for (k, id) in ids.enumerate() {
+        let _ = write!(
+            out,
+            "{}{id}",
+            if k == 0 {
+                ""
+            } else if k % 16 == 0 {
+                ",\n"
+            } else {
+                ", "
+            }
+        );
+    }
+    out.push('\n');
+}
+
+/// The springs of one kind grouped by (DOF, stiffness or damping) to the bit, as ABAQUS
+/// takes one value per element set.
+fn groups<'a>(
+    springs: &'a [Spring],
+    value: fn(&Spring) -> f64,
+) -> Vec<((&'static str, Dof, bool, u64), Vec<&'a Spring>)> {
+    let mut map: std::collections::BTreeMap<(&'static str, Dof, bool, u64), Vec<&Spring>> = Default::default();
+    for s in springs.iter().filter(|s| value(s) != 0.0) {
+        map.entry((s.part, s.dof, s.other.is_some(), value(s).to_bits())).or_default().push(s);
+    }
+    map.into_iter().collect()
+}
+
+/// The `.inp` text of a model: `header` lines go to *HEADING, then [`limits`] as comments.
+pub fn encode_inp(m: &FeModel, mesh: &ModelMesh, steps: &Steps, header: &[String]) -> (Vec<u8>, Written) {
+    let mut w = Written::default();
+    let mut out = String::with_capacity(64 * mesh.nodes.len());
+    out.push_str("*HEADING\n");
+    for h in header {
+        let _ = writeln!(out, "{h}");
+    }
+    out.push_str("** Units: SI (N, m, kg, s). Node n is DOF-table node n (dofs.csv node_1based).\n");
+    for l in limits(m) {
+        let _ = writeln!(out, "** {l}");
+    }
+    out.push_str("*NODE\n");
+    for (k, p) in mesh.nodes.iter().enumerate() {
+        let _ = if m.planar {
+            writeln!(out, "{}, {:e}, {:e}", k + 1, p[0], p[2])
+        } else {
+            writeln!(out, "{}, {:e}, {:e}, {:e}", k + 1, p[0], p[1], p[2])
+        };
+    }
+    let _ = writeln!(out, "*NSET, NSET=ALL_NODES, GENERATE\n1, {}, 1", mesh.nodes.len());
+    w.node_sets.push("ALL_NODES".into());
+    let mut next = 1usize;
+    let mut element = |out: &mut String, w: &mut Written, kind: &'static str, set: &str, rows: &[Vec<NodeId>]| {
+        let _ = writeln!(out, "*ELEMENT, TYPE={kind}, ELSET={set}");
+        for r in rows {
+            let _ = write!(out, "{next}");
+            for (k, n) in r.iter().enumerate() {
+                let _ = write!(out, "{}{}", if k > 0 && k % 15 == 0 { ",\n" } else { ", " }, n + 1);
+            }
+            out.push('\n');
+            next += 1;
+        }
+        *w.elements.entry(kind).or_default() += rows.len();
+        w.element_sets.push(set.to_string());
+    };
+    for b in &m.beams {
+        let kind = if m.planar { "B21" } else { "B31" };
+        let rows: Vec<Vec<NodeId>> = b.elements.iter().map(|e| e.to_vec()).collect();
+        element(&mut out, &mut w, kind, b.name, &rows);
+        let s = &b.section;
+        let e = b.young;
+        let g = e / 2.6;
+        // Areas referred to E (and G): EA, EI, GJ exact. Planar beams have no axial DOF: A is
+        // chosen so that rho I is the program's rotary inertia.
+        let i11 = s.bending_stiffness_y / e;
+        let i22 = s.bending_stiffness_z / e;
+        let area = if m.planar { s.mass_per_length * i11 / s.rotary_inertia_y } else { s.axial_stiffness / e };
+        let density = s.mass_per_length / area;
+        let _ = writeln!(out, "*BEAM GENERAL SECTION, ELSET={}, SECTION=GENERAL, DENSITY={density:e}", b.name);
+        let _ = writeln!(out, "{area:e}, {i11:e}, 0., {i22:e}, {:e}", s.torsional_stiffness / g);
+        out.push_str(if m.planar { "0., 0., -1.\n" } else { "0., 1., 0.\n" });
+        let _ = writeln!(out, "{e:e}, {g:e}");
+        out.push_str("*TRANSVERSE SHEAR STIFFNESS\n");
+        let lateral = if m.planar { s.shear_stiffness_z } else { s.shear_stiffness_y };
+        let _ = writeln!(out, "{:e}, {lateral:e}", s.shear_stiffness_z);
+        let rotary = |name: &str, ours: f64, abaqus: f64, out: &mut String| {
+            if ours != 0.0 && ((abaqus / ours) - 1.0).abs() > 1e-12 {
+                let _ = writeln!(
+                    out,
+                    "** rotary inertia {name}: ABAQUS rho I = {abaqus:e} kg m, the program's {ours:e} kg m"
+                );
+            }
+        };
+        rotary("vertical bending", s.rotary_inertia_y, density * i11, &mut out);
+        if !m.planar {
+            rotary("lateral bending", s.rotary_inertia_z, density * i22, &mut out);
+            rotary("torsion", s.polar_inertia, density * (i11 + i22), &mut out);
+        }
+    }
+    for (k, solid) in m.solids.iter().enumerate() {
+        element(&mut out, &mut w, "C3D10", solid.name, &solid.elements);
+        let material = format!("MATERIAL_{}", k + 1);
+        let _ = writeln!(out, "*SOLID SECTION, ELSET={}, MATERIAL={material}", solid.name);
+        let _ = writeln!(
+            out,
+            "*MATERIAL, NAME={material}\n*ELASTIC\n{:e}, {:e}",
+            solid.material.young, solid.material.poisson
+        );
+        let _ = writeln!(out, "*DENSITY\n{:e}", solid.material.density);
+    }
+    let numbered = |s: &Spring| dof_number(m.planar, s.dof);
+    let stiffness: fn(&Spring) -> f64 = |s| s.stiffness;
+    let damping: fn(&Spring) -> f64 = |s| s.damping;
+    for (keyword, value) in [("SPRING", stiffness), ("DASHPOT", damping)] {
+        for (k, ((part, dof, two, bits), members)) in groups(&m.springs, value).into_iter().enumerate() {
+            let kind: &'static str = match (keyword, two) {
+                ("SPRING", true) => "SPRING2",
+                ("SPRING", false) => "SPRING1",
+                (_, true) => "DASHPOT2",
+                (_, false) => "DASHPOT1",
+            };
+            let set = format!("{}_{}_{}_{}", part.to_uppercase(), keyword, dof.name().to_uppercase(), k + 1);
+            let rows: Vec<Vec<NodeId>> =
+                members.iter().map(|s| std::iter::once(s.node).chain(s.other).collect()).collect();
+            element(&mut out, &mut w, kind, &set, &rows);
+            let d = numbered(members[0]);
+            let _ = writeln!(out, "*{keyword}, ELSET={set}");
+            let _ = if two { writeln!(out, "{d}, {d}") } else { writeln!(out, "{d}") };
+            let _ = writeln!(out, "{:e}", f64::from_bits(bits));
+        }
+    }
+    if !m.rigid.is_empty() {
+        out.push_str("*MPC\n");
+        for &(node, master) in &m.rigid {
+            let _ = writeln!(out, "BEAM, {}, {}", node + 1, master + 1);
+        }
+    }
+    let mut node_sets: Vec<(String, Vec<NodeId>)> = Vec::new();
+    let sorted = |rows: &mut dyn Iterator<Item = NodeId>| {
+        let mut v: Vec<NodeId> = rows.collect();
+        v.sort_unstable();
+        v.dedup();
+        v
+    };
+    for b in &m.beams {
+        node_sets.push((format!("{}_NODES", b.name), sorted(&mut b.elements.iter().flatten().copied())));
+    }
+    for solid in &m.solids {
+        node_sets.push((format!("{}_NODES", solid.name), sorted(&mut solid.elements.iter().flatten().copied())));
+    }
+    node_sets.push(("RAIL_SEAT_LOAD".into(), vec![steps.load_node]));
+    for (name, nodes) in node_sets {
+        let _ = writeln!(out, "*NSET, NSET={name}");
+        push_ids(&mut out, nodes.into_iter().map(|n| n + 1));
+        w.node_sets.push(name);
+    }
+    out.push_str("*BOUNDARY\n");
+    for &(node, dof) in &m.fixed {
+        let _ = writeln!(out, "{}, {}, {}", node + 1, dof_number(m.planar, dof), dof_number(m.planar, dof));
+    }
+    if m.planar {
+        out.push_str("ALL_NODES, 1, 1\n");
+    }
+    let _ = writeln!(out, "*STEP, NAME=MODES\n*FREQUENCY, EIGENSOLVER=LANCZOS\n, 0., {:e}", steps.modes_f_max);
+    out.push_str("*END STEP\n");
+    let (f0, f1, n) = steps.receptance;
+    let load_dof = if m.planar { 2 } else { 3 };
+    let _ = writeln!(
+        out,
+        "*STEP, NAME=RECEPTANCE\n*STEADY STATE DYNAMICS, DIRECT, FREQUENCY SCALE=LINEAR\n{f0:e}, {f1:e}, {n}, 1.\n*CLOAD\nRAIL_SEAT_LOAD, {load_dof}, -1.\n*NODE PRINT, NSET=RAIL_SEAT_LOAD\nU\n*END STEP"
+    );
+    (out.into_bytes(), w)
+}
