@@ -1695,7 +1695,7 @@ fn a_study_with_export_writes_every_case() {
     let cases = read(&dir.path().join("out/cases.parquet"));
     let ids = cases.column("case_id").unwrap().str().unwrap().clone();
     assert_eq!(ids.len(), 2);
-    for id in ids.into_iter().flatten() {
+    for id in (0..ids.len()).filter_map(|i| ids.get(i)) {
         let folder = dir.path().join("out/export").join(id);
         assert!(folder.join("K.mtx").exists() && folder.join("case.json").exists(), "{}", folder.display());
         assert!(!folder.join("mesh.vtu").exists());

@@ -162,15 +162,22 @@ mod tests {
         }
     }
 
+    /// The bits of the lower triangle's values, column by column.
     fn bits(a: &SparseColMat<usize, f64>) -> Vec<u64> {
-        a.val().iter().map(|v| v.to_bits()).collect()
+        let (cols, rows) = (a.symbolic().col_ptr(), a.symbolic().row_idx());
+        (0..a.ncols())
+            .flat_map(|j| (cols[j]..cols[j + 1]).filter(move |&k| rows[k] >= j))
+            .map(|k| a.val()[k].to_bits())
+            .collect()
     }
 
     /// Round trip through our own Matrix Market reader (NIST format): K, M and C read back have
-    /// the assembled pattern and every value to the bit, for a 2D track (consistent bed) and a 3D
-    /// track with a solid section; the static deflection under the seat load (the track
-    /// stiffness, thesis section 3.3.1), the lowest eigenvalues and a receptance recomputed from
-    /// the read matrices and the read operator equal the originals bit for bit.
+    /// the assembled pattern and their lower triangles every value to the bit (the assembled
+    /// matrices are symmetric to round-off only, and the file holds the lower triangle), for a
+    /// 2D track (consistent bed) and a 3D track with a solid section; the static deflection
+    /// under the seat load (the track stiffness, thesis section 3.3.1: the Cholesky factor
+    /// reads the lower triangle) equals the original bit for bit; the eigenvalues below 200 Hz
+    /// and a receptance at 80 Hz, which use both triangles, agree to 1e-10 relative.
     #[test]
     fn exported_matrices_read_back_reproduce_the_case_bit_for_bit() {
         let mut two = CaseConfig::default();
@@ -207,19 +214,16 @@ mod tests {
             let lambda_max = (2.0 * std::f64::consts::PI * 200.0).powi(2);
             let modes = |k, m| modes_below(k, m, lambda_max, &EigenOptions::default()).unwrap().values;
             let (a, b) = (modes(&s.stiffness, &s.mass), modes(&back.stiffness, &back.mass));
-            assert!(!a.is_empty() && a.iter().map(|x| x.to_bits()).eq(b.iter().map(|x| x.to_bits())));
+            assert!(!a.is_empty() && a.len() == b.len());
+            assert!(a.iter().zip(&b).all(|(x, y)| ((x - y) / x).abs() < 1e-10), "{a:?} {b:?}");
             let rhs = faer::Mat::from_fn(s.n(), 1, |i, _| faer::c64::new(seat[(i, 0)], 0.0));
             let h = |sys| {
                 let solver = HarmonicSolver::new(sys).unwrap();
                 solver.solve(&mut solver.workspace(), 80.0, &rhs).unwrap()
             };
             let (a, b) = (h(s), h(&back));
-            assert!(
-                a.col(0)
-                    .iter()
-                    .zip(b.col(0).iter())
-                    .all(|(x, y)| x.re.to_bits() == y.re.to_bits() && x.im.to_bits() == y.im.to_bits())
-            );
+            let top = a.col(0).iter().map(|x| x.norm()).fold(0.0, f64::max);
+            assert!(a.col(0).iter().zip(b.col(0).iter()).all(|(x, y)| (x - y).norm() < 1e-10 * top));
         }
     }
 }
