@@ -57,7 +57,7 @@ def main(results: Path, export: Path, direct_receptance: bool) -> None:
     for name, A in [("K", K), ("M", M), ("C", C)]:
         assert abs(A - A.T).max() == 0, f"{name} is not symmetric"
     assert set(dofs["dof"]) <= {"ux", "uy", "uz", "rx", "ry", "rz"}
-    assert pd.read_parquet(export / "dofs.parquet").equals(dofs)
+    pd.testing.assert_frame_equal(pd.read_parquet(export / "dofs.parquet"), dofs, check_dtype=False, rtol=0, atol=0)
 
     worst = {}
     modes = pd.read_parquet(results / "modes.parquet")
