@@ -10,7 +10,7 @@ base:
 analyses:
   track_stiffness: {first_seat: 25, last_seat: 35}
   receptance: {seat: 31, excitations: [seat, midspan], f_max: 1500 Hz, f_step: 5 Hz}
-  modes: {f_max: 1500 Hz}
+  modes: {}
   contact: {distance: 10 m, method: modal, slab_response: on}
 grid:
   foundation.stiffness: [50 MN/m^3, 100 MN/m^3, 200 MN/m^3]

@@ -1526,6 +1526,23 @@ fn morris_study_writes_its_design_and_indices() {
     let o = study(&["summary", "out", "--width", "0"], dir.path());
     let summary = text(&o);
     assert!(summary.contains("largest effect first") && summary.contains("mu*/range"), "{summary}");
+    // The ranked bars: one per factor, named, with no grid figures for a design.
+    let o = study(&["plot", "out"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let svg = std::fs::read_to_string(out.join("figures/sensitivity_stiffness_mean_n_per_m.svg")).unwrap();
+    let (_, texts) = svg_lines(&out.join("figures/sensitivity_stiffness_mean_n_per_m.svg"), 1);
+    assert!(
+        texts.contains("pads.stiffness") && texts.contains("foundation.stiffness") && texts.contains("mu*"),
+        "{texts}"
+    );
+    assert_eq!(svg.matches("fill=\"#1F77B4\"").count(), 2, "two bars");
+    assert!(
+        !out.join("figures").read_dir().unwrap().any(|e| e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .starts_with("summary_"))
+    );
     let o = study(&["run", "m.yaml", "--out", "out"], dir.path());
     assert!(text(&o).contains(&format!("{} from cache", cases.height())), "{}", text(&o));
 }

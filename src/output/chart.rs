@@ -381,30 +381,22 @@ where
 }
 
 fn draw_bars<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> Result<(), String> {
+    use plotters::style::text_anchor::{HPos, Pos, VPos};
     let n = panel.bars.len();
     let hi = panel.bars.iter().map(|b| b.1).filter(|v| v.is_finite()).fold(0.0, f64::max);
     let lo = panel.bars.iter().map(|b| b.1).filter(|v| v.is_finite()).fold(0.0, f64::min);
     let (lo, hi) = if hi > lo { (lo, hi * 1.05) } else { (0.0, 1.0) };
     let longest = panel.bars.iter().map(|b| b.0.chars().count()).max().unwrap_or(4) as u32;
+    // Bar i (from the top) is centred on y = n - 1 - i; its label is drawn left of the axis.
     let mut c = ChartBuilder::on(area)
         .margin(10)
         .x_label_area_size(40)
         .y_label_area_size((7 * longest + 16).min(320))
-        .build_cartesian_2d(lo..hi, 0f64..n as f64)
+        .build_cartesian_2d(lo..hi, -0.5..n.max(1) as f64 - 0.5)
         .map_err(|e| e.to_string())?;
-    let labels: Vec<String> = panel.bars.iter().map(|b| b.0.clone()).collect();
     c.configure_mesh()
         .x_desc(panel.x_label.as_str())
-        .y_labels(n.max(1))
-        .y_label_formatter(&|v| {
-            let i = v.floor() as usize;
-            // Bar i (from the top) spans [n - i - 1, n - i): label at its middle only.
-            if (v - v.floor() - 0.5).abs() < 1e-9 && i < labels.len() {
-                labels[labels.len() - 1 - i].clone()
-            } else {
-                String::new()
-            }
-        })
+        .y_label_formatter(&|_| String::new())
         .x_label_formatter(&|v| tick(*v))
         .disable_y_mesh()
         .light_line_style(WHITE.mix(0.0))
@@ -413,9 +405,17 @@ fn draw_bars<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     c.draw_series(panel.bars.iter().enumerate().filter(|(_, b)| b.1.is_finite()).map(|(i, b)| {
         let y = (n - 1 - i) as f64;
-        Rectangle::new([(0.0, y + 0.15), (b.1, y + 0.85)], rgb(Colour::Cycle(0)).filled())
+        Rectangle::new([(0.0, y - 0.35), (b.1, y + 0.35)], rgb(Colour::Cycle(0)).filled())
     }))
     .map_err(err)?;
+    let (bx, by) = area.get_base_pixel();
+    let font = ("sans-serif", 12).into_font();
+    for (i, (label, value)) in panel.bars.iter().enumerate() {
+        let (px, py) = c.backend_coord(&(lo, (n - 1 - i) as f64));
+        let text = if value.is_finite() { label.clone() } else { format!("{label} (none)") };
+        let style = font.clone().into_text_style(area).pos(Pos::new(HPos::Right, VPos::Center));
+        area.draw(&Text::new(text, (px - bx - 6, py - by), style)).map_err(err)?;
+    }
     if let Some(note) = &panel.note {
         c.plotting_area()
             .strip_coord_spec()
