@@ -27,10 +27,17 @@ pub fn encode_symmetric(a: &SparseColMat<usize, f64>, comments: &[String]) -> Ve
     let mut out = header("symmetric", comments);
     out.reserve(lower * 32);
     let _ = writeln!(out, "{n} {n} {lower}");
+    // itoa and ryu: the shortest text that reads back to the same bits, as `{:e}` gives, faster.
+    let (mut int, mut float) = (itoa::Buffer::new(), ryu::Buffer::new());
     for j in 0..n {
         for k in cols[j]..cols[j + 1] {
             if rows[k] >= j {
-                let _ = writeln!(out, "{} {} {:e}", rows[k] + 1, j + 1, values[k]);
+                out.push_str(int.format(rows[k] + 1));
+                out.push(' ');
+                out.push_str(int.format(j + 1));
+                out.push(' ');
+                out.push_str(if values[k].is_finite() { float.format_finite(values[k]) } else { "nan" });
+                out.push('\n');
             }
         }
     }
