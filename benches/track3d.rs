@@ -34,11 +34,42 @@ fn time<T>(name: &str, runs: usize, mut f: impl FnMut() -> T) -> T {
     last.expect("at least one run")
 }
 
+/// The real modes as raw little-endian f64: count, then the values, then the vectors by column.
+fn write_modes(file: &str, modes: &lanczos::Modes) {
+    let mut bytes = Vec::new();
+    bytes.extend((modes.values.len() as f64).to_le_bytes());
+    modes.values.iter().for_each(|v| bytes.extend(v.to_le_bytes()));
+    for j in 0..modes.vectors.ncols() {
+        modes.vectors.col(j).iter().for_each(|v| bytes.extend(v.to_le_bytes()));
+    }
+    std::fs::write(file, bytes).unwrap();
+}
+
+fn read_modes(file: &str, n: usize) -> Option<lanczos::Modes> {
+    let bytes = std::fs::read(file).ok()?;
+    let f: Vec<f64> = bytes.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect();
+    let m = f[0] as usize;
+    if f.len() != 1 + m + m * n {
+        return None;
+    }
+    Some(lanczos::Modes {
+        values: f[1..=m].to_vec(),
+        vectors: faer::Mat::from_fn(n, m, |i, j| f[1 + m + j * n + i]),
+        factorizations: 0,
+        lanczos_steps: 0,
+        slices: 0,
+        max_residual: 0.0,
+        max_orthogonality_error: 0.0,
+    })
+}
+
 fn main() {
     // `cargo test --all-targets` runs bench targets without `--bench`: nothing to time then.
     if !std::env::args().any(|a| a == "--bench") {
         return;
     }
+    // As in a study: faer's kernels on the calling thread, parallelism from rayon.
+    slabtrack::solve::sequential_kernels();
     let runs: usize = std::env::var("SLABTRACK_RUNS").ok().and_then(|s| s.parse().ok()).unwrap_or(3);
     let only: Option<String> = std::env::var("SLABTRACK_ONLY").ok();
     let want = |name: &str| only.as_deref().is_none_or(|o| o.split(',').any(|p| name.starts_with(p)));
@@ -95,8 +126,27 @@ fn main() {
     if !want("basis") && !want("modal_receptance") && !want("contact") {
         return;
     }
-    let basis =
-        time("modal basis with complex modes", runs.min(1), || modal_basis(&model, &ModalSettings::default()).unwrap());
+    // SLABTRACK_MODES_FILE: the real modes are read from that file when it exists (written
+    // there otherwise), so that the phases after the basis can be timed again without the
+    // minutes of Lanczos; the complex modes are computed either way.
+    let basis = match std::env::var("SLABTRACK_MODES_FILE").ok() {
+        None => time("modal basis with complex modes", runs.min(1), || {
+            modal_basis(&model, &ModalSettings::default()).unwrap()
+        }),
+        Some(file) => {
+            let real = match read_modes(&file, s.n()) {
+                Some(real) => real,
+                None => {
+                    let real = lanczos::modes_below(&s.stiffness, &s.mass, lambda_max, &eigen_options).unwrap();
+                    write_modes(&file, &real);
+                    real
+                }
+            };
+            time("complex modes of the read real modes", runs.min(1), || {
+                slabtrack::solve::modal::ModalBasis::new(real.clone(), &s.damping).unwrap()
+            })
+        }
+    };
     if want("modal_receptance") {
         let settings = ReceptanceSettings { method: ReceptanceMethod::Modal, ..Default::default() };
         time("modal receptance 0-1500 Hz by 1 Hz", runs, || {
@@ -111,6 +161,7 @@ fn main() {
         let bogie = Bogie::default();
         let dt = 2e-5;
         let run40 = RunSettings { speed: 250.0 / 3.6, start: 19.0, distance: 40.0, dt, hertz_constant: 93e9 };
+        time("  of which the modal track's set-up", runs, || ModalTrack::new(&model, &basis, dt, true).unwrap());
         time("bogie 40 m at 250 km/h, modal", runs, || {
             run(&mut ModalTrack::new(&model, &basis, dt, true).unwrap(), &bogie, &run40, &|_| 0.0).unwrap()
         });

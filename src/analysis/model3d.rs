@@ -502,6 +502,26 @@ mod tests {
     use crate::mesh::track3d::PanelDensity;
     use crate::model::track3d::SolidSection;
 
+    /// The assembled K, C and M of a 3D track with a solid section (rigid seat ties and
+    /// beam-to-solid MPCs, whose scaled contributions reach the two triangles in different
+    /// orders) are exactly symmetric: every stored value equals its mirror's bit for bit.
+    #[test]
+    fn assembled_matrices_are_exactly_symmetric() {
+        let params = Track3d { solid: SolidSection { bays: 2, density: PanelDensity::LOW }, ..Default::default() };
+        let model = TrackModel3d::new(&params).unwrap();
+        let s = model.system();
+        for a in [&s.stiffness, &s.damping, &s.mass] {
+            let (cols, rows, val) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+            for j in 0..a.ncols() {
+                for k in cols[j]..cols[j + 1] {
+                    let i = rows[k];
+                    let t = cols[i] + rows[cols[i]..cols[i + 1]].binary_search(&j).expect("symmetric pattern");
+                    assert_eq!(val[k].to_bits(), val[t].to_bits(), "({i}, {j})");
+                }
+            }
+        }
+    }
+
     /// The counted size is the meshed model's, exactly: equations of the DOF map and nodes of
     /// the solid mesh, for sections of even and odd bays on each preset and a custom mesh, and
     /// without a solid section; a module of a long section adds the nodes per bay the presets

@@ -9,8 +9,9 @@ use super::track_model::{Line, TrackModel};
 use crate::assembly::{PointOperator, apply, unit_loads};
 use crate::model::analyses::{Excitation, ReceptanceMethod, ReceptanceSettings};
 use crate::solve::harmonic::HarmonicSolver;
-use crate::solve::modal::ModalBasis;
+use crate::solve::modal::{BorderedBasis, ModalBasis};
 use faer::{Mat, c64};
+use rayon::prelude::*;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Response {
@@ -83,10 +84,36 @@ pub fn transfer_modal(
 
 /// The static correction of the modal receptance: `basis` extended by the static responses to
 /// unit forces at every input and output point ([`ModalBasis::augmented`]; by reciprocity the
-/// output points matter as much as the inputs).
+/// output points matter as much as the inputs), with the complex modes of the extended basis.
 pub fn augmented_basis(model: &dyn TrackModel, basis: &ModalBasis, points: &[&PointOperator]) -> Result<ModalBasis> {
     let s = model.system();
     Ok(basis.augmented(&s.stiffness, &s.mass, &s.damping, &unit_loads(s.n(), points.iter().copied()))?)
+}
+
+/// The same extension as [`augmented_basis`] without its complex modes: the receptance is
+/// solved per frequency by block elimination on the base's complex modes ([`BorderedBasis`]).
+pub fn bordered_basis<'a>(
+    model: &dyn TrackModel,
+    basis: &'a ModalBasis,
+    points: &[&PointOperator],
+) -> Result<BorderedBasis<'a>> {
+    let s = model.system();
+    Ok(BorderedBasis::new(basis, &s.stiffness, &s.mass, &s.damping, &unit_loads(s.n(), points.iter().copied()))?)
+}
+
+/// The transfer functions of [`transfer_modal`] on a bordered basis, frequencies in parallel.
+pub fn transfer_bordered(
+    basis: &BorderedBasis,
+    inputs: &[PointOperator],
+    outputs: &[PointOperator],
+    frequencies: &[f64],
+) -> Result<Vec<Vec<Vec<c64>>>> {
+    let reduce = |ops: &[PointOperator]| -> Vec<_> { ops.iter().map(|op| basis.reduce(op)).collect() };
+    let (rin, rout) = (reduce(inputs), reduce(outputs));
+    Ok(frequencies
+        .par_iter()
+        .map(|&f| basis.receptance(&rin, &rout, 2.0 * std::f64::consts::PI * f))
+        .collect::<crate::solve::Result<Vec<_>>>()?)
 }
 
 /// How the receptances of a [`Receptance`] are computed.
@@ -94,7 +121,7 @@ enum Method<'a> {
     Direct,
     Modal(&'a ModalBasis),
     /// The basis extended for the receptance's points (the static correction).
-    Augmented(Box<ModalBasis>),
+    Augmented(Box<BorderedBasis<'a>>),
 }
 
 /// The receptance analysis of one case: the load and observation points of its excitations and
@@ -124,7 +151,7 @@ impl<'a> Receptance<'a> {
             (ReceptanceMethod::Modal, Some((b, false))) => Method::Modal(b),
             (ReceptanceMethod::Modal, Some((b, true))) => {
                 let points: Vec<&PointOperator> = rail.iter().chain(slab.iter()).collect();
-                Method::Augmented(Box::new(augmented_basis(model, b, &points)?))
+                Method::Augmented(Box::new(bordered_basis(model, b, &points)?))
             }
             _ => Method::Direct,
         };
@@ -141,7 +168,7 @@ impl<'a> Receptance<'a> {
         match &self.method {
             Method::Direct => transfer(self.model, inputs, outputs, frequencies),
             Method::Modal(b) => Ok(transfer_modal(b, inputs, outputs, frequencies)),
-            Method::Augmented(b) => Ok(transfer_modal(b, inputs, outputs, frequencies)),
+            Method::Augmented(b) => transfer_bordered(b, inputs, outputs, frequencies),
         }
     }
 

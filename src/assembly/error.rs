@@ -26,6 +26,11 @@ pub enum Error {
     #[error("matrix assembly failed: the sparsity pattern of {entries} entries ({n} equations): {source:?}")]
     Pattern { n: usize, entries: usize, source: CreationError },
 
+    /// An entry (i, j) is stored without its mirror (j, i): the blocks are not structurally
+    /// symmetric.
+    #[error("matrix assembly failed: the sparsity pattern ({n} equations) is not symmetric")]
+    Unsymmetric { n: usize },
+
     /// The blocks scatter another number of entries than those the pattern was built from.
     #[error("matrix assembly failed: {entries} entries for a pattern of {pattern}")]
     EntryCount { entries: usize, pattern: usize },

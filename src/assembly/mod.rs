@@ -60,6 +60,25 @@ pub struct Pattern {
     symbolic: SymbolicSparseColMat<usize>,
     argsort: faer::sparse::Argsort<usize>,
     n_entries: usize,
+    /// For each stored entry below the diagonal, (its index, the index of its mirror above).
+    mirror: Vec<(usize, usize)>,
+}
+
+/// The stored entries (i, j), i > j, of a structurally symmetric pattern with their mirrors
+/// (j, i); `None` when some mirror is missing.
+fn mirror_entries(symbolic: &SymbolicSparseColMat<usize>) -> Option<Vec<(usize, usize)>> {
+    let (cols, rows) = (symbolic.col_ptr(), symbolic.row_idx());
+    let mut out = Vec::new();
+    for j in 0..symbolic.ncols() {
+        for k in cols[j]..cols[j + 1] {
+            let i = rows[k];
+            if i > j {
+                let t = rows[cols[i]..cols[i + 1]].binary_search(&j).ok()? + cols[i];
+                out.push((k, t));
+            }
+        }
+    }
+    Some(out)
 }
 
 /// Scatters every block through the DOF map, calling `emit(row, col, k, c, m)` per entry.
@@ -90,7 +109,8 @@ impl Pattern {
         let n_entries = pairs.len();
         let (symbolic, argsort) = SymbolicSparseColMat::try_new_from_indices(n, n, &pairs)
             .map_err(|source| Error::Pattern { n, entries: n_entries, source })?;
-        Ok(Pattern { symbolic, argsort, n_entries })
+        let mirror = mirror_entries(&symbolic).ok_or(Error::Unsymmetric { n })?;
+        Ok(Pattern { symbolic, argsort, n_entries, mirror })
     }
 
     /// Assembles K, C, M for blocks with the same structure as those the pattern was built from.
@@ -106,9 +126,18 @@ impl Pattern {
         if k.len() != self.n_entries {
             return Err(Error::EntryCount { entries: k.len(), pattern: self.n_entries });
         }
+        // Exactly symmetric values: the two triangles sum the same contributions in different
+        // orders (and ties scale them), so they differ at round-off; each pair gets their mean.
         let build = |matrix: Matrix, v: &[f64]| {
-            SparseColMat::new_from_argsort(self.symbolic.clone(), &self.argsort, v)
-                .map_err(|source| Error::Values { matrix, source })
+            let mut a = SparseColMat::new_from_argsort(self.symbolic.clone(), &self.argsort, v)
+                .map_err(|source| Error::Values { matrix, source })?;
+            let values = a.val_mut();
+            for &(k, t) in &self.mirror {
+                let mean = 0.5 * (values[k] + values[t]);
+                values[k] = mean;
+                values[t] = mean;
+            }
+            Ok(a)
         };
         Ok(System {
             stiffness: build(Matrix::Stiffness, &k)?,

@@ -34,18 +34,19 @@ use super::interaction::TrackStep;
 use crate::analysis::{Line, TrackModel};
 use crate::assembly::PointOperator;
 use crate::solve::modal::ModalBasis;
-use crate::solve::statics::StaticSolver;
+use crate::solve::statics::PartialInverse;
 use faer::{Mat, c64};
 
 /// The residual flexibility R = K⁻¹ - Phi Omega^-2 Phiᵀ (the quasi-static response of the
 /// discarded modes) from any equation to the rail equations, the only ones a contact force
-/// acts on. K⁻¹ E (E the unit loads on the rail equations) comes from one factorization and
-/// one block solve; the modal part of a row, (Phi_a Omega^-2) Phi_railᵀ, costs m n_rail, so the
-/// rail block is formed at once (n_rail^2 m, not n n_rail m for every row) and the rows of other
-/// equations (observers off the rail) only when asked for.
+/// acts on. (K⁻¹)_RR over the rail equations R comes from the Schur complement of the rest
+/// of the track ([`PartialInverse`]: the rail is coupled to it only through the pads, so one
+/// factorization and a solve per seat replace a solve per rail equation); the modal part of a
+/// row, (Phi_a Omega^-2) Phi_railᵀ, costs m n_rail, so the rail block is formed at once
+/// (n_rail^2 m) and the rows of other equations (observers off the rail) only when asked for.
 struct ResidualFlexibility {
-    /// K⁻¹ E: every equation (rows) to every rail equation (columns).
-    static_response: Mat<f64>,
+    /// K⁻¹ on the rail equations, other rows on demand.
+    static_response: PartialInverse,
     /// The rail equations' rows of Phi (n_rail x m).
     rail_phi: Mat<f64>,
     /// omega_k^2.
@@ -60,17 +61,12 @@ impl ResidualFlexibility {
     fn new(model: &dyn TrackModel, basis: &ModalBasis) -> Result<Self> {
         let eqs = model.contact_equations();
         let n = model.system().n();
-        let mut e = Mat::<f64>::zeros(n, eqs.len());
-        for (j, &eq) in eqs.iter().enumerate() {
-            e[(eq, j)] = 1.0;
-        }
-        let static_response = StaticSolver::new(&model.system().stiffness).map_err(|e| model.at_dof(e))?.solve(&e);
+        let static_response = PartialInverse::new(&model.system().stiffness, &eqs).map_err(|e| model.at_dof(e))?;
         let phi = &basis.real.vectors;
         let values = basis.real.values.clone();
         let rail_phi = Mat::<f64>::from_fn(eqs.len(), phi.ncols(), |i, k| phi[(eqs[i], k)]);
         let scaled = Mat::<f64>::from_fn(eqs.len(), phi.ncols(), |i, k| rail_phi[(i, k)] / values[k]);
-        let rail_u = Mat::<f64>::from_fn(eqs.len(), eqs.len(), |i, j| static_response[(eqs[i], j)]);
-        let rail = rail_u - &scaled * rail_phi.transpose();
+        let rail = static_response.set_block() - &scaled * rail_phi.transpose();
         let mut column = vec![usize::MAX; n];
         for (j, &eq) in eqs.iter().enumerate() {
             column[eq] = j;
@@ -94,8 +90,9 @@ impl ResidualFlexibility {
             } else {
                 let scaled = Mat::<f64>::from_fn(1, phi.ncols(), |_, k| phi[(a, k)] / self.values[k]);
                 let modal = &scaled * self.rail_phi.transpose();
+                let response = self.static_response.row(a);
                 for (j, r) in row.iter_mut().enumerate() {
-                    *r += c * (self.static_response[(a, j)] - modal[(0, j)]);
+                    *r += c * (response[j] - modal[(0, j)]);
                 }
             }
         }
@@ -106,6 +103,11 @@ impl ResidualFlexibility {
 pub struct ModalTrack<'a> {
     model: &'a dyn TrackModel,
     basis: &'a ModalBasis,
+    /// The eigenvalues integrated: one of each conjugate pair and every real one
+    /// ([`conjugate_halves`]).
+    lambda: Vec<c64>,
+    /// Their columns of P times their weight (m x the kept modes).
+    p: Mat<c64>,
     /// Residual flexibility R = K⁻¹ - Phi Omega^-2 Phiᵀ to the rail equations (with the static
     /// correction).
     residual: Option<ResidualFlexibility>,
@@ -154,6 +156,38 @@ pub enum ForceHold {
     Linear,
 }
 
+/// The complex modes of a real system come in conjugate pairs (lambda, p, a and conj(lambda),
+/// conj(p), conj(a)), and with real forces and a real start the coordinates of a pair stay
+/// conjugate: q_conj = conj(q). Every real response, Re Σ_n c_n q_n, is then twice the real
+/// part of the sum over one of each pair plus the real modes' terms, so only those are
+/// integrated (half the work). Returns the kept modes and their weights (2 for a pair, 1 for a
+/// real eigenvalue); every mode with weight 1 when the modes do not pair up exactly.
+pub fn conjugate_halves(cm: &crate::solve::modal::ComplexModes) -> (Vec<usize>, Vec<f64>) {
+    let n = cm.lambda.len();
+    let conjugate = |j: usize, k: usize| {
+        cm.lambda[j] == cm.lambda[k].conj()
+            && cm.a[j] == cm.a[k].conj()
+            && (0..cm.p.nrows()).all(|i| cm.p[(i, j)] == cm.p[(i, k)].conj())
+    };
+    let mut kept = Vec::new();
+    let mut weight = Vec::new();
+    let mut k = 0;
+    while k < n {
+        if cm.lambda[k].im == 0.0 {
+            kept.push(k);
+            weight.push(1.0);
+            k += 1;
+        } else if k + 1 < n && conjugate(k, k + 1) {
+            kept.push(if cm.lambda[k].im > 0.0 { k } else { k + 1 });
+            weight.push(2.0);
+            k += 2;
+        } else {
+            return ((0..n).collect(), vec![1.0; n]);
+        }
+    }
+    (kept, weight)
+}
+
 impl<'a> ModalTrack<'a> {
     pub fn new(model: &'a dyn TrackModel, basis: &'a ModalBasis, dt: f64, static_correction: bool) -> Result<Self> {
         Self::with_hold(model, basis, dt, static_correction, ForceHold::Mean)
@@ -168,21 +202,29 @@ impl<'a> ModalTrack<'a> {
     ) -> Result<Self> {
         let phi = &basis.real.vectors;
         let cm = &basis.complex;
-        let (n, m, nm) = (phi.nrows(), phi.ncols(), cm.lambda.len());
+        let (kept, weight) = conjugate_halves(cm);
+        let (n, m, nm) = (phi.nrows(), phi.ncols(), kept.len());
+        let lambda: Vec<c64> = kept.iter().map(|&k| cm.lambda[k]).collect();
+        // The kept columns of P, each times its weight (the shapes c_n carry the weight, so that
+        // a deflection is Re Σ_kept c_n q_n).
+        let p = Mat::<c64>::from_fn(m, nm, |j, k| cm.p[(j, kept[k])] * weight[k]);
         let rail = model.contact_equations();
-        let rail_phi = Mat::<c64>::from_fn(rail.len(), m, |i, j| c64::new(phi[(rail[i], j)], 0.0));
-        let product = &rail_phi * &cm.p;
-        let shapes: Vec<c64> =
-            (0..rail.len()).flat_map(|i| (0..nm).map(move |k| (i, k))).map(|(i, k)| product[(i, k)]).collect();
+        let rail_phi = Mat::<f64>::from_fn(rail.len(), m, |i, j| phi[(rail[i], j)]);
+        let (p_re, p_im) =
+            (Mat::<f64>::from_fn(m, nm, |j, k| p[(j, k)].re), Mat::<f64>::from_fn(m, nm, |j, k| p[(j, k)].im));
+        let (shape_re, shape_im) = (&rail_phi * &p_re, &rail_phi * &p_im);
+        let shapes: Vec<c64> = (0..rail.len())
+            .flat_map(|i| (0..nm).map(move |k| (i, k)))
+            .map(|(i, k)| c64::new(shape_re[(i, k)], shape_im[(i, k)]))
+            .collect();
         let mut shape_row = vec![usize::MAX; n];
         for (i, &eq) in rail.iter().enumerate() {
             shape_row[eq] = i;
         }
-        let p_split =
-            Mat::<f64>::from_fn(m, 2 * nm, |j, k| if k < nm { cm.p[(j, k)].re } else { cm.p[(j, k - nm)].im });
-        let inv_a = cm.a.iter().map(|a| c64::new(1.0, 0.0) / *a).collect();
-        let propagator = cm
-            .lambda
+        let p_split = Mat::<f64>::from_fn(m, 2 * nm, |j, k| if k < nm { p_re[(j, k)] } else { p_im[(j, k - nm)] });
+        // b_n = c_n / a_n with c_n unweighted: 1 / (w_n a_n) (w_n = 1 or 2, exact).
+        let inv_a = kept.iter().zip(&weight).map(|(&k, &w)| c64::new(1.0, 0.0) / (cm.a[k] * w)).collect();
+        let propagator = lambda
             .iter()
             .map(|&l| {
                 let e = (l * dt).exp();
@@ -202,6 +244,8 @@ impl<'a> ModalTrack<'a> {
         Ok(ModalTrack {
             model,
             basis,
+            lambda,
+            p,
             residual,
             shapes,
             shape_row,
@@ -242,8 +286,7 @@ impl<'a> ModalTrack<'a> {
             } else {
                 // Off the rail: the row Phi_eq P, formed here (m 2m; state() keeps its rows).
                 let phi = &self.basis.real.vectors;
-                let row =
-                    Mat::<c64>::from_fn(1, phi.ncols(), |_, j| c64::new(phi[(eq, j)], 0.0)) * &self.basis.complex.p;
+                let row = Mat::<c64>::from_fn(1, phi.ncols(), |_, j| c64::new(phi[(eq, j)], 0.0)) * &self.p;
                 for (k, ck) in c.iter_mut().enumerate() {
                     *ck += row[(0, k)] * w;
                 }
@@ -274,7 +317,7 @@ impl<'a> ModalTrack<'a> {
 
     /// q_n' = lambda_n q_n + Σ_i b_n(x_i) F_i in the committed state.
     fn rate(&self) -> Vec<c64> {
-        let lambda = &self.basis.complex.lambda;
+        let lambda = &self.lambda;
         (0..self.q.len())
             .map(|k| lambda[k] * self.q[k] + self.b_prev[0][k] * self.f_prev[0] + self.b_prev[1][k] * self.f_prev[1])
             .collect()
@@ -286,7 +329,7 @@ impl TrackStep for ModalTrack<'_> {
         let ops = [self.model.point(Line::Rail, x[0])?, self.model.point(Line::Rail, x[1])?];
         let (c0, b0) = self.point(&ops[0]);
         let (c1, b1) = self.point(&ops[1]);
-        let lambda = &self.basis.complex.lambda;
+        let lambda = &self.lambda;
         self.q = (0..lambda.len()).map(|k| -(b0[k] * loads[0] + b1[k] * loads[1]) / lambda[k]).collect();
         let r = self.residual(&ops);
         self.contact_residual = r;
@@ -481,6 +524,36 @@ mod tests {
             worst = worst.max(rms);
         }
         worst
+    }
+
+    /// Integrating one mode of each conjugate pair (weight 2) against integrating all of them:
+    /// the default track's 1500 Hz basis pairs up exactly (every eigenvalue complex: half the
+    /// modes kept), and a run of 8 m at 250 km/h gives the same contact forces to 1e-9 of the
+    /// wheel load (the sums differ in order only). The reference is the same basis with its
+    /// modes rotated by one place, so that no pair is adjacent and every mode is integrated.
+    #[test]
+    fn conjugate_halves_reproduce_the_whole_sum() {
+        let model = TrackModel2d::new(&Track2d::default()).unwrap();
+        let basis = modal_basis(&model, &ModalSettings::default()).unwrap();
+        let (kept, weight) = conjugate_halves(&basis.complex);
+        assert_eq!(2 * kept.len(), basis.complex.lambda.len());
+        assert!(weight.iter().all(|&w| w == 2.0));
+        let mut rotated = basis.clone();
+        let nm = basis.complex.lambda.len();
+        let cm = &mut rotated.complex;
+        cm.lambda.rotate_left(1);
+        cm.a.rotate_left(1);
+        cm.p = Mat::from_fn(cm.p.nrows(), nm, |i, k| basis.complex.p[(i, (k + 1) % nm)]);
+        assert_eq!(conjugate_halves(&rotated.complex).0.len(), nm);
+        let bogie = Bogie::default();
+        let s = RunSettings { speed: 250.0 / 3.6, start: 30.0, distance: 8.0, dt: 2e-5, hertz_constant: 93e9 };
+        let half = run(&mut ModalTrack::new(&model, &basis, s.dt, true).unwrap(), &bogie, &s, &|_| 0.0).unwrap();
+        let whole = run(&mut ModalTrack::new(&model, &rotated, s.dt, true).unwrap(), &bogie, &s, &|_| 0.0).unwrap();
+        let q = bogie.static_wheel_load();
+        for i in 0..2 {
+            let worst = half.force[i].iter().zip(&whole.force[i]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            assert!(worst < 1e-9 * q, "wheel {i}: {worst:e} N");
+        }
     }
 
     /// Time-step convergence of the modal integrator (smooth rail, 250 km/h, 4 m): halving the

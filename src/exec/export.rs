@@ -172,12 +172,11 @@ mod tests {
     }
 
     /// Round trip through our own Matrix Market reader (NIST format): K, M and C read back have
-    /// the assembled pattern and their lower triangles every value to the bit (the assembled
-    /// matrices are symmetric to round-off only, and the file holds the lower triangle), for a
-    /// 2D track (consistent bed) and a 3D track with a solid section; the static deflection
-    /// under the seat load (the track stiffness, thesis section 3.3.1: the Cholesky factor
-    /// reads the lower triangle) equals the original bit for bit; the eigenvalues below 200 Hz
-    /// and a receptance at 80 Hz, which use both triangles, agree to 1e-10 relative.
+    /// the assembled pattern and every value to the bit (the assembly makes them exactly
+    /// symmetric, and the file holds the lower triangle), for a 2D track (consistent bed) and a
+    /// 3D track with a solid section; so the static deflection under the seat load (the track
+    /// stiffness, thesis section 3.3.1), the eigenvalues below 200 Hz and a receptance at 80 Hz
+    /// computed from the matrices read back equal the case's bit for bit.
     #[test]
     fn exported_matrices_read_back_reproduce_the_case_bit_for_bit() {
         let mut two = CaseConfig::default();
@@ -201,6 +200,8 @@ mod tests {
                 assert_eq!(a.symbolic().col_ptr(), b.symbolic().col_ptr());
                 assert_eq!(a.symbolic().row_idx(), b.symbolic().row_idx());
                 assert_eq!(bits(a), bits(b));
+                let all = |m: &SparseColMat<usize, f64>| m.val().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(all(a), all(b), "both triangles");
             }
             let ops = read_columns(&dir.path().join("operators.mtx")).unwrap();
             let seat = faer::Mat::from_fn(s.n(), 1, |i, _| ops[(i, 0)]);
@@ -215,15 +216,19 @@ mod tests {
             let modes = |k, m| modes_below(k, m, lambda_max, &EigenOptions::default()).unwrap().values;
             let (a, b) = (modes(&s.stiffness, &s.mass), modes(&back.stiffness, &back.mass));
             assert!(!a.is_empty() && a.len() == b.len());
-            assert!(a.iter().zip(&b).all(|(x, y)| ((x - y) / x).abs() < 1e-10), "{a:?} {b:?}");
+            assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()), "{a:?} {b:?}");
             let rhs = faer::Mat::from_fn(s.n(), 1, |i, _| faer::c64::new(seat[(i, 0)], 0.0));
             let h = |sys| {
                 let solver = HarmonicSolver::new(sys).unwrap();
                 solver.solve(&mut solver.workspace(), 80.0, &rhs).unwrap()
             };
             let (a, b) = (h(s), h(&back));
-            let top = a.col(0).iter().map(|x| x.norm()).fold(0.0, f64::max);
-            assert!(a.col(0).iter().zip(b.col(0).iter()).all(|(x, y)| (x - y).norm() < 1e-10 * top));
+            assert!(
+                a.col(0)
+                    .iter()
+                    .zip(b.col(0).iter())
+                    .all(|(x, y)| x.re.to_bits() == y.re.to_bits() && x.im.to_bits() == y.im.to_bits())
+            );
         }
     }
 }

@@ -15,6 +15,8 @@ pub enum Symbolic {
     Lu,
     /// A copy of a sparsity pattern.
     CopyPattern,
+    /// The extraction of a principal submatrix.
+    Submatrix,
 }
 
 impl std::fmt::Display for Symbolic {
@@ -23,6 +25,7 @@ impl std::fmt::Display for Symbolic {
             Symbolic::Ldlt => "symbolic LDLt",
             Symbolic::Lu => "symbolic LU",
             Symbolic::CopyPattern => "copy of the sparsity pattern",
+            Symbolic::Submatrix => "extraction of a principal submatrix",
         })
     }
 }

@@ -41,16 +41,17 @@ impl ComplexModes {
     }
 }
 
-/// C_r = Phiᵀ C Phi, over the rows where C has a non-zero entry only: the dampers (pads, bed)
-/// touch few equations, and (C Phi)_i = 0 elsewhere, so C_r = Phi_Rᵀ (C Phi)_R with R those
-/// rows (|R| m^2 flops for the product instead of n m^2).
-pub fn project(c: &SparseColMat<usize, f64>, phi: &Mat<f64>) -> Mat<f64> {
-    let n = phi.nrows();
+/// The rows R where the damping matrix C has a non-zero entry and, per column with entries,
+/// its (local row, value) pairs.
+type DamperColumns = Vec<(usize, Vec<(usize, f64)>)>;
+
+fn damper_rows(c: &SparseColMat<usize, f64>) -> (Vec<usize>, DamperColumns) {
+    let n = c.ncols();
     let c = c.as_ref();
     let mut local = vec![usize::MAX; n];
     let mut rows = Vec::new();
     // The non-zero entries of each column, (local row, value).
-    let mut columns: Vec<(usize, Vec<(usize, f64)>)> = Vec::new();
+    let mut columns: DamperColumns = Vec::new();
     for j in 0..n {
         let entries: Vec<(usize, f64)> = c
             .row_idx_of_col(j)
@@ -68,19 +69,38 @@ pub fn project(c: &SparseColMat<usize, f64>, phi: &Mat<f64>) -> Mat<f64> {
             columns.push((j, entries));
         }
     }
-    let mut cphi = Mat::<f64>::zeros(rows.len(), phi.ncols());
-    for k in 0..phi.ncols() {
-        for (j, entries) in &columns {
-            let x = phi[(*j, k)];
-            if x != 0.0 {
-                for &(i, v) in entries {
-                    cphi[(i, k)] += v * x;
+    (rows, columns)
+}
+
+/// (C x)_R for the damper rows R of [`damper_rows`].
+fn damper_product(rows: usize, columns: &[(usize, Vec<(usize, f64)>)], x: &Mat<f64>) -> Mat<f64> {
+    let mut cx = Mat::<f64>::zeros(rows, x.ncols());
+    for k in 0..x.ncols() {
+        for (j, entries) in columns {
+            let v = x[(*j, k)];
+            if v != 0.0 {
+                for &(i, c) in entries {
+                    cx[(i, k)] += c * v;
                 }
             }
         }
     }
-    let phi_r = Mat::<f64>::from_fn(rows.len(), phi.ncols(), |i, k| phi[(rows[i], k)]);
-    phi_r.transpose() * &cphi
+    cx
+}
+
+/// C_r = Phiᵀ C Phi, over the rows where C has a non-zero entry only: the dampers (pads, bed)
+/// touch few equations, and (C Phi)_i = 0 elsewhere, so C_r = Phi_Rᵀ (C Phi)_R with R those
+/// rows (|R| m^2 flops for the product instead of n m^2).
+pub fn project(c: &SparseColMat<usize, f64>, phi: &Mat<f64>) -> Mat<f64> {
+    project_between(c, phi, phi)
+}
+
+/// aᵀ C b over the damper rows, as [`project`].
+pub fn project_between(c: &SparseColMat<usize, f64>, a: &Mat<f64>, b: &Mat<f64>) -> Mat<f64> {
+    let (rows, columns) = damper_rows(c);
+    let cb = damper_product(rows.len(), &columns, b);
+    let a_r = Mat::<f64>::from_fn(rows.len(), a.ncols(), |i, k| a[(rows[i], k)]);
+    a_r.transpose() * &cb
 }
 
 /// Complex modes of the reduced system with real eigenvalues `omega2` and damping `c_r`.
@@ -183,6 +203,23 @@ pub fn ritz_extension(
     Ok((values, &orthonormal * stiff.U()))
 }
 
+/// The Ritz extension ([`ritz_extension`]) of `phi` by the first two terms of the
+/// low-frequency expansion of the static response to each column f of `loads`, K⁻¹ f and
+/// K⁻¹ M K⁻¹ f.
+fn static_extension(
+    stiffness: &SparseColMat<usize, f64>,
+    mass: &SparseColMat<usize, f64>,
+    phi: &Mat<f64>,
+    loads: &Mat<f64>,
+) -> Result<(Vec<f64>, Mat<f64>)> {
+    let solver = StaticSolver::new(stiffness)?;
+    let u0 = solver.solve(loads);
+    let u2 = solver.solve(&(mass * &u0));
+    let q = loads.ncols();
+    let krylov = Mat::from_fn(loads.nrows(), 2 * q, |i, j| if j < q { u0[(i, j)] } else { u2[(i, j - q)] });
+    ritz_extension(stiffness, mass, phi, krylov)
+}
+
 /// A truncated modal model: real modes, their complex modes, and (optionally) the residual
 /// flexibility used by the static correction.
 #[derive(Debug, Clone)]
@@ -246,12 +283,7 @@ impl ModalBasis {
         damping: &SparseColMat<usize, f64>,
         loads: &Mat<f64>,
     ) -> Result<ModalBasis> {
-        let solver = StaticSolver::new(stiffness)?;
-        let u0 = solver.solve(loads);
-        let u2 = solver.solve(&(mass * &u0));
-        let q = loads.ncols();
-        let krylov = Mat::from_fn(loads.nrows(), 2 * q, |i, j| if j < q { u0[(i, j)] } else { u2[(i, j - q)] });
-        let (values, vectors) = ritz_extension(stiffness, mass, &real.vectors, krylov)?;
+        let (values, vectors) = static_extension(stiffness, mass, &real.vectors, loads)?;
         let m0 = real.vectors.ncols();
         real.vectors.resize_with(loads.nrows(), m0 + values.len(), |i, j| vectors[(i, j - m0)]);
         real.values.extend(&values);
@@ -263,6 +295,130 @@ impl ModalBasis {
     /// Number of eigenpairs (the leading columns; the rest are Ritz vectors).
     pub fn eigenpairs(&self) -> usize {
         self.real.values.len() - self.ritz_vectors
+    }
+}
+
+/// A modal basis extended by Ritz vectors V (as [`ModalBasis::augmented`]) whose complex modes
+/// are never computed: the harmonic response of the extended reduced system is solved at each
+/// frequency by block elimination on the complex modes of the base.
+///
+/// In the extended coordinates [p; r] (x = Phi p + V r) the reduced dynamic stiffness is
+///
+/// D(omega) = [[D11, i omega C12], [i omega C21, D22]],
+/// D11 = Omega^2 - omega^2 I + i omega C11, D22 = diag(nu) - omega^2 I + i omega C22,
+///
+/// C12 = Phiᵀ C V, C22 = Vᵀ C V, nu the Rayleigh quotients of V (Vᵀ M Phi = 0, Vᵀ K Phi = 0,
+/// Vᵀ M V = I, Vᵀ K V = diag(nu): the same reduced model as [`ModalBasis::augmented`], whose
+/// dense state-space eigenproblem of order 2(m + q) is what this avoids). The base's complex
+/// modes give D11⁻¹ = Σ_n p_n p_nᵀ g_n, g_n = 1 / (a_n (i omega - lambda_n)) (eq. 2.23), so with
+/// the Schur complement S = D22 - D21 D11⁻¹ D12 = D22 + omega^2 C21 D11⁻¹ C12 (q x q)
+///
+/// r = S⁻¹ (f2 - i omega C21 D11⁻¹ f1), o1ᵀ p = o1ᵀ D11⁻¹ f1 - i omega o1ᵀ D11⁻¹ C12 r,
+///
+/// for a load with reduced parts f1 = Phiᵀ f, f2 = Vᵀ f and an observation o likewise: every
+/// term is a sum over the 2m complex modes of products of precomputed participations
+/// (2m (n_out + q)(n_in + q) operations per frequency, against O(m^3) for the eigenproblem).
+#[derive(Debug, Clone)]
+pub struct BorderedBasis<'a> {
+    pub base: &'a ModalBasis,
+    /// V (n x q).
+    pub vectors: Mat<f64>,
+    /// nu, the Rayleigh quotients of V.
+    pub values: Vec<f64>,
+    /// p_nᵀ C12 for every complex mode n (2m x q).
+    coupling: Mat<c64>,
+    /// C22 = Vᵀ C V.
+    c22: Mat<f64>,
+}
+
+/// The reduced parts of a load or observation vector f on a [`BorderedBasis`]: the complex
+/// participations p_nᵀ Phiᵀ f of the base and Vᵀ f.
+#[derive(Debug, Clone)]
+pub struct Reduced {
+    pub modal: Vec<c64>,
+    pub extension: Vec<f64>,
+}
+
+impl<'a> BorderedBasis<'a> {
+    /// `base` extended by K⁻¹ f and K⁻¹ M K⁻¹ f of each column f of `loads`, as
+    /// [`ModalBasis::augmented`].
+    pub fn new(
+        base: &'a ModalBasis,
+        stiffness: &SparseColMat<usize, f64>,
+        mass: &SparseColMat<usize, f64>,
+        damping: &SparseColMat<usize, f64>,
+        loads: &Mat<f64>,
+    ) -> Result<Self> {
+        let (values, vectors) = static_extension(stiffness, mass, &base.real.vectors, loads)?;
+        let c12 = project_between(damping, &base.real.vectors, &vectors);
+        let c22 = project(damping, &vectors);
+        let p = &base.complex.p;
+        let (pr, pi) = (
+            Mat::<f64>::from_fn(p.nrows(), p.ncols(), |i, k| p[(i, k)].re),
+            Mat::<f64>::from_fn(p.nrows(), p.ncols(), |i, k| p[(i, k)].im),
+        );
+        let (cr, ci) = (pr.transpose() * &c12, pi.transpose() * &c12);
+        let coupling = Mat::<c64>::from_fn(cr.nrows(), cr.ncols(), |n, j| c64::new(cr[(n, j)], ci[(n, j)]));
+        Ok(BorderedBasis { base, vectors, values, coupling, c22 })
+    }
+
+    /// Number of extension vectors q.
+    pub fn ritz_vectors(&self) -> usize {
+        self.values.len()
+    }
+
+    /// The reduced parts of a sparse load or observation vector.
+    pub fn reduce(&self, op: &[(usize, f64)]) -> Reduced {
+        let v = &self.vectors;
+        Reduced {
+            modal: self.base.participation(&self.base.reduce(op)),
+            extension: (0..v.ncols()).map(|j| op.iter().map(|&(i, c)| c * v[(i, j)]).sum()).collect(),
+        }
+    }
+
+    /// h[input][output] = oᵀ x for the unit loads `inputs` and observations `outputs` at omega
+    /// (see the type's documentation); an error when the Schur complement is singular or the
+    /// result not finite.
+    pub fn receptance(&self, inputs: &[Reduced], outputs: &[Reduced], omega: f64) -> Result<Vec<Vec<c64>>> {
+        let cm = &self.base.complex;
+        let (q, ni, no) = (self.values.len(), inputs.len(), outputs.len());
+        let i_omega = c64::new(0.0, omega);
+        // Columns: the inputs' participations, then C12's; scaled by g_n.
+        let right = Mat::<c64>::from_fn(cm.lambda.len(), ni + q, |n, j| {
+            let g = c64::new(1.0, 0.0) / (cm.a[n] * (i_omega - cm.lambda[n]));
+            g * if j < ni { inputs[j].modal[n] } else { self.coupling[(n, j - ni)] }
+        });
+        let left = Mat::<c64>::from_fn(cm.lambda.len(), no + q, |n, j| {
+            if j < no { outputs[j].modal[n] } else { self.coupling[(n, j - no)] }
+        });
+        // g[(o, f)]: o1ᵀ D11⁻¹ f1 (alpha), o1ᵀ D11⁻¹ C12 (beta), C21 D11⁻¹ f1 (gamma),
+        // C21 D11⁻¹ C12 (Gamma).
+        let g = left.transpose() * &right;
+        let h = if q == 0 {
+            Mat::<c64>::from_fn(no, ni, |o, f| g[(o, f)])
+        } else {
+            let s = Mat::<c64>::from_fn(q, q, |i, j| {
+                let diagonal = if i == j { c64::new(self.values[i] - omega * omega, 0.0) } else { c64::new(0.0, 0.0) };
+                diagonal + i_omega * self.c22[(i, j)] + g[(no + i, ni + j)] * (omega * omega)
+            });
+            let rhs =
+                Mat::<c64>::from_fn(q, ni, |i, f| c64::new(inputs[f].extension[i], 0.0) - i_omega * g[(no + i, f)]);
+            let r = faer::linalg::solvers::Solve::solve(&s.partial_piv_lu(), &rhs);
+            Mat::<c64>::from_fn(no, ni, |o, f| {
+                let mut h = g[(o, f)];
+                for j in 0..q {
+                    h += (c64::new(outputs[o].extension[j], 0.0) - i_omega * g[(o, ni + j)]) * r[(j, f)];
+                }
+                h
+            })
+        };
+        if h.col_iter().any(|c| c.iter().any(|z| !z.re.is_finite() || !z.im.is_finite())) {
+            return Err(Error::HarmonicSolve {
+                frequency_hz: omega / (2.0 * std::f64::consts::PI),
+                cause: super::error::HarmonicCause::NonFinite,
+            });
+        }
+        Ok((0..ni).map(|f| (0..no).map(|o| h[(o, f)]).collect()).collect())
     }
 }
 

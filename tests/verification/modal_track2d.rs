@@ -7,7 +7,7 @@ use faer::linalg::solvers::Solve;
 use slabtrack::analysis::TrackModel2d;
 use slabtrack::analysis::modal::modal_basis;
 use slabtrack::analysis::model2d::Line;
-use slabtrack::analysis::receptance::{augmented_basis, transfer, transfer_modal};
+use slabtrack::analysis::receptance::{augmented_basis, bordered_basis, transfer, transfer_bordered, transfer_modal};
 use slabtrack::model::analyses::ModalSettings;
 use slabtrack::model::track2d::Track2d;
 use slabtrack::solve::eigen::dense_generalized;
@@ -160,6 +160,43 @@ fn modal_receptance_against_direct() {
     for e in &e1500 {
         assert!(e[0] < 1e-9, "static response of the corrected basis: error {:e}", e[0]);
     }
+}
+
+/// The static correction solved two ways on the default track (rail and slab, over the seat and
+/// at midspan, 0–1500 Hz by 5 Hz, 1500 Hz basis): block elimination on the base's complex modes
+/// ([`slabtrack::solve::modal::BorderedBasis`], what the receptance analysis runs) against the
+/// complex modes of the whole extended basis (the dense state-space eigenproblem of order
+/// 2(m + q)). The two solve the same reduced model, so they agree to round-off: 1e-9 of the
+/// largest of the four responses to each load at each frequency.
+#[test]
+fn bordered_receptance_equals_extended_complex_modes() {
+    let model = TrackModel2d::new(&Track2d::default()).unwrap();
+    let inputs = vec![model.point(Line::Rail, 39.0).unwrap(), model.point(Line::Rail, 39.325).unwrap()];
+    let outputs = vec![
+        inputs[0].clone(),
+        inputs[1].clone(),
+        model.point(Line::Slab, 39.0).unwrap(),
+        model.point(Line::Slab, 39.325).unwrap(),
+    ];
+    let points: Vec<_> = outputs.iter().collect();
+    let base = modal_basis(&model, &ModalSettings::default()).unwrap();
+    let extended = augmented_basis(&model, &base, &points).unwrap();
+    let bordered = bordered_basis(&model, &base, &points).unwrap();
+    assert_eq!(bordered.ritz_vectors(), extended.ritz_vectors);
+    let freqs: Vec<f64> = (0..=300).map(|i| 5.0 * i as f64).collect();
+    let a = transfer_modal(&extended, &inputs, &outputs, &freqs);
+    let b = transfer_bordered(&bordered, &inputs, &outputs, &freqs).unwrap();
+    let mut worst: f64 = 0.0;
+    for (ha, hb) in a.iter().zip(&b) {
+        for j in 0..inputs.len() {
+            let scale = ha[j].iter().map(|z| z.norm()).fold(0.0, f64::max);
+            for o in 0..outputs.len() {
+                worst = worst.max((ha[j][o] - hb[j][o]).norm() / scale);
+            }
+        }
+    }
+    println!("largest difference {worst:.2e} of the largest response");
+    assert!(worst < 1e-9, "{worst:e}");
 }
 
 /// With every mode kept, complex modal superposition reproduces the direct receptance exactly
