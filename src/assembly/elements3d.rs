@@ -19,8 +19,11 @@ pub struct Elastic {
 }
 
 /// One block per tetrahedron; `ids[i]` is the DOF-map node of mesh node i (a SOLID node).
+/// Elements side by side on the rayon pool (the blocks in element order).
 pub fn tet10_blocks(mesh: &SolidMesh, ids: &[NodeId], material: &Elastic) -> Vec<Block> {
+    use rayon::prelude::*;
     (0..mesh.elements.len())
+        .into_par_iter()
         .map(|e| {
             let nodes = mesh.element_nodes(e);
             let dofs = mesh.elements[e].iter().flat_map(|&n| kinds::SOLID.iter().map(move |&d| (ids[n], d))).collect();

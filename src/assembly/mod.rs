@@ -8,8 +8,8 @@ pub mod track2d;
 pub mod track3d;
 
 use crate::mesh::{Dof, DofMap, NodeId};
-pub use error::{Error, Matrix, Result};
-use faer::sparse::{Pair, SparseColMat, SymbolicSparseColMat};
+pub use error::{Error, Result};
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 pub use operator::{PointOperator, apply, unit_loads};
 
 /// One element's contribution: its node DOFs and dense local matrices (row-major n x n).
@@ -58,8 +58,8 @@ impl System {
 #[derive(Debug, Clone)]
 pub struct Pattern {
     symbolic: SymbolicSparseColMat<usize>,
-    argsort: faer::sparse::Argsort<usize>,
-    n_entries: usize,
+    /// The stored index of every scattered entry, in the order [`scatter`] emits them.
+    positions: Vec<usize>,
     /// For each stored entry below the diagonal, (its index, the index of its mirror above).
     mirror: Vec<(usize, usize)>,
 }
@@ -84,6 +84,13 @@ fn mirror_entries(symbolic: &SymbolicSparseColMat<usize>) -> Option<Vec<(usize, 
 /// Scatters every block through the DOF map, calling `emit(row, col, k, c, m)` per entry.
 fn scatter(dofs: &DofMap, blocks: &[Block], mut emit: impl FnMut(usize, usize, f64, f64, f64)) {
     for b in blocks {
+        scatter_block(dofs, b, &mut emit);
+    }
+}
+
+/// The entries of one block, as [`scatter`].
+fn scatter_block(dofs: &DofMap, b: &Block, mut emit: impl FnMut(usize, usize, f64, f64, f64)) {
+    {
         let n = b.dofs.len();
         let terms: Vec<&[(usize, f64)]> = b.dofs.iter().map(|&(node, dof)| dofs.terms(node, dof)).collect();
         let at = |v: &Vec<f64>, i: usize, j: usize| if v.is_empty() { 0.0 } else { v[i * n + j] };
@@ -102,48 +109,69 @@ fn scatter(dofs: &DofMap, blocks: &[Block], mut emit: impl FnMut(usize, usize, f
 }
 
 impl Pattern {
+    /// The rows of each column (sorted, each once, columns side by side on the rayon pool),
+    /// then the stored index of each scattered entry by a search in its column.
     pub fn new(dofs: &DofMap, blocks: &[Block]) -> Result<Self> {
+        use rayon::prelude::*;
         let n = dofs.n_equations();
-        let mut pairs = Vec::new();
-        scatter(dofs, blocks, |i, j, _, _, _| pairs.push(Pair::new(i, j)));
-        let n_entries = pairs.len();
-        let (symbolic, argsort) = SymbolicSparseColMat::try_new_from_indices(n, n, &pairs)
-            .map_err(|source| Error::Pattern { n, entries: n_entries, source })?;
+        let mut columns: Vec<Vec<usize>> = vec![Vec::new(); n];
+        scatter(dofs, blocks, |i, j, _, _, _| columns[j].push(i));
+        columns.par_iter_mut().for_each(|rows| {
+            rows.sort_unstable();
+            rows.dedup();
+        });
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        col_ptr.push(0);
+        for rows in &columns {
+            col_ptr.push(col_ptr[col_ptr.len() - 1] + rows.len());
+        }
+        let row_idx: Vec<usize> = columns.concat();
+        drop(columns);
+        let positions: Vec<usize> = blocks
+            .par_iter()
+            .flat_map_iter(|b| {
+                let mut positions = Vec::new();
+                scatter_block(dofs, b, |i, j, _, _, _| {
+                    let column = &row_idx[col_ptr[j]..col_ptr[j + 1]];
+                    positions
+                        .push(col_ptr[j] + column.binary_search(&i).expect("every scattered row is in its column"));
+                });
+                positions
+            })
+            .collect();
+        let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let mirror = mirror_entries(&symbolic).ok_or(Error::Unsymmetric { n })?;
-        Ok(Pattern { symbolic, argsort, n_entries, mirror })
+        Ok(Pattern { symbolic, positions, mirror })
     }
 
-    /// Assembles K, C, M for blocks with the same structure as those the pattern was built from.
+    /// Assembles K, C, M for blocks with the same structure as those the pattern was built from:
+    /// each scattered value added at its stored index, in the order scattered.
     pub fn assemble(&self, dofs: &DofMap, blocks: &[Block]) -> Result<System> {
-        let mut k = Vec::with_capacity(self.n_entries);
-        let mut c = Vec::with_capacity(self.n_entries);
-        let mut m = Vec::with_capacity(self.n_entries);
+        let nnz = self.symbolic.row_idx().len();
+        let (mut k, mut c, mut m) = (vec![0.0; nnz], vec![0.0; nnz], vec![0.0; nnz]);
+        let mut entries = 0;
         scatter(dofs, blocks, |_, _, kv, cv, mv| {
-            k.push(kv);
-            c.push(cv);
-            m.push(mv);
+            if let Some(&p) = self.positions.get(entries) {
+                k[p] += kv;
+                c[p] += cv;
+                m[p] += mv;
+            }
+            entries += 1;
         });
-        if k.len() != self.n_entries {
-            return Err(Error::EntryCount { entries: k.len(), pattern: self.n_entries });
+        if entries != self.positions.len() {
+            return Err(Error::EntryCount { entries, pattern: self.positions.len() });
         }
         // Exactly symmetric values: the two triangles sum the same contributions in different
         // orders (and ties scale them), so they differ at round-off; each pair gets their mean.
-        let build = |matrix: Matrix, v: &[f64]| {
-            let mut a = SparseColMat::new_from_argsort(self.symbolic.clone(), &self.argsort, v)
-                .map_err(|source| Error::Values { matrix, source })?;
-            let values = a.val_mut();
+        let build = |mut values: Vec<f64>| {
             for &(k, t) in &self.mirror {
                 let mean = 0.5 * (values[k] + values[t]);
                 values[k] = mean;
                 values[t] = mean;
             }
-            Ok(a)
+            SparseColMat::new(self.symbolic.clone(), values)
         };
-        Ok(System {
-            stiffness: build(Matrix::Stiffness, &k)?,
-            damping: build(Matrix::Damping, &c)?,
-            mass: build(Matrix::Mass, &m)?,
-        })
+        Ok(System { stiffness: build(k), damping: build(c), mass: build(m) })
     }
 }
 

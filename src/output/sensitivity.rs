@@ -310,10 +310,8 @@ pub fn indices(design: &Table, cases: &Table, outputs: Option<&[String]>, seed: 
             "oat" => {
                 oat(join(design_lf), &Names { outputs: &names, factors: &factors, cases }, &mut rows).map_err(fail)?
             }
-            "morris" => {
-                morris(design_lf, values.clone(), &Names { outputs: &names, factors: &factors, cases }, &mut rows)
-                    .map_err(fail)?
-            }
+            "morris" => morris(design_lf, cases_lf, &Names { outputs: &names, factors: &factors, cases }, &mut rows)
+                .map_err(fail)?,
             "sobol" => sobol(join(design_lf), &Names { outputs: &names, factors: &factors, cases }, &mut rows, seed)
                 .map_err(fail)?,
             _ => {}
@@ -400,115 +398,120 @@ fn oat(joined: pl::LazyFrame, names: &Names, rows: &mut Rows) -> pl::PolarsResul
 
 /// Morris: elementary effects along the trajectories, then mu, mu*, sigma per factor. Each
 /// step joins its point's value and the previous point's (design rows in point order).
-fn morris(design: pl::LazyFrame, values: pl::LazyFrame, names: &Names, rows: &mut Rows) -> pl::PolarsResult<()> {
-    let steps = design
-        .sort(["point"], Default::default())
-        .with_column(col("case_index").shift(lit(1)).alias("previous"))
-        .filter(col("step").gt(lit(0)));
-    let previous =
-        values.clone().select([col("case_index").alias("previous"), col("output"), col("y").alias("y_previous")]);
-    let inner = || pl::JoinArgs::new(pl::JoinType::Inner);
-    let effects = steps
-        .join(values, [col("case_index")], [col("case_index")], inner())
-        .join(previous, [col("previous"), col("output")], [col("previous"), col("output")], inner())
-        .with_columns([
-            ((col("y") - col("y_previous")) / col("delta")).alias("ee"),
-            pl::when(col("y").is_null()).then(col("case_index")).otherwise(col("previous")).alias("blame_case"),
-        ]);
-    // The output's range over the design's points (every point is the end of some step but the
-    // first of each trajectory, which starts the next).
-    let larger = |a: pl::Expr, b: pl::Expr| pl::when(a.clone().gt(b.clone())).then(a).otherwise(b);
-    let range = effects.clone().group_by([col("output")]).agg([(larger(col("y").max(), col("y_previous").max())
-        - (-larger(-col("y").min(), -col("y_previous").min())))
-    .alias("range")]);
-    let df = effects
-        .group_by([col("output"), col("factor")])
-        .agg([
-            col("ee").mean().alias("mu"),
-            abs(col("ee")).mean().alias("mu_star"),
-            col("ee").std(1).alias("sigma"),
-            col("ee").is_null().sum().alias("missing"),
-            col("ee").len().alias("total"),
-            col("blame_case").filter(col("ee").is_null()).first().alias("missing_case"),
-            col("ee").drop_nulls().implode(false).alias("effects"),
-            col("case_index").filter(col("ee").is_not_null()).implode(false).alias("cases"),
-            col("previous").filter(col("ee").is_not_null()).implode(false).alias("previous_cases"),
-        ])
-        .join(range, [col("output")], [col("output")], pl::JoinArgs::new(pl::JoinType::Left))
-        .sort(["output", "factor"], Default::default())
-        .collect()?;
-    let (output, factor) = (names.output(&df)?, names.factor(&df)?);
-    let (mu, mu_star, sigma, range) =
-        (f64s(&df, "mu")?, f64s(&df, "mu_star")?, f64s(&df, "sigma")?, f64s(&df, "range")?);
-    let (missing, total) = (u32s(&df, "missing")?, u32s(&df, "total")?);
-    let mcase = strs(&df, "missing_case")?;
-    let mreason: Vec<Option<String>> = (0..df.height())
-        .map(|i| reason(names.cases, mcase[i].as_deref(), output[i].as_deref().unwrap_or("")))
-        .collect();
-    let effects = lists(&df, "effects")?;
-    // Cases behind the effects: both ends of each step (shared ends counted once).
-    let used: Vec<u32> = {
-        let (a, b) = (df.column("cases")?.list()?.clone(), df.column("previous_cases")?.list()?.clone());
-        (0..df.height())
-            .map(|i| {
-                let mut ids: Vec<i64> = Vec::new();
-                for l in [&a, &b] {
-                    if let Some(s) = l.get_as_series(i) {
-                        ids.extend(s.cast(&pl::DataType::Int64)?.i64()?.iter().flatten());
-                    }
-                }
-                ids.sort_unstable();
-                ids.dedup();
-                Ok(ids.len() as u32)
-            })
-            .collect::<pl::PolarsResult<_>>()?
+fn morris(design: pl::LazyFrame, cases: pl::LazyFrame, names: &Names, rows: &mut Rows) -> pl::PolarsResult<()> {
+    // Wide: one row per design point with every output as a column (null where the case
+    // failed), in point order, so that each step's previous point is the row before.
+    let value = |name: &str| {
+        pl::when(col("status").eq(lit("ok")))
+            .then(col(name).cast(pl::DataType::Float64))
+            .otherwise(lit(pl::NULL).cast(pl::DataType::Float64))
     };
-    // The bootstrap standard error of a mean in closed form: the limit of infinitely many
-    // resamples, s / sqrt(r) with s the population standard deviation of |EE|.
-    let conf: Vec<f64> = effects
-        .iter()
-        .map(|e| {
-            let r = e.len() as f64;
-            if e.len() < 2 {
-                return f64::NAN;
+    let y = |j: usize| format!("__y{j}");
+    let ee = |j: usize| format!("__ee{j}");
+    // The case to blame for a missing effect: the step's end if its value is missing, else its start.
+    let blame = |j: usize| format!("__blame{j}");
+    let mut columns = vec![col("point"), col("case_index"), col("step"), col("factor"), col("delta")];
+    columns.extend(names.outputs.iter().enumerate().map(|(j, name)| value(name).alias(y(j))));
+    let points = design
+        .join(cases, [col("case_index")], [col("case_index")], pl::JoinArgs::new(pl::JoinType::Inner))
+        .select(columns)
+        .sort(["point"], Default::default());
+    // The output's range over the design's points.
+    let range = points
+        .clone()
+        .select((0..names.outputs.len()).map(|j| (col(y(j)).max() - col(y(j)).min()).alias(y(j))).collect::<Vec<_>>())
+        .collect()?;
+    let mut effects =
+        vec![col("case_index"), col("step"), col("factor"), col("case_index").shift(lit(1)).alias("previous")];
+    effects
+        .extend((0..names.outputs.len()).map(|j| ((col(y(j)) - col(y(j)).shift(lit(1))) / col("delta")).alias(ee(j))));
+    effects.extend((0..names.outputs.len()).map(|j| {
+        pl::when(col(y(j)).is_null()).then(col("case_index")).otherwise(col("case_index").shift(lit(1))).alias(blame(j))
+    }));
+    let steps = points.select(effects).filter(col("step").gt(lit(0))).collect()?;
+    let mut aggs = Vec::new();
+    for j in 0..names.outputs.len() {
+        let e = || col(ee(j));
+        aggs.extend([
+            e().mean().alias(format!("mu{j}")),
+            abs(e()).mean().alias(format!("mu_star{j}")),
+            e().std(1).alias(format!("sigma{j}")),
+            abs(e()).std(0).alias(format!("spread{j}")),
+            e().is_null().sum().alias(format!("missing{j}")),
+            col(blame(j)).filter(e().is_null()).first().alias(blame(j)),
+        ]);
+    }
+    aggs.push(col("case_index").len().alias("total"));
+    let df = steps.clone().lazy().group_by([col("factor")]).agg(aggs).sort(["factor"], Default::default()).collect()?;
+    let factor = names.factor(&df)?;
+    let total = u32s(&df, "total")?;
+    // Cases behind a factor's effects: both ends of each step (shared ends counted once), over
+    // the steps whose effect exists.
+    let step_factor: Vec<Option<i64>> = steps.column("factor")?.cast(&pl::DataType::Int64)?.i64()?.iter().collect();
+    let ends: Vec<[Option<i64>; 2]> = {
+        let a = steps.column("case_index")?.cast(&pl::DataType::Int64)?;
+        let b = steps.column("previous")?.cast(&pl::DataType::Int64)?;
+        a.i64()?.iter().zip(b.i64()?.iter()).map(|(a, b)| [a, b]).collect()
+    };
+    let used = |f: Option<i64>, kept: &dyn Fn(usize) -> bool| -> u32 {
+        let mut ids: Vec<i64> = (0..ends.len())
+            .filter(|&r| step_factor[r] == f && kept(r))
+            .flat_map(|r| ends[r].into_iter().flatten())
+            .collect();
+        ids.sort_unstable();
+        ids.dedup();
+        ids.len() as u32
+    };
+    let factor_ids: Vec<Option<i64>> = df.column("factor")?.cast(&pl::DataType::Int64)?.i64()?.iter().collect();
+    let all_used: Vec<u32> = factor_ids.iter().map(|&f| used(f, &|_| true)).collect();
+    for (j, o) in names.outputs.iter().enumerate() {
+        let (mu, mu_star, sigma) =
+            (f64s(&df, &format!("mu{j}"))?, f64s(&df, &format!("mu_star{j}"))?, f64s(&df, &format!("sigma{j}"))?);
+        let spread = f64s(&df, &format!("spread{j}"))?;
+        let missing = u32s(&df, &format!("missing{j}"))?;
+        let blamed = strs(&df, &blame(j))?;
+        let r = f64s(&range, &y(j))?.first().copied().flatten();
+        for i in 0..df.height() {
+            let f = factor[i].as_deref().unwrap_or("");
+            if missing[i] > 0 {
+                let values = steps.column(&ee(j))?.f64()?.clone();
+                let n = used(factor_ids[i], &|row| values.get(row).is_some());
+                let note = format!(
+                    "{} of {} elementary effects need a missing value{}",
+                    missing[i],
+                    total[i],
+                    missing_note(0, 0, blamed[i].as_deref(), reason(names.cases, blamed[i].as_deref(), o).as_deref())
+                        .trim_start_matches("0 of 0 values missing")
+                );
+                rows.push(o, f, Vec::new(), n, Some(note));
+                continue;
             }
-            let m = e.iter().map(|x| x.abs()).sum::<f64>() / r;
-            let var = e.iter().map(|x| (x.abs() - m).powi(2)).sum::<f64>() / r;
-            Z95 * (var / r).sqrt()
-        })
-        .collect();
-    for i in 0..df.height() {
-        let (o, f) = (output[i].as_deref().unwrap_or(""), factor[i].as_deref().unwrap_or(""));
-        if missing[i] > 0 {
-            let note = format!(
-                "{} of {} elementary effects need a missing value{}",
-                missing[i],
-                total[i],
-                missing_note(0, 0, mcase[i].as_deref(), mreason[i].as_deref())
-                    .trim_start_matches("0 of 0 values missing")
+            let norm = |v: Option<f64>| match (v, r) {
+                (Some(v), Some(r)) if r > 0.0 => Some(v / r),
+                (Some(_), Some(_)) => Some(0.0),
+                _ => None,
+            };
+            // The bootstrap standard error of a mean in closed form: the limit of infinitely
+            // many resamples, s / sqrt(r) with s the population standard deviation of |EE|.
+            let conf = match spread[i] {
+                Some(s) if total[i] >= 2 => Some(Z95 * s / f64::from(total[i]).sqrt()),
+                _ => None,
+            };
+            rows.push(
+                o,
+                f,
+                vec![
+                    ("mu", mu[i]),
+                    ("mu_star", mu_star[i]),
+                    ("sigma", sigma[i]),
+                    ("mu_star_conf", conf),
+                    ("mu_star_normalised", norm(mu_star[i])),
+                    ("sigma_normalised", norm(sigma[i])),
+                ],
+                all_used[i],
+                None,
             );
-            rows.push(o, f, Vec::new(), used[i], Some(note));
-            continue;
         }
-        let norm = |v: Option<f64>| match (v, range[i]) {
-            (Some(v), Some(r)) if r > 0.0 => Some(v / r),
-            (Some(_), Some(_)) => Some(0.0),
-            _ => None,
-        };
-        rows.push(
-            o,
-            f,
-            vec![
-                ("mu", mu[i]),
-                ("mu_star", mu_star[i]),
-                ("sigma", sigma[i]),
-                ("mu_star_conf", Some(conf[i])),
-                ("mu_star_normalised", norm(mu_star[i])),
-                ("sigma_normalised", norm(sigma[i])),
-            ],
-            used[i],
-            None,
-        );
     }
     Ok(())
 }
