@@ -148,17 +148,6 @@ fn strs(df: &pl::DataFrame, name: &str) -> pl::PolarsResult<Vec<Option<String>>>
 fn u32s(df: &pl::DataFrame, name: &str) -> pl::PolarsResult<Vec<u32>> {
     Ok(df.column(name)?.cast(&pl::DataType::UInt32)?.u32()?.iter().map(|v| v.unwrap_or(0)).collect())
 }
-fn lists(df: &pl::DataFrame, name: &str) -> pl::PolarsResult<Vec<Vec<f64>>> {
-    let l = df.column(name)?.list()?.clone();
-    (0..l.len())
-        .map(|i| {
-            Ok(match l.get_as_series(i) {
-                Some(s) => s.cast(&pl::DataType::Float64)?.f64()?.iter().map(|v| v.unwrap_or(f64::NAN)).collect(),
-                None => Vec::new(),
-            })
-        })
-        .collect()
-}
 
 /// The names behind the integer keys of the frames: outputs and factors by index.
 struct Names<'a> {
@@ -312,8 +301,10 @@ pub fn indices(design: &Table, cases: &Table, outputs: Option<&[String]>, seed: 
             }
             "morris" => morris(design_lf, cases_lf, &Names { outputs: &names, factors: &factors, cases }, &mut rows)
                 .map_err(fail)?,
-            "sobol" => sobol(join(design_lf), &Names { outputs: &names, factors: &factors, cases }, &mut rows, seed)
-                .map_err(fail)?,
+            "sobol" => {
+                sobol(design_lf, cases_lf, &Names { outputs: &names, factors: &factors, cases }, &mut rows, seed)
+                    .map_err(fail)?
+            }
             _ => {}
         }
     }
@@ -517,113 +508,127 @@ fn morris(design: pl::LazyFrame, cases: pl::LazyFrame, names: &Names, rows: &mut
 }
 
 /// Sobol': first-order and total indices from A, B and AB_i per output.
-fn sobol(joined: pl::LazyFrame, names: &Names, rows: &mut Rows, seed: u64) -> pl::PolarsResult<()> {
+fn sobol(
+    design: pl::LazyFrame,
+    cases: pl::LazyFrame,
+    names: &Names,
+    rows: &mut Rows,
+    seed: u64,
+) -> pl::PolarsResult<()> {
+    // Wide: one row per design point with every output as a column (null where the case failed).
+    let no = names.outputs.len();
+    let y = |j: usize| format!("__y{j}");
+    let mut columns = vec![col("case_index"), col("matrix"), col("sample"), col("factor")];
+    columns.extend(names.outputs.iter().enumerate().map(|(j, name)| {
+        pl::when(col("status").eq(lit("ok")))
+            .then(col(name.as_str()).cast(pl::DataType::Float64))
+            .otherwise(lit(pl::NULL).cast(pl::DataType::Float64))
+            .alias(y(j))
+    }));
+    let points = design
+        .join(cases, [col("case_index")], [col("case_index")], pl::JoinArgs::new(pl::JoinType::Inner))
+        .select(columns);
+    let mut health = vec![col("case_index").n_unique().alias("cases"), col("case_index").len().alias("total")];
+    for j in 0..no {
+        health.push(col(y(j)).is_null().sum().alias(format!("missing{j}")));
+        health.push(col("case_index").filter(col(y(j)).is_null()).first().alias(format!("missing_case{j}")));
+    }
+    let health = points.clone().select(health).collect()?;
     // Centred on the mean over all N (k + 2) points (SALib's standardisation; the estimators
     // are scale-free but S1 is not shift-free).
-    let centred = joined.with_column((col("y") - col("y").mean().over([col("output")])?).alias("yc"));
-    let health = centred
-        .clone()
-        .group_by([col("output")])
-        .agg([
-            col("y").is_null().sum().alias("missing"),
-            col("y").len().alias("total"),
-            col("case_index").n_unique().alias("cases"),
-            col("case_index").filter(col("y").is_null()).first().alias("missing_case"),
-        ])
-        .sort(["output"], Default::default())
-        .collect()?;
-    let pick = |m: i64, name: &str| {
-        centred.clone().filter(col("matrix").eq(lit(m))).select([col("output"), col("sample"), col("yc").alias(name)])
+    let centred = points.with_columns((0..no).map(|j| (col(y(j)) - col(y(j)).mean()).alias(y(j))).collect::<Vec<_>>());
+    let part = |m: i64, prefix: &str, keys: &[&str]| {
+        let mut c: Vec<pl::Expr> = keys.iter().map(|k| col(*k)).collect();
+        c.extend((0..no).map(|j| col(y(j)).alias(format!("{prefix}{j}"))));
+        centred.clone().filter(col("matrix").eq(lit(m))).select(c)
     };
-    let ab = centred.clone().filter(col("matrix").eq(lit(2i64))).select([
-        col("output"),
-        col("sample"),
-        col("factor"),
-        col("yc").alias("fab"),
-    ]);
-    let keys = || [col("output"), col("sample")];
-    let df = ab
-        .join(pick(0i64, "fa"), keys(), keys(), pl::JoinArgs::new(pl::JoinType::Inner))
-        .join(pick(1i64, "fb"), keys(), keys(), pl::JoinArgs::new(pl::JoinType::Inner))
-        .group_by([col("output"), col("factor")])
-        .agg([
-            (col("fb") * (col("fab") - col("fa"))).mean().alias("s1_num"),
-            ((col("fa") - col("fab")) * (col("fa") - col("fab"))).mean().alias("st_num"),
-            // Var([A; B]) (population) from the sums over both matrices.
-            ((col("fa") * col("fa") + col("fb") * col("fb")).sum()
-                / (col("fa").len() * lit(2u32)).cast(pl::DataType::Float64)
-                - ((col("fa").sum() + col("fb").sum()) / (col("fa").len() * lit(2u32)).cast(pl::DataType::Float64))
-                    * ((col("fa").sum() + col("fb").sum())
-                        / (col("fa").len() * lit(2u32)).cast(pl::DataType::Float64)))
-            .alias("v"),
-            col("fa").implode(false),
-            col("fb").implode(false),
-            col("fab").implode(false),
-            col("sample").implode(false),
-        ])
-        .sort(["output", "factor"], Default::default())
+    let inner = || pl::JoinArgs::new(pl::JoinType::Inner);
+    let joined = part(2, "__fab", &["sample", "factor"])
+        .join(part(0, "__fa", &["sample"]), [col("sample")], [col("sample")], inner())
+        .join(part(1, "__fb", &["sample"]), [col("sample")], [col("sample")], inner())
+        .sort(["factor", "sample"], Default::default())
         .collect()?;
-    let (h_out, h_missing, h_total, h_cases) =
-        (names.output(&health)?, u32s(&health, "missing")?, u32s(&health, "total")?, u32s(&health, "cases")?);
-    let h_case = strs(&health, "missing_case")?;
-    let h_reason: Vec<Option<String>> = (0..health.height())
-        .map(|i| reason(names.cases, h_case[i].as_deref(), h_out[i].as_deref().unwrap_or("")))
-        .collect();
-    let (output, factor) = (names.output(&df)?, names.factor(&df)?);
-    let (s1n, stn, v) = (f64s(&df, "s1_num")?, f64s(&df, "st_num")?, f64s(&df, "v")?);
-    let (mut fa, mut fb, mut fab) = (lists(&df, "fa")?, lists(&df, "fb")?, lists(&df, "fab")?);
-    // Each group's values in sample order, so that one resample picks the same samples for
-    // every factor.
-    for (i, order) in lists(&df, "sample")?.into_iter().enumerate() {
-        let mut perm: Vec<usize> = (0..order.len()).collect();
-        perm.sort_by(|&a, &b| order[a].total_cmp(&order[b]));
-        for v in [&mut fa[i], &mut fb[i], &mut fab[i]] {
-            if v.len() == perm.len() {
-                *v = perm.iter().map(|&j| v[j]).collect();
-            }
-        }
+    let (fa, fb, fab) =
+        (|j: usize| col(format!("__fa{j}")), |j: usize| col(format!("__fb{j}")), |j: usize| col(format!("__fab{j}")));
+    let mut aggs = vec![col("sample").len().alias("n")];
+    for j in 0..no {
+        let two_n = (col(format!("__fa{j}")).len() * lit(2u32)).cast(pl::DataType::Float64);
+        let mean = (fa(j).sum() + fb(j).sum()) / two_n.clone();
+        aggs.extend([
+            (fb(j) * (fab(j) - fa(j))).mean().alias(format!("s1_num{j}")),
+            ((fa(j) - fab(j)) * (fa(j) - fab(j))).mean().alias(format!("st_num{j}")),
+            // Var([A; B]) (population) from the sums over both matrices.
+            ((fa(j) * fa(j) + fb(j) * fb(j)).sum() / two_n - mean.clone() * mean).alias(format!("v{j}")),
+        ]);
     }
+    let df =
+        joined.clone().lazy().group_by([col("factor")]).agg(aggs).sort(["factor"], Default::default()).collect()?;
+    let factor = names.factor(&df)?;
+    let k = df.height();
+    let n_rows = u32s(&df, "n")?;
+    let (cases_used, total) = (u32s(&health, "cases")?[0], u32s(&health, "total")?[0]);
+    // Each factor's rows, in sample order, so that one resample picks the same samples for
+    // every factor.
+    let bounds: Vec<(usize, usize)> = n_rows
+        .iter()
+        .scan(0usize, |at, &n| {
+            let b = (*at, *at + n as usize);
+            *at = b.1;
+            Some(b)
+        })
+        .collect();
+    let values = |name: String| -> pl::PolarsResult<Vec<f64>> {
+        Ok(f64s(&joined, &name)?.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+    };
+    let data: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = (0..no)
+        .map(|j| Ok((values(format!("__fa{j}"))?, values(format!("__fb{j}"))?, values(format!("__fab{j}"))?)))
+        .collect::<pl::PolarsResult<_>>()?;
     // Bootstrap per output: each resample of the N samples serves every factor and both
     // indices (as in SALib), and Var([A; B]) is computed once per resample.
-    let groups: Vec<(usize, usize)> = {
-        let mut g = Vec::new();
-        let mut start = 0;
-        for i in 1..=df.height() {
-            if i == df.height() || output[i] != output[start] {
-                g.push((start, i));
-                start = i;
-            }
-        }
-        g
-    };
-    let mut confs = vec![(f64::NAN, f64::NAN); df.height()];
-    let per_group: Vec<Vec<(f64, f64)>> = groups
+    let confs: Vec<Vec<(f64, f64)>> = data
         .par_iter()
-        .map(|&(lo, hi)| {
-            let (a, b) = (&fa[lo], &fb[lo]);
+        .enumerate()
+        .map(|(j, (fa, fb, fab))| {
+            let Some(&(lo0, hi0)) = bounds.first() else { return Vec::new() };
+            let (a, b) = (&fa[lo0..hi0], &fb[lo0..hi0]);
             let n = a.len();
-            let k = hi - lo;
-            if n < 2 || (lo..hi).any(|i| fab[i].len() != n) {
+            if n < 2 || bounds.iter().any(|(lo, hi)| hi - lo != n) {
                 return vec![(f64::NAN, f64::NAN); k];
             }
+            let lo = j * k;
             let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (lo as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
-            let mut idx = vec![0usize; n];
+            // The AB values sample by sample (row j holds every factor's), so that one pass over
+            // the samples serves all factors.
+            let by_sample: Vec<f64> = (0..n).flat_map(|j| bounds.iter().map(move |&(flo, _)| fab[flo + j])).collect();
+            // A resample of n draws with replacement as the count of each sample in it: the sums
+            // over the resample are then one pass over the samples drawn, weighted by the counts.
+            let mut counts = vec![0u32; n];
             let mut s1 = vec![Vec::with_capacity(RESAMPLES); k];
             let mut st = vec![Vec::with_capacity(RESAMPLES); k];
+            let (mut x, mut y) = (vec![0.0; k], vec![0.0; k]);
             for _ in 0..RESAMPLES {
-                idx.iter_mut().for_each(|i| *i = rng.random_range(0..n));
-                let mean = idx.iter().map(|&j| a[j] + b[j]).sum::<f64>() / (2 * n) as f64;
-                let v =
-                    idx.iter().map(|&j| (a[j] - mean).powi(2) + (b[j] - mean).powi(2)).sum::<f64>() / (2 * n) as f64;
-                for f in 0..k {
-                    let ab = &fab[lo + f];
-                    let (mut x, mut y) = (0.0, 0.0);
-                    for &j in &idx {
-                        x += b[j] * (ab[j] - a[j]);
-                        y += (a[j] - ab[j]) * (a[j] - ab[j]);
+                counts.iter_mut().for_each(|c| *c = 0);
+                for _ in 0..n {
+                    counts[rng.random_range(0..n)] += 1;
+                }
+                let (mut sum, mut squares) = (0.0, 0.0);
+                x.iter_mut().chain(y.iter_mut()).for_each(|v| *v = 0.0);
+                for j in (0..n).filter(|&j| counts[j] > 0) {
+                    let c = f64::from(counts[j]);
+                    let (aj, bj) = (a[j], b[j]);
+                    sum += c * (aj + bj);
+                    squares += c * (aj * aj + bj * bj);
+                    for ((xf, yf), &abf) in x.iter_mut().zip(y.iter_mut()).zip(&by_sample[j * k..(j + 1) * k]) {
+                        let d = abf - aj;
+                        *xf += c * bj * d;
+                        *yf += c * d * d;
                     }
-                    s1[f].push(x / n as f64 / v);
-                    st[f].push(y / n as f64 / (2.0 * v));
+                }
+                let mean = sum / (2 * n) as f64;
+                let v = squares / (2 * n) as f64 - mean * mean;
+                for f in 0..k {
+                    s1[f].push(x[f] / n as f64 / v);
+                    st[f].push(y[f] / n as f64 / (2.0 * v));
                 }
             }
             let half = |s: &[f64]| {
@@ -633,36 +638,38 @@ fn sobol(joined: pl::LazyFrame, names: &Names, rows: &mut Rows, seed: u64) -> pl
             (0..k).map(|f| (half(&s1[f]), half(&st[f]))).collect()
         })
         .collect();
-    for (&(lo, _), values) in groups.iter().zip(per_group) {
-        for (f, v) in values.into_iter().enumerate() {
-            confs[lo + f] = v;
-        }
-    }
-    for i in 0..df.height() {
-        let (o, f) = (output[i].as_deref().unwrap_or(""), factor[i].as_deref().unwrap_or(""));
-        let h = h_out.iter().position(|x| x.as_deref() == Some(o)).expect("every output has its health row");
-        if h_missing[h] > 0 {
-            let note = format!(
-                "no Sobol' indices: the Saltelli design is coupled and {}",
-                missing_note(h_missing[h], h_total[h], h_case[h].as_deref(), h_reason[h].as_deref())
-            );
-            rows.push(o, f, Vec::new(), h_cases[h], Some(note));
-            continue;
-        }
-        let (s1, st) = match (s1n[i], stn[i], v[i]) {
-            (Some(a), Some(b), Some(v)) if v > 0.0 => (Some(a / v), Some(0.5 * b / v)),
-            _ => {
-                rows.push(o, f, Vec::new(), h_cases[h], Some("no Sobol' indices: the output does not vary".into()));
+    for (j, o) in names.outputs.iter().enumerate() {
+        let missing = u32s(&health, &format!("missing{j}"))?[0];
+        let missing_case = strs(&health, &format!("missing_case{j}"))?[0].clone();
+        let (s1n, stn, v) =
+            (f64s(&df, &format!("s1_num{j}"))?, f64s(&df, &format!("st_num{j}"))?, f64s(&df, &format!("v{j}"))?);
+        for i in 0..k {
+            let f = factor[i].as_deref().unwrap_or("");
+            if missing > 0 {
+                let why = reason(names.cases, missing_case.as_deref(), o);
+                let note = format!(
+                    "no Sobol' indices: the Saltelli design is coupled and {}",
+                    missing_note(missing, total, missing_case.as_deref(), why.as_deref())
+                );
+                rows.push(o, f, Vec::new(), cases_used, Some(note));
                 continue;
             }
-        };
-        rows.push(
-            o,
-            f,
-            vec![("s1", s1), ("s1_conf", Some(confs[i].0)), ("st", st), ("st_conf", Some(confs[i].1))],
-            h_cases[h],
-            None,
-        );
+            let (s1, st) = match (s1n[i], stn[i], v[i]) {
+                (Some(a), Some(b), Some(v)) if v > 0.0 => (Some(a / v), Some(0.5 * b / v)),
+                _ => {
+                    rows.push(o, f, Vec::new(), cases_used, Some("no Sobol' indices: the output does not vary".into()));
+                    continue;
+                }
+            };
+            let conf = confs[j].get(i).copied().unwrap_or((f64::NAN, f64::NAN));
+            rows.push(
+                o,
+                f,
+                vec![("s1", s1), ("s1_conf", Some(conf.0)), ("st", st), ("st_conf", Some(conf.1))],
+                cases_used,
+                None,
+            );
+        }
     }
     Ok(())
 }
