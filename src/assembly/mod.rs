@@ -90,18 +90,16 @@ fn scatter(dofs: &DofMap, blocks: &[Block], mut emit: impl FnMut(usize, usize, f
 
 /// The entries of one block, as [`scatter`].
 fn scatter_block(dofs: &DofMap, b: &Block, mut emit: impl FnMut(usize, usize, f64, f64, f64)) {
-    {
-        let n = b.dofs.len();
-        let terms: Vec<&[(usize, f64)]> = b.dofs.iter().map(|&(node, dof)| dofs.terms(node, dof)).collect();
-        let at = |v: &Vec<f64>, i: usize, j: usize| if v.is_empty() { 0.0 } else { v[i * n + j] };
-        for i in 0..n {
-            for j in 0..n {
-                let (k, c, m) = (at(&b.stiffness, i, j), at(&b.damping, i, j), at(&b.mass, i, j));
-                for &(ei, ci) in terms[i] {
-                    for &(ej, cj) in terms[j] {
-                        let s = ci * cj;
-                        emit(ei, ej, k * s, c * s, m * s);
-                    }
+    let n = b.dofs.len();
+    let terms: Vec<&[(usize, f64)]> = b.dofs.iter().map(|&(node, dof)| dofs.terms(node, dof)).collect();
+    let at = |v: &Vec<f64>, i: usize, j: usize| if v.is_empty() { 0.0 } else { v[i * n + j] };
+    for i in 0..n {
+        for j in 0..n {
+            let (k, c, m) = (at(&b.stiffness, i, j), at(&b.damping, i, j), at(&b.mass, i, j));
+            for &(ei, ci) in terms[i] {
+                for &(ej, cj) in terms[j] {
+                    let s = ci * cj;
+                    emit(ei, ej, k * s, c * s, m * s);
                 }
             }
         }

@@ -27,7 +27,8 @@
 //! residual flexibility of the discarded modes R_ij(x) F_j, R = N K⁻¹ Nᵀ - Σ_k phi_k phi_kᵀ / omega_k^2
 //! (quasi-static, exact for the static load). The contact point moves within a step; the force
 //! terms use the operators at the start and end of the step. The run starts in the static state
-//! q_n = -b_n Q / lambda_n, so there is no start-up transient.
+//! q_n = -b_n Q / lambda_n, so there is no start-up transient. Only one mode of each conjugate
+//! pair is integrated ([`conjugate_halves`]): the other's coordinate is its conjugate.
 
 use super::error::Result;
 use super::interaction::TrackStep;
@@ -111,15 +112,17 @@ pub struct ModalTrack<'a> {
     /// Residual flexibility R = K⁻¹ - Phi Omega^-2 Phiᵀ to the rail equations (with the static
     /// correction).
     residual: Option<ResidualFlexibility>,
-    /// Physical complex mode shapes Phi p_n of the rail equations (every contact operator lives
-    /// on the rail), row by row: the 2m values of the rail's i-th equation at [i 2m, (i + 1) 2m)
-    /// (a point operator reads whole rows). Other equations' rows are formed when asked for.
+    /// Physical complex mode shapes w_n Phi p_n (w_n the weight) of the kept modes on the rail
+    /// equations (every contact operator lives on the rail), row by row: the values of the
+    /// rail's i-th equation at [i h, (i + 1) h), h the kept modes (a point operator reads whole
+    /// rows). Other equations' rows are formed when asked for.
     shapes: Vec<c64>,
     /// The row of `shapes` of each equation (`usize::MAX` off the rail).
     shape_row: Vec<usize>,
-    /// Re P and Im P side by side (m x 4m), for the energy's Re P q as one product.
+    /// Re and Im of the weighted kept columns of P side by side (m x 2h), for the energy's
+    /// Re P q as one product.
     p_split: Mat<f64>,
-    /// 1 / a_n.
+    /// 1 / (w_n a_n) of the kept modes (b_n = c_n / a_n from the weighted c_n).
     inv_a: Vec<c64>,
     /// e^{lambda h} and the weights of the start and end forces, per mode.
     propagator: Vec<(c64, c64, c64)>,
