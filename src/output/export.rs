@@ -42,8 +42,7 @@ Constraints: the matrices are after the constraints (thesis section 3.3): clampe
 K.mtx, M.mtx, C.mtx: Matrix Market coordinate real symmetric (lower triangle, 1-based), all on
   the one sparsity pattern they were assembled on (explicit zeros kept, so a reader that keeps
   them gets the same pattern). Values in shortest round-trip form: parsed to the nearest
-  double, every bit of the lower triangle is the program's (its assembled upper triangle
-  equals the lower one to round-off).
+  double, every bit is the program's (its assembled matrices are exactly symmetric).
 operators.mtx: Matrix Market coordinate real general, one column per receptance point
   (operators.csv names them): column j is the vertical displacement POSITIVE DOWNWARDS at the
   point, w = b_j^T u, and as a load vector a unit DOWNWARD force there. Receptance

@@ -94,6 +94,13 @@ fn missing_note(missing: u32, total: u32, first_case: Option<&str>, first_reason
     format!("{missing} of {total} values missing{example}")
 }
 
+/// A case's summary `name` as f64, null where the case did not finish ok.
+fn summary(name: &str) -> pl::Expr {
+    pl::when(col("status").eq(lit("ok")))
+        .then(col(name).cast(pl::DataType::Float64))
+        .otherwise(lit(pl::NULL).cast(pl::DataType::Float64))
+}
+
 /// Per case and output (by index): y, null where the case failed or lacks the summary (why is
 /// looked up afterwards, for the notes, by [`reason`]).
 fn long_values(cases: &pl::LazyFrame, names: &[String]) -> pl::PolarsResult<pl::LazyFrame> {
@@ -101,14 +108,7 @@ fn long_values(cases: &pl::LazyFrame, names: &[String]) -> pl::PolarsResult<pl::
         .iter()
         .enumerate()
         .map(|(id, name)| {
-            cases.clone().select([
-                col("case_index"),
-                lit(id as i64).alias("output"),
-                pl::when(col("status").eq(lit("ok")))
-                    .then(col(name.as_str()).cast(pl::DataType::Float64))
-                    .otherwise(lit(pl::NULL).cast(pl::DataType::Float64))
-                    .alias("y"),
-            ])
+            cases.clone().select([col("case_index"), lit(id as i64).alias("output"), summary(name).alias("y")])
         })
         .collect();
     pl::concat(parts, pl::UnionArgs::default())
@@ -392,17 +392,12 @@ fn oat(joined: pl::LazyFrame, names: &Names, rows: &mut Rows) -> pl::PolarsResul
 fn morris(design: pl::LazyFrame, cases: pl::LazyFrame, names: &Names, rows: &mut Rows) -> pl::PolarsResult<()> {
     // Wide: one row per design point with every output as a column (null where the case
     // failed), in point order, so that each step's previous point is the row before.
-    let value = |name: &str| {
-        pl::when(col("status").eq(lit("ok")))
-            .then(col(name).cast(pl::DataType::Float64))
-            .otherwise(lit(pl::NULL).cast(pl::DataType::Float64))
-    };
     let y = |j: usize| format!("__y{j}");
     let ee = |j: usize| format!("__ee{j}");
     // The case to blame for a missing effect: the step's end if its value is missing, else its start.
     let blame = |j: usize| format!("__blame{j}");
     let mut columns = vec![col("point"), col("case_index"), col("step"), col("factor"), col("delta")];
-    columns.extend(names.outputs.iter().enumerate().map(|(j, name)| value(name).alias(y(j))));
+    columns.extend(names.outputs.iter().enumerate().map(|(j, name)| summary(name).alias(y(j))));
     let points = design
         .join(cases, [col("case_index")], [col("case_index")], pl::JoinArgs::new(pl::JoinType::Inner))
         .select(columns)
@@ -519,12 +514,7 @@ fn sobol(
     let no = names.outputs.len();
     let y = |j: usize| format!("__y{j}");
     let mut columns = vec![col("case_index"), col("matrix"), col("sample"), col("factor")];
-    columns.extend(names.outputs.iter().enumerate().map(|(j, name)| {
-        pl::when(col("status").eq(lit("ok")))
-            .then(col(name.as_str()).cast(pl::DataType::Float64))
-            .otherwise(lit(pl::NULL).cast(pl::DataType::Float64))
-            .alias(y(j))
-    }));
+    columns.extend(names.outputs.iter().enumerate().map(|(j, name)| summary(name).alias(y(j))));
     let points = design
         .join(cases, [col("case_index")], [col("case_index")], pl::JoinArgs::new(pl::JoinType::Inner))
         .select(columns);

@@ -171,8 +171,9 @@ impl SymmetricBand {
                 }
             }
         }
-        // Assembly sums leave the two triangles apart by round-off (entries that cancel to
-        // ~1e-16 of the largest); the factor takes their mean, and refuses anything larger.
+        // The assembly's matrices are exactly symmetric (the mean below changes nothing); a
+        // matrix from elsewhere may differ between its triangles by round-off, which the
+        // factor averages, and is refused beyond that.
         for (lo, up) in lower.iter_mut().zip(&upper) {
             let scale = lo.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
             for (a, &b) in lo.iter_mut().zip(up) {
