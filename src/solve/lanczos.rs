@@ -225,7 +225,7 @@ pub fn modes_below(
         resolve_clusters(k, m, &mut values, &mut vectors, &mut [&mut mx])?;
     }
     drop(kx);
-    lowdin(&mut vectors, &mx);
+    orthonormalize_ascending(&mut vectors, &mx);
     drop(mx);
     let (max_residual, max_orthogonality_error) = check(k, m, &values, &vectors);
     if max_residual > opts.residual_tol || max_orthogonality_error > opts.orthogonality_tol {
@@ -342,23 +342,31 @@ fn refine_inaccurate(
     Ok(!refined.is_empty())
 }
 
-/// Symmetric (Löwdin) M-orthonormalization to first order, Phi <- Phi (I - E/2) with
-/// E = Phiᵀ M Phi - I (`mphi` = M Phi): the smallest change of every vector that removes the
-/// remaining non-orthogonality (of order 1e-10, so the neglected second-order term is below
-/// 1e-19). E is symmetric: its lower triangle is formed (half the n m² products) and mirrored.
-fn lowdin(phi: &mut Mat<f64>, mphi: &Mat<f64>) {
+/// M-orthonormalization to first order in eigenvalue order (the columns ascending): each
+/// vector loses its components along the vectors of lower eigenvalue and is rescaled,
+/// Phi <- Phi (I - N) with N_ji = E_ij for j < i, N_ii = E_ii / 2 and N_ij = 0 for j > i,
+/// where E = Phiᵀ M Phi - I (`mphi` = M Phi). Then (I - N)ᵀ (I + E) (I - N) = I + O(E²): the
+/// remaining non-orthogonality (of order 1e-10) leaves a second-order error below 1e-19.
+///
+/// The order matters for the residuals: adding e x_j to x_i changes the relative residual of
+/// x_i by about e |lambda_j - lambda_i| / lambda_i. A symmetric (Löwdin) correction adds the
+/// higher modes to the lower ones, which amplifies e by lambda_high / lambda_low (about 3000
+/// across a 3D basis to 1500 Hz, enough to take a 1e-10 error to a 3e-8 residual); in
+/// ascending order the amplification is at most 1.
+fn orthonormalize_ascending(phi: &mut Mat<f64>, mphi: &Mat<f64>) {
     if phi.ncols() == 0 {
         return;
     }
     let mut e = gram_lower(phi, mphi);
     for j in 0..e.ncols() {
-        e[(j, j)] -= 1.0;
+        e[(j, j)] = 0.5 * (e[(j, j)] - 1.0);
         for i in j + 1..e.nrows() {
             e[(j, i)] = e[(i, j)];
+            e[(i, j)] = 0.0;
         }
     }
     let correction = &*phi * &e;
-    *phi -= 0.5 * correction;
+    *phi -= correction;
 }
 
 /// The lower triangle (diagonal included) of Xᵀ Y, for Xᵀ Y symmetric (X and Y = M X with
