@@ -53,10 +53,21 @@ pub fn transfer(
     outputs: &[PointOperator],
     frequencies: &[f64],
 ) -> Result<Vec<Vec<Vec<c64>>>> {
-    let real = unit_loads(model.system().n(), inputs);
+    transfer_with(&HarmonicSolver::new(model.system())?, inputs, outputs, frequencies)
+}
+
+/// [`transfer`] with a solver made once for the model (its symbolic analysis or band kept
+/// from one call to the next).
+fn transfer_with(
+    solver: &HarmonicSolver<'_>,
+    inputs: &[PointOperator],
+    outputs: &[PointOperator],
+    frequencies: &[f64],
+) -> Result<Vec<Vec<Vec<c64>>>> {
+    let real = unit_loads(solver.n(), inputs);
     let rhs = Mat::<c64>::from_fn(real.nrows(), real.ncols(), |i, j| c64::new(real[(i, j)], 0.0));
-    let solver = HarmonicSolver::new(model.system())?;
-    Ok(solver.sweep(frequencies, &rhs, |u| {
+    let reads: Vec<usize> = outputs.iter().flat_map(|op| op.iter().map(|&(eq, _)| eq)).collect();
+    Ok(solver.sweep(frequencies, &rhs, &reads, |u| {
         (0..inputs.len()).map(|j| outputs.iter().map(|op| apply(op, |eq| u.get(eq, j))).collect()).collect()
     })?)
 }
@@ -118,7 +129,8 @@ pub fn transfer_bordered(
 
 /// How the receptances of a [`Receptance`] are computed.
 enum Method<'a> {
-    Direct,
+    /// The harmonic solver, made once: the summaries' refinements call it again and again.
+    Direct(Box<HarmonicSolver<'a>>),
     Modal(&'a ModalBasis),
     /// The basis extended for the receptance's points (the static correction).
     Augmented(Box<BorderedBasis<'a>>),
@@ -153,7 +165,7 @@ impl<'a> Receptance<'a> {
                 let points: Vec<&PointOperator> = rail.iter().chain(slab.iter()).collect();
                 Method::Augmented(Box::new(bordered_basis(model, b, &points)?))
             }
-            _ => Method::Direct,
+            _ => Method::Direct(Box::new(HarmonicSolver::new(model.system())?)),
         };
         Ok(Receptance { model, settings, x, rail, slab, method })
     }
@@ -166,7 +178,7 @@ impl<'a> Receptance<'a> {
         frequencies: &[f64],
     ) -> Result<Vec<Vec<Vec<c64>>>> {
         match &self.method {
-            Method::Direct => transfer(self.model, inputs, outputs, frequencies),
+            Method::Direct(solver) => transfer_with(solver, inputs, outputs, frequencies),
             Method::Modal(b) => Ok(transfer_modal(b, inputs, outputs, frequencies)),
             Method::Augmented(b) => transfer_bordered(b, inputs, outputs, frequencies),
         }

@@ -2,7 +2,8 @@
 //! factorization per frequency for all right-hand sides. A thin banded system (the 2D track)
 //! goes to the banded LU of [`super::banded`]; any other to faer's sparse LU, whose symbolic
 //! analysis is done once for all frequencies. A sweep over a thin symmetric band factors eight
-//! frequencies at a time by the band LDLᵀ of [`super::band_ldlt`], and solves any frequency
+//! frequencies at a time by the twisted band LDLᵀ of [`super::band_ldlt`] on the rows it is
+//! asked for (the equations read and the loaded ones), and solves any frequency
 //! whose LDLᵀ it does not accept by the pivoted LU.
 
 use super::band_ldlt::{LANES, SymmetricBand, Z};
@@ -74,6 +75,11 @@ impl<'a> HarmonicSolver<'a> {
         Ok(HarmonicSolver { system, factorization, ldlt })
     }
 
+    /// Number of equations.
+    pub fn n(&self) -> usize {
+        self.system.n()
+    }
+
     pub fn workspace(&self) -> Workspace {
         let n = self.system.n();
         let band = match self.factorization {
@@ -116,11 +122,12 @@ impl<'a> HarmonicSolver<'a> {
     }
 
     /// Responses `observe(u)` over many frequencies, computed in parallel, in frequency order;
-    /// `observe` reads the solution through [`Solution::get`].
+    /// `observe` reads the solution through [`Solution::get`], at the equations `reads` only.
     pub fn sweep<T: Send>(
         &self,
         frequencies: &[f64],
         rhs: &Mat<c64>,
+        reads: &[usize],
         observe: impl Fn(&Solution<'_>) -> T + Sync,
     ) -> Result<Vec<T>> {
         let Some(band) = &self.ldlt else {
@@ -130,8 +137,11 @@ impl<'a> HarmonicSolver<'a> {
                 .collect();
         };
         let (n, columns) = (rhs.nrows(), rhs.ncols());
+        let (first, last) = window(n, band.half_bandwidth(), rhs, reads);
         let columns_of_rhs: Vec<(Vec<f64>, Vec<f64>)> = (0..columns)
-            .map(|j| ((0..n).map(|i| rhs[(i, j)].re).collect(), (0..n).map(|i| rhs[(i, j)].im).collect()))
+            .map(|j| {
+                ((first..=last).map(|i| rhs[(i, j)].re).collect(), (first..=last).map(|i| rhs[(i, j)].im).collect())
+            })
             .collect();
         // rayon calls the init once per split task, not per thread: the pivoted LU's storage
         // is made only when a frequency falls back to it.
@@ -143,13 +153,12 @@ impl<'a> HarmonicSolver<'a> {
                     // The last chunk repeats its last frequency in the unused lanes.
                     let omega: [f64; LANES] =
                         std::array::from_fn(|l| 2.0 * std::f64::consts::PI * chunk[l.min(chunk.len() - 1)]);
-                    let accepted = band.factor(batch, &omega);
-                    band.solve(batch, &columns_of_rhs);
+                    let accepted = band.solve_window(batch, &omega, (first, last), &columns_of_rhs);
                     let mut out = Vec::with_capacity(chunk.len());
                     for (lane, &f) in chunk.iter().enumerate() {
                         let finite = batch.x.iter().all(|z| z.re[lane].is_finite() && z.im[lane].is_finite());
                         if accepted[lane] && finite {
-                            out.push(observe(&Solution::Lane { x: &batch.x, columns, lane }));
+                            out.push(observe(&Solution::Lane { x: &batch.x, columns, lane, rows: first..last + 1 }));
                         } else {
                             let ws = ws.get_or_insert_with(|| self.workspace());
                             out.push(observe(&Solution::Full(&self.solve(ws, f, rhs)?)));
@@ -163,14 +172,35 @@ impl<'a> HarmonicSolver<'a> {
     }
 }
 
+/// The rows a sweep solves for: every equation read and every non-zero row of the
+/// right-hand sides, widened symmetrically to the b + 1 rows that the twisted factorization
+/// needs (or to the whole matrix).
+fn window(n: usize, b: usize, rhs: &Mat<c64>, reads: &[usize]) -> (usize, usize) {
+    let loaded = (0..n).filter(|&i| (0..rhs.ncols()).any(|j| rhs[(i, j)] != c64::new(0.0, 0.0)));
+    let rows = || reads.iter().copied().chain(loaded.clone());
+    let (mut first, mut last) = match (rows().min(), rows().max()) {
+        (Some(a), Some(z)) => (a, z),
+        _ => (0, 0),
+    };
+    while last + 1 - first < (b + 1).min(n) {
+        first = first.saturating_sub(1);
+        if last + 1 - first < (b + 1).min(n) && last + 1 < n {
+            last += 1;
+        }
+    }
+    (first, last)
+}
+
 /// The solution u of one frequency of a sweep, for every right-hand side.
 pub enum Solution<'a> {
     Full(&'a Mat<c64>),
-    /// One lane of the batched LDLᵀ solutions: row i, column j at `x[i * columns + j]`.
+    /// One lane of the batched LDLᵀ solutions on the window `rows`: equation i, column j at
+    /// `x[(i - rows.start) * columns + j]`.
     Lane {
         x: &'a [Z],
         columns: usize,
         lane: usize,
+        rows: std::ops::Range<usize>,
     },
 }
 
@@ -179,10 +209,33 @@ impl Solution<'_> {
     pub fn get(&self, equation: usize, column: usize) -> c64 {
         match self {
             Solution::Full(u) => u[(equation, column)],
-            Solution::Lane { x, columns, lane } => {
-                let z = &x[equation * columns + column];
+            Solution::Lane { x, columns, lane, rows } => {
+                assert!(rows.contains(&equation), "equation {equation} read outside the sweep's rows {rows:?}");
+                let z = &x[(equation - rows.start) * columns + column];
                 c64::new(z.re[*lane], z.im[*lane])
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::window;
+    use faer::{Mat, c64};
+
+    /// The sweep's rows hold every equation read and every loaded row, and at least b + 1 rows
+    /// (the whole matrix when it is smaller), inside the matrix.
+    #[test]
+    fn the_window_holds_the_rows_read_and_loaded() {
+        let loads = |n: usize, rows: &[usize]| {
+            let mut f = Mat::<c64>::zeros(n, 1);
+            rows.iter().for_each(|&i| f[(i, 0)] = c64::new(1.0, 0.0));
+            f
+        };
+        assert_eq!(window(40, 5, &loads(40, &[12]), &[10, 11]), (8, 13));
+        assert_eq!(window(40, 2, &loads(40, &[30]), &[10]), (10, 30));
+        assert_eq!(window(40, 5, &loads(40, &[0]), &[1]), (0, 5));
+        assert_eq!(window(40, 5, &loads(40, &[39]), &[]), (34, 39));
+        assert_eq!(window(3, 5, &loads(3, &[1]), &[1]), (0, 2));
     }
 }

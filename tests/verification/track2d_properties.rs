@@ -157,9 +157,9 @@ fn banded_and_sparse_lu_agree_on_the_track() {
     }
 }
 
-/// The sweep's batched band LDLᵀ without pivoting (eight frequencies per SIMD register, a
-/// frequency whose factors grow falls back to the pivoted LU) against the pivoted banded LU
-/// alone, on the rail and slab responses to a rail load at every 1 Hz of 0–1500 Hz across
+/// The sweep's batched band LDLᵀ without pivoting (eight frequencies per SIMD register,
+/// twisted towards the rows read; a frequency whose factors grow falls back to the pivoted
+/// LU) against the pivoted banded LU alone, on the rail and slab responses to a rail load at every 1 Hz of 0–1500 Hz across
 /// the resonances of the default track: equal to 1e-11 of the response's size.
 #[test]
 fn batched_ldlt_sweep_agrees_with_pivoted_band_lu() {
@@ -183,9 +183,12 @@ fn batched_ldlt_sweep_agrees_with_pivoted_band_lu() {
         }
         v
     };
-    let batched = HarmonicSolver::new(&m.system).unwrap().sweep(&frequencies, &rhs, observe).unwrap();
-    let pivoted =
-        HarmonicSolver::with_method(&m.system, Method::Banded).unwrap().sweep(&frequencies, &rhs, observe).unwrap();
+    let reads: Vec<usize> = outputs.iter().flat_map(|op| op.iter().map(|&(eq, _)| eq)).collect();
+    let batched = HarmonicSolver::new(&m.system).unwrap().sweep(&frequencies, &rhs, &reads, observe).unwrap();
+    let pivoted = HarmonicSolver::with_method(&m.system, Method::Banded)
+        .unwrap()
+        .sweep(&frequencies, &rhs, &reads, observe)
+        .unwrap();
     for ((f, a), b) in frequencies.iter().zip(&batched).zip(&pivoted) {
         for (x, y) in a.iter().zip(b) {
             assert!((x - y).norm() <= 1e-11 * y.norm(), "{f} Hz: {x:?} against {y:?}");
