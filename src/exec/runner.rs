@@ -445,8 +445,8 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
         };
         Ok(CaseResult { index: case.index, id: case.id.clone(), elapsed_s, cached: false, outcome })
     };
-    let results: Vec<CaseResult> = pool.install(|| selected.par_iter().map(run_one).collect::<Result<_>>())?;
-    let unknown = if opts.shard.is_none() { write_tables(plan, &results, opts)? } else { Vec::new() };
+    let mut results: Vec<CaseResult> = pool.install(|| selected.par_iter().map(run_one).collect::<Result<_>>())?;
+    let unknown = if opts.shard.is_none() { write_tables(plan, &mut results, opts)? } else { Vec::new() };
     let mut report = report(&results, cached, store.computed(), opts, opts.shard.is_none());
     report.unknown_outputs = unknown;
     Ok(report)
@@ -459,7 +459,7 @@ pub fn collect(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Sync)
     let _lock = open_folder(plan, opts, Access::Exclusive, "`study collect`", on_event)?;
     output::files::remove_partial_files(&opts.out_dir)?;
     let cache = Cache::open(&opts.out_dir, Cleanup::Leftovers)?;
-    let results: Vec<CaseResult> = plan
+    let mut results: Vec<CaseResult> = plan
         .cases
         .par_iter()
         .map(|case| {
@@ -478,7 +478,7 @@ pub fn collect(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Sync)
             CaseResult { index: case.index, id: case.id.clone(), elapsed_s, cached: true, outcome }
         })
         .collect();
-    let unknown = write_tables(plan, &results, opts)?;
+    let unknown = write_tables(plan, &mut results, opts)?;
     let cached = results.iter().filter(|r| matches!(r.outcome, Outcome::Done(_))).count();
     let mut report = report(&results, cached, 0, opts, true);
     report.unknown_outputs = unknown;
@@ -647,14 +647,15 @@ pub fn evaluate_design(
 }
 
 /// Writes the tables; returns the requested sensitivity outputs that are not summaries.
-fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Result<Vec<String>> {
+/// The cases' own tables are moved out of `results` into the study's.
+fn write_tables(plan: &Plan, results: &mut [CaseResult], opts: &RunOptions) -> Result<Vec<String>> {
     let mut meta = vec![
         ("slabtrack_version".to_string(), crate::ENGINE_VERSION.to_string()),
         ("study".to_string(), plan.name.clone()),
     ];
     meta.extend(opts.provenance.iter().cloned());
     let dir: &Path = &opts.out_dir;
-    let records: Vec<_> = plan.cases.iter().zip(results).map(|(c, r)| case_record(c, r)).collect();
+    let records: Vec<_> = plan.cases.iter().zip(results.iter()).map(|(c, r)| case_record(c, r)).collect();
     let cases_table = Table::from_records(&records);
     output::parquet::write(&dir.join("cases.parquet"), &cases_table, &meta)?;
     let mut written: Vec<String> = vec!["cases".into()];
@@ -669,12 +670,12 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
         unknown = indices.unknown_outputs;
         written.extend(["design".to_string(), "sensitivity".to_string()]);
     }
-    let mut long: Vec<(&str, Table)> = Vec::new();
-    for r in results {
-        let Outcome::Done(out) = &r.outcome else { continue };
-        for (name, table) in &out.tables {
-            let rows = table.clone().keyed("case_id", &r.id);
-            match long.iter_mut().find(|(n, _)| n == name) {
+    let mut long: Vec<(String, Table)> = Vec::new();
+    for r in results.iter_mut() {
+        let Outcome::Done(out) = &mut r.outcome else { continue };
+        for (name, table) in std::mem::take(&mut out.tables) {
+            let rows = table.keyed("case_id", &r.id);
+            match long.iter_mut().find(|(n, _)| *n == name) {
                 Some((_, t)) => t.append(rows),
                 None => long.push((name, rows)),
             }
@@ -684,7 +685,7 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
         output::parquet::write(&dir.join(format!("{name}.parquet")), table, &meta)?;
     }
     let mut drawings = Vec::new();
-    for r in results {
+    for r in results.iter() {
         let Outcome::Done(out) = &r.outcome else { continue };
         for (_, bytes) in out.files.iter().filter(|(n, _)| n == super::case::DRAWING) {
             drawings.push(format!("{}.vtu", r.id));
@@ -698,7 +699,7 @@ fn write_tables(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Resul
     let cases: Vec<serde_json::Value> = plan
         .cases
         .iter()
-        .zip(results)
+        .zip(results.iter())
         .map(|(c, r)| {
             let params: serde_json::Map<String, serde_json::Value> = schema::case_params(&c.config)
                 .map(|d| (d.path.to_string(), serde_json::Value::String((d.get)(&c.config).to_string())))

@@ -19,11 +19,19 @@ fn to_arrow(table: &Table) -> Result<RecordBatch, arrow::error::ArrowError> {
     let mut arrays: Vec<ArrayRef> = Vec::new();
     for (name, col) in &table.columns {
         let (dt, nullable, array): (DataType, bool, ArrayRef) = match col {
-            Column::F64(v) => {
-                (DataType::Float64, v.iter().any(Option::is_none), Arc::new(Float64Array::from(v.clone())))
+            Column::F64(v) => (
+                DataType::Float64,
+                v.iter().any(Option::is_none),
+                Arc::new(v.iter().copied().collect::<Float64Array>()),
+            ),
+            Column::I64(v) => {
+                (DataType::Int64, v.iter().any(Option::is_none), Arc::new(v.iter().copied().collect::<Int64Array>()))
             }
-            Column::I64(v) => (DataType::Int64, v.iter().any(Option::is_none), Arc::new(Int64Array::from(v.clone()))),
-            Column::Str(v) => (DataType::Utf8, v.iter().any(Option::is_none), Arc::new(StringArray::from(v.clone()))),
+            Column::Str(v) => (
+                DataType::Utf8,
+                v.iter().any(Option::is_none),
+                Arc::new(v.iter().map(Option::as_deref).collect::<StringArray>()),
+            ),
         };
         fields.push(Field::new(name, dt, nullable));
         arrays.push(array);

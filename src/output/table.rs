@@ -104,7 +104,7 @@ impl Table {
         for (name, col) in other.columns {
             match self.columns.iter_mut().find(|(n, _)| *n == name) {
                 Some((_, mine)) => {
-                    if !mine.append(col.clone()) {
+                    if !mine.append(col) {
                         mine.push_nulls(added);
                     }
                 }

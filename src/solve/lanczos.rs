@@ -365,7 +365,19 @@ fn orthonormalize_ascending(phi: &mut Mat<f64>, mphi: &Mat<f64>) {
             e[(i, j)] = 0.0;
         }
     }
-    let correction = &*phi * &e;
+    // Phi N with N upper triangular: half the products of a full one.
+    let mut correction = Mat::<f64>::zeros(phi.nrows(), phi.ncols());
+    triangular::matmul(
+        correction.as_mut(),
+        BlockStructure::Rectangular,
+        Accum::Replace,
+        phi.as_ref(),
+        BlockStructure::Rectangular,
+        e.as_ref(),
+        BlockStructure::TriangularUpper,
+        1.0,
+        faer::get_global_parallelism(),
+    );
     *phi -= correction;
 }
 
@@ -624,6 +636,33 @@ mod tests {
         };
         let e = modes_below(&diagonal(3), &diagonal(2), 1.0, &EigenOptions::default()).unwrap_err();
         assert!(matches!(e, Error::PatternMismatch { n: 3, k_entries: 3, m_entries: 2 }), "{e:?}");
+    }
+
+    /// The final orthonormalization leaves a low mode's residual alone when a high mode carries
+    /// a component along it: exact eigenvectors of K = diag(1, ..., 1e4), M = I, with 1e-10 of
+    /// the lowest added to the highest. In ascending order the lowest stays exact (residual
+    /// below 1e-15) and the highest is restored (1e-15); orthogonality to 1e-15. A symmetric
+    /// correction would give the lowest a residual of about 0.5e-10 x 1e4 = 5e-7.
+    #[test]
+    fn ascending_orthonormalization_keeps_low_residuals() {
+        let n = 6;
+        let values: Vec<f64> = (0..n).map(|i| 10f64.powf(0.8 * i as f64)).collect();
+        let diagonal = |v: &[f64]| {
+            let t: Vec<_> = v.iter().enumerate().map(|(i, &x)| Triplet::new(i, i, x)).collect();
+            SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &t).unwrap()
+        };
+        let (k, m) = (diagonal(&values), diagonal(&vec![1.0; n]));
+        let mut phi = Mat::<f64>::identity(n, n);
+        phi[(0, n - 1)] = 1e-10;
+        let mphi = apply(m.as_ref(), &phi);
+        orthonormalize_ascending(&mut phi, &mphi);
+        let (kphi, mphi) = apply_both(&k, &m, &phi);
+        for j in 0..n {
+            let r = relative_residual(col(&kphi, j), col(&mphi, j), values[j]);
+            assert!(r < 1e-15, "mode {j}: residual {r:e}");
+        }
+        let (_, orth) = check(&k, &m, &values, &phi);
+        assert!(orth < 1e-15, "orthogonality error {orth:e}");
     }
 
     /// Fixed–fixed spring chain with lumped masses: lambda_k = (2 k/m)(1 - cos(k pi/(n+1)))
