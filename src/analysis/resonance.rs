@@ -41,8 +41,8 @@
 //! the resonance is reported missing ([`Missing`]), never another peak.
 //!
 //! **Refinement.** The sweep's sample only brackets the extremum between its neighbours; it is
-//! refined by sub-sweeps of the same receptance (same method and points) on nine frequencies
-//! across the bracket, keeping the two intervals beside the best, until the bracket is narrower
+//! refined by sub-sweeps of the same receptance (same method and points) on eight frequencies
+//! (one batch of the 2D sweep's lanes) across the bracket, keeping the two intervals beside the best, until the bracket is narrower
 //! than [`REFINE_TOLERANCE_HZ`], then by the vertex of the parabola through the last three
 //! samples of ln |H|; |H| is evaluated there. A test checks the result against a golden-section
 //! search on |H| within 1e-3 Hz.
@@ -255,17 +255,17 @@ pub fn stands_out(c: &Candidate) -> bool {
     c.prominence >= MIN_PROMINENCE && c.prominence >= RIPPLE_FACTOR * c.ripple
 }
 
-/// Maximum of `g` on [a, b] (module docs, refinement): sub-sweeps of nine points narrowed to the
+/// Maximum of `g` on [a, b] (module docs, refinement): sub-sweeps of eight points narrowed to the
 /// two intervals beside the best until narrower than [`REFINE_TOLERANCE_HZ`], then the vertex
 /// of the parabola through the best and its neighbours, kept if `g` is larger there.
 pub fn refine_maximum(g: &dyn Fn(&[f64]) -> Result<Vec<f64>>, a: f64, b: f64) -> Result<(f64, f64)> {
-    const POINTS: usize = 9;
+    const POINTS: usize = 8;
     let (mut a, mut b) = (a, b);
     loop {
         let h = (b - a) / (POINTS - 1) as f64;
         let f: Vec<f64> = (0..POINTS).map(|k| a + h * k as f64).collect();
         let y = g(&f)?;
-        let j = (0..POINTS).max_by(|&p, &q| y[p].total_cmp(&y[q])).expect("nine points");
+        let j = (0..POINTS).max_by(|&p, &q| y[p].total_cmp(&y[q])).expect("eight points");
         let (l, r) = (j.saturating_sub(1), (j + 1).min(POINTS - 1));
         if f[r] - f[l] >= REFINE_TOLERANCE_HZ && h > 0.0 {
             (a, b) = (f[l], f[r]);
