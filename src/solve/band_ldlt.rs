@@ -379,24 +379,44 @@ impl SymmetricBand {
             self.load(q, from_bottom, omega, omega2, column, piv);
         }
         let mut l = [Z::default(); W];
-        let mut s = 0;
-        for k in 0..count {
-            let t = ring[s];
-            let inv = piv.inverse(&t[0]);
-            piv.multipliers(&t[0], &inv, &t, &mut l, W - 1);
-            for j in 1..W {
-                let target = &mut ring[if s + j < W { s + j } else { s + j - W }];
-                for i in j..W {
-                    target[i - j].sub_mul(&l[i], &t[j]);
-                }
+        // W columns per pass, so that each slot index is a constant of the unrolled steps.
+        let mut k = 0;
+        while k + W <= count {
+            for s in 0..W {
+                self.fixed_step::<W>(&mut ring, &mut l, (k + s, s), from_bottom, (omega, omega2), piv);
             }
-            if k + W < n {
-                self.load(k + W, from_bottom, omega, omega2, &mut ring[s], piv);
-            }
-            s = if s + 1 < W { s + 1 } else { 0 };
+            k += W;
+        }
+        for k in k..count {
+            self.fixed_step::<W>(&mut ring, &mut l, (k, k % W), from_bottom, (omega, omega2), piv);
         }
         for (q, column) in ring.iter().enumerate() {
             out[q * W..(q + 1) * W].copy_from_slice(column);
+        }
+    }
+
+    /// One column k (in slot s) of [`Self::sweep_fixed`].
+    #[inline(always)]
+    fn fixed_step<const W: usize>(
+        &self,
+        ring: &mut [[Z; W]; W],
+        l: &mut [Z; W],
+        (k, s): (usize, usize),
+        from_bottom: bool,
+        (omega, omega2): (&Lanes, &Lanes),
+        piv: &mut Pivots,
+    ) {
+        let t = ring[s];
+        let inv = piv.inverse(&t[0]);
+        piv.multipliers(&t[0], &inv, &t, l, W - 1);
+        for j in 1..W {
+            let target = &mut ring[if s + j < W { s + j } else { s + j - W }];
+            for i in j..W {
+                target[i - j].sub_mul(&l[i], &t[j]);
+            }
+        }
+        if k + W < self.n {
+            self.load(k + W, from_bottom, omega, omega2, &mut ring[s], piv);
         }
     }
 
