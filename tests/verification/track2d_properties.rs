@@ -159,39 +159,44 @@ fn banded_and_sparse_lu_agree_on_the_track() {
 
 /// The sweep's batched band LDLᵀ without pivoting (eight frequencies per SIMD register,
 /// twisted towards the rows read; a frequency whose factors grow falls back to the pivoted
-/// LU) against the pivoted banded LU alone, on the rail and slab responses to a rail load at every 1 Hz of 0–1500 Hz across
-/// the resonances of the default track: equal to 1e-11 of the response's size.
+/// LU) against the pivoted banded LU alone, on the rail and slab responses to two rail loads,
+/// in the middle of the default track and next to each clamped end, at every 1 Hz of
+/// 0–1500 Hz across its resonances: equal to 1e-11 of the response's size.
 #[test]
 fn batched_ldlt_sweep_agrees_with_pivoted_band_lu() {
     use slabtrack::solve::harmonic::{HarmonicSolver, Method};
     let m = TrackModel2d::new(&Track2d::default()).unwrap();
-    let loads = [m.point(Line::Rail, 39.0).unwrap(), m.point(Line::Rail, 39.3).unwrap()];
-    let outputs = [m.point(Line::Rail, 39.0).unwrap(), m.point(Line::Slab, 39.0).unwrap()];
-    let mut rhs = faer::Mat::<faer::c64>::zeros(m.system.n(), loads.len());
-    for (j, op) in loads.iter().enumerate() {
-        for &(eq, c) in op {
-            rhs[(eq, j)] += faer::c64::new(c, 0.0);
-        }
-    }
-    let frequencies: Vec<f64> = (0..=1500).map(f64::from).collect();
-    let observe = |u: &slabtrack::solve::harmonic::Solution<'_>| -> Vec<faer::c64> {
-        let mut v = Vec::new();
-        for j in 0..loads.len() {
-            for op in &outputs {
-                v.push(op.iter().map(|&(eq, c)| u.get(eq, j) * c).sum());
+    // In the middle, and next to each clamped end (the window then touches the first or the
+    // last rows, where one of the two eliminations is empty).
+    for x in [39.0, 0.65, 77.35] {
+        let loads = [m.point(Line::Rail, x).unwrap(), m.point(Line::Rail, x + 0.3).unwrap()];
+        let outputs = [m.point(Line::Rail, x).unwrap(), m.point(Line::Slab, x).unwrap()];
+        let mut rhs = faer::Mat::<faer::c64>::zeros(m.system.n(), loads.len());
+        for (j, op) in loads.iter().enumerate() {
+            for &(eq, c) in op {
+                rhs[(eq, j)] += faer::c64::new(c, 0.0);
             }
         }
-        v
-    };
-    let reads: Vec<usize> = outputs.iter().flat_map(|op| op.iter().map(|&(eq, _)| eq)).collect();
-    let batched = HarmonicSolver::new(&m.system).unwrap().sweep(&frequencies, &rhs, &reads, observe).unwrap();
-    let pivoted = HarmonicSolver::with_method(&m.system, Method::Banded)
-        .unwrap()
-        .sweep(&frequencies, &rhs, &reads, observe)
-        .unwrap();
-    for ((f, a), b) in frequencies.iter().zip(&batched).zip(&pivoted) {
-        for (x, y) in a.iter().zip(b) {
-            assert!((x - y).norm() <= 1e-11 * y.norm(), "{f} Hz: {x:?} against {y:?}");
+        let frequencies: Vec<f64> = (0..=1500).map(f64::from).collect();
+        let observe = |u: &slabtrack::solve::harmonic::Solution<'_>| -> Vec<faer::c64> {
+            let mut v = Vec::new();
+            for j in 0..loads.len() {
+                for op in &outputs {
+                    v.push(op.iter().map(|&(eq, c)| u.get(eq, j) * c).sum());
+                }
+            }
+            v
+        };
+        let reads: Vec<usize> = outputs.iter().flat_map(|op| op.iter().map(|&(eq, _)| eq)).collect();
+        let batched = HarmonicSolver::new(&m.system).unwrap().sweep(&frequencies, &rhs, &reads, observe).unwrap();
+        let pivoted = HarmonicSolver::with_method(&m.system, Method::Banded)
+            .unwrap()
+            .sweep(&frequencies, &rhs, &reads, observe)
+            .unwrap();
+        for ((f, a), b) in frequencies.iter().zip(&batched).zip(&pivoted) {
+            for (p, q) in a.iter().zip(b) {
+                assert!((p - q).norm() <= 1e-11 * q.norm(), "x = {x} m, {f} Hz: {p:?} against {q:?}");
+            }
         }
     }
 }
