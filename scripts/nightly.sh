@@ -7,10 +7,15 @@
 # beside the tables, keeps the last N nights, and exits non-zero only when a case failed or a
 # result moved beyond tolerance (1), or the study could not run at all (its own code, >= 2).
 #
-# Usage: scripts/nightly.sh [--spec studies/nightly.yaml] [--root results/nightly] [--keep 14]
+# Usage: scripts/nightly.sh [--spec FILE]... [--root results/nightly] [--keep 14]
 #                           [--night YYYY-MM-DD] [--study PATH] [-- COMPARE OPTIONS...]
 # (--night defaults to today's UTC date; COMPARE OPTIONS go to `study compare`, e.g.
-#  --tol 'receptance_*=1e-6'.)
+#  --tol 'receptance_*=1e-6'.) Without --spec it runs studies/nightly.yaml (one-at-a-time
+# sensitivities around Table 3.1, with the random foundations) and studies/morris.yaml
+# (a seeded Morris design), each under its own root ROOT/<study file name>/<night>; with one
+# --spec the nights go straight under ROOT. The exit code is the worst of the studies'.
+# The binary is `study` on PATH, else ~/.cargo/bin/study (where `cargo install` puts it; cron
+# and systemd do not have it on their PATH), else this checkout's target/release/study.
 #
 # crontab (02:30 every night):
 #   30 2 * * * cd /srv/slabtrack && scripts/nightly.sh >> results/nightly/cron.log 2>&1
@@ -19,7 +24,7 @@
 #   ([Timer] OnCalendar=*-*-* 02:30:00, Persistent=true).
 set -uo pipefail
 
-spec=studies/nightly.yaml
+specs=()
 root=results/nightly
 keep=14
 night=$(date -u +%Y-%m-%d)
@@ -27,7 +32,7 @@ study=study
 compare_args=()
 while [ $# -gt 0 ]; do
     case "$1" in
-        --spec) spec=$2; shift 2 ;;
+        --spec) specs+=("$2"); shift 2 ;;
         --root) root=$2; shift 2 ;;
         --keep) keep=$2; shift 2 ;;
         --night) night=$2; shift 2 ;;
@@ -41,18 +46,37 @@ if [ "$keep" -lt 2 ]; then
     echo "nightly.sh: --keep $keep: keep at least 2 nights (tonight and the one to compare with)" >&2
     exit 2
 fi
+if [ "$study" = study ] && ! command -v study >/dev/null 2>&1; then
+    for candidate in "${HOME:-/nonexistent}/.cargo/bin/study" "$(dirname "$0")/../target/release/study"; do
+        if [ -x "$candidate" ]; then
+            study=$candidate
+            break
+        fi
+    done
+fi
 if ! command -v "$study" >/dev/null 2>&1; then
     echo "nightly.sh: the study binary '$study' is not found (--study PATH)" >&2
     exit 2
 fi
-
-mkdir -p "$root"
-out="$root/$night"
+if [ ${#specs[@]} -eq 0 ]; then
+    specs=(studies/nightly.yaml studies/morris.yaml)
+    split_roots=1
+else
+    split_roots=$(( ${#specs[@]} > 1 ? 1 : 0 ))
+fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
+# One study's night: run, compare with its previous night, report, prune. Returns 0, 1
+# (a failed case or a change beyond tolerance) or the study's own code (>= 2).
+one_night() {
+local spec=$1 root=$2
+mkdir -p "$root"
+local out="$root/$night"
+
 # The previous night: the latest other results folder of this root, by name.
-prev=""
+local prev="" d run_rc cmp_rc report_note
+rm -f "$tmp"/*
 for d in $(ls -1 "$root" | sort); do
     if [ -f "$root/$d/manifest.json" ] && [ "$root/$d" != "$out" ] && [[ "$d" < "$night" ]]; then
         prev="$root/$d"
@@ -64,7 +88,7 @@ run_rc=$?
 if [ "$run_rc" -ge 2 ]; then
     echo "nightly.sh: $spec did not run (exit $run_rc):" >&2
     cat "$tmp/run.err" >&2
-    exit "$run_rc"
+    return "$run_rc"
 fi
 
 cmp_rc=0
@@ -74,7 +98,7 @@ if [ -n "$prev" ]; then
     if [ "$cmp_rc" -ge 2 ]; then
         echo "nightly.sh: cannot compare $prev with $out (exit $cmp_rc):" >&2
         cat "$tmp/compare.txt" >&2
-        exit "$cmp_rc"
+        return "$cmp_rc"
     fi
 fi
 "$study" summary "$out" --width 0 >"$tmp/summary.txt" 2>&1 || true
@@ -121,7 +145,7 @@ fi
 } >"$out/report.md"
 
 # Keep the last $keep nights (folders with a manifest, by name).
-nights=()
+local nights=() i excess
 for d in $(ls -1 "$root" | sort); do
     [ -f "$root/$d/manifest.json" ] && nights+=("$d")
 done
@@ -132,6 +156,20 @@ done
 
 echo "nightly $night: $(grep -m1 'case(s) ok' "$tmp/run.txt"); report: $out/report.md"
 if [ "$run_rc" -ne 0 ] || [ "$cmp_rc" -ne 0 ]; then
-    exit 1
+    return 1
 fi
-exit 0
+return 0
+}
+
+worst=0
+for spec in "${specs[@]}"; do
+    if [ "$split_roots" -eq 1 ]; then
+        name=$(basename "$spec")
+        one_night "$spec" "$root/${name%.*}"
+    else
+        one_night "$spec" "$root"
+    fi
+    rc=$?
+    [ "$rc" -gt "$worst" ] && worst=$rc
+done
+exit "$worst"

@@ -4,7 +4,8 @@
 # track parameters around Table 3.1: sensitivity.parquet gets the elasticity d ln y / d ln x
 # and the derivative of every summary. Beside the design run the cases that are not
 # differences: the lumped bed, a finer mesh, a soft zone and a random foundation with five
-# seeds. The global screening of the same parameters is studies/morris.yaml.
+# seeds. The global screening of the same parameters, studies/morris.yaml (seeded Morris
+# design), runs beside it in the nightly job (scripts/nightly.sh).
 study: nightly
 model: track2d
 analyses:

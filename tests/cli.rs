@@ -912,6 +912,25 @@ fn compare_two_runs_of_a_study() {
     let line = msg.lines().find(|l| l.starts_with("stiffness_mean_n_per_m")).unwrap_or_else(|| panic!("{msg}"));
     let values: Vec<f64> = line.split_whitespace().filter_map(|w| w.parse().ok()).collect();
     assert!(values.len() >= 3 && values[2] > values[1], "stiffer pads raise the track stiffness: {line}");
+    // Tolerances: a relative bound of 1000 % hides every summary's change (the changed
+    // parameter still counts: exit 1); a per-output bound brings back the stiffness summaries
+    // only (machine-readable); a huge absolute bound hides them again.
+    let loose = study(&["compare", "a", "c", "--tolerance", "10"], dir.path());
+    assert_eq!(loose.status.code(), Some(1), "{}", text(&loose));
+    assert!(text(&loose).contains("no summary changed by more than 1e1"), "{}", text(&loose));
+    let json = |args: &[&str]| -> serde_json::Value {
+        let o = study(&[&["compare", "a", "c", "--json", "-"], args].concat(), dir.path());
+        assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+        serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("{e}: {}", text(&o)))
+    };
+    let per_output = json(&["--tolerance", "10", "--tol", "stiffness_*=1e-9"]);
+    let changed: Vec<&str> =
+        per_output["changes"].as_array().unwrap().iter().map(|c| c["output"].as_str().unwrap()).collect();
+    assert!(changed.contains(&"stiffness_mean_n_per_m"), "{per_output}");
+    assert!(changed.iter().all(|c| c.starts_with("stiffness_")), "{per_output}");
+    let absolute = json(&["--tolerance", "1e-12", "--absolute", "1e12"]);
+    assert_eq!(absolute["changes"].as_array().unwrap().len(), 0, "{absolute}");
+    assert_eq!(absolute["parameters"][0]["path"], "pads.stiffness", "{absolute}");
 }
 
 /// Analysis defaults follow the track: on a 40-bay track the stiffness window is the middle
@@ -1547,6 +1566,42 @@ fn morris_study_writes_its_design_and_indices() {
     assert!(text(&o).contains(&format!("{} from cache", cases.height())), "{}", text(&o));
 }
 
+/// An analysis setting is a factor like a track parameter (a time-step study): OAT levels of
+/// the contact run's dt, beside a pad-stiffness step. The summary that echoes dt must have the
+/// elasticity d ln dt / d ln dt = 1 and no dependence on the pad (to 1e-12), the force a finite
+/// one; the model kind is refused as a factor before anything runs.
+#[test]
+fn an_analysis_setting_is_a_factor() {
+    let dir = tempfile::tempdir().unwrap();
+    let head = "study: o\nbase:\n  geometry: {bays: 40}\n  mesh: {elements_per_bay: 2}\n  vehicle: {speed: 100 km/h}\n\
+                analyses:\n  contact: {distance: 4 m, margin: 0.5 m, dt: 1e-4, method: modal, output_rate: 5000 Hz}\n";
+    std::fs::write(
+        dir.path().join("o.yaml"),
+        format!(
+            "{head}sensitivity:\n  method: oat\n  factors:\n    analyses.contact.dt: [5e-5, 1e-4, 2e-4]\n    \
+             pads.stiffness: {{step: 10 %}}\n"
+        ),
+    )
+    .unwrap();
+    let o = study(&["run", "o.yaml", "--out", "out"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let s = read(&dir.path().join("out/sensitivity.parquet"));
+    let value = |output: &str, factor: &str| {
+        let row = (0..s.height())
+            .find(|&i| {
+                s.column("output").unwrap().str().unwrap().get(i) == Some(output)
+                    && s.column("factor").unwrap().str().unwrap().get(i) == Some(factor)
+            })
+            .unwrap_or_else(|| panic!("no row for {output} / {factor}"));
+        s.column("elasticity").unwrap().f64().unwrap().get(row).unwrap()
+    };
+    assert!((value("contact_dt_s", "analyses.contact.dt") - 1.0).abs() < 1e-12);
+    assert!(value("contact_dt_s", "pads.stiffness").abs() < 1e-12);
+    assert!(value("contact_force_max_n_w1", "analyses.contact.dt").is_finite());
+    let msg = bad(&format!("{head}sensitivity:\n  method: oat\n  factors: {{model: [track2d, track3d]}}\n"));
+    assert!(msg.contains("sensitivity.factors.model") && msg.contains("not a factor"), "{msg}");
+}
+
 /// Bad sensitivity blocks: each problem located with its path, all reported at once, before
 /// anything runs.
 #[test]
@@ -1554,8 +1609,8 @@ fn sensitivity_block_errors_are_located() {
     let head = "study: t\nanalyses: {track_stiffness: {}}\n";
     let msg = bad(&format!(
         "{head}sensitivity:\n  method: morris\n  factors:\n    pads.stifness: {{from: 1, to: 2}}\n    \
-         pads.damping: {{from: 20 kg, to: 30 kN s/m}}\n    foundation.stiffness: {{from: 4e8, to: 1e8}}\n    \
-         foundation.damping: {{from: 0, to: 1e5, scale: log}}\n  trajectories: 1\n  levels: 5\n  samples: 64\n"
+         pads.damping: {{from: 20 kg, to: 30 kN s/m}}\n    foundation.stiffness: {{from: 400 MN/m^3, to: 100 MN/m^3}}\n    \
+         foundation.damping: {{from: 0 kN s/m^3, to: 100 kN s/m^3, scale: log}}\n  trajectories: 1\n  levels: 5\n  samples: 64\n"
     ));
     assert!(msg.contains("did you mean `pads.stiffness`"), "{msg}");
     assert!(msg.contains("sensitivity.factors.pads.damping.from"), "{msg}");
@@ -1572,9 +1627,21 @@ fn sensitivity_block_errors_are_located() {
     ));
     assert!(msg.contains("`grid`") && msg.contains("cannot be combined with `sensitivity:`"), "{msg}");
     assert!(msg.contains("sensitivity.factors.foundation.formulation") && msg.contains("not real-valued"), "{msg}");
-    let msg =
-        bad(&format!("{head}sensitivity:\n  method: sobol\n  factors: {{pads.stiffness: {{from: 1e7, to: 1e8}}}}\n"));
+    let msg = bad(&format!(
+        "{head}sensitivity:\n  method: sobol\n  factors: {{pads.stiffness: {{from: 10 MN/m, to: 100 MN/m}}}}\n"
+    ));
     assert!(msg.contains("sensitivity.samples") && msg.contains("missing"), "{msg}");
+    // A bare number in a dimensional factor's range (it would be read in SI: 20 N/m), and a
+    // factor listed twice.
+    let msg = bad(&format!(
+        "{head}sensitivity:\n  method: morris\n  factors:\n    pads.stiffness: {{from: 20, to: 80 MN/m}}\n    \
+         foundation.random.cov: {{from: 0.1, to: 0.3}}\n"
+    ));
+    assert!(msg.contains("sensitivity.factors.pads.stiffness.from") && msg.contains("needs its unit"), "{msg}");
+    assert!(!msg.contains("random.cov"), "a dimensionless factor takes bare numbers: {msg}");
+    let msg =
+        bad(&format!("{head}sensitivity:\n  method: oat\n  factors: [pads.stiffness, pads.damping, pads.stiffness]\n"));
+    assert!(msg.contains("sensitivity.factors.pads.stiffness") && msg.contains("listed twice"), "{msg}");
     let msg = bad(&format!(
         "{head}sensitivity:\n  method: oat\n  step: 10 %\n  factors: [foundation.random.cov]\nbase: {{foundation.random.cov: 0}}\n"
     ));

@@ -594,6 +594,21 @@ impl Reader {
             let p = join(shown, &key.name);
             match key.name.as_str() {
                 "from" | "to" => {
+                    // A bare number would be read in SI: 20 for a pad stiffness is 20 N/m, a
+                    // range a Morris design would spread its cases over without complaint.
+                    if let Kind::Real { dim, .. } = def.kind
+                        && dim != Dimension::NONE
+                        && matches!(child.kind, NodeKind::Int(_) | NodeKind::Float(_))
+                    {
+                        self.issue(
+                            child.span,
+                            p,
+                            format!(
+                                "a factor's range needs its unit: a bare number would be read as {dim}; write it with a unit of {dim}'s dimension (e.g. `20 MN/m`, `25 MN/m^3`, `1.3 m`)"
+                            ),
+                        );
+                        continue;
+                    }
                     if let Some(v) = self.value(def, child, &p) {
                         *(if key.name == "from" { &mut from } else { &mut to }) = Some((v, child.span));
                     }
@@ -814,6 +829,16 @@ impl Reader {
                     self.issue(list.span, "sensitivity.factors", "no factors given");
                     factors_ok = false;
                 }
+                for (i, (key, _)) in items.iter().enumerate() {
+                    if let Some((first, _)) = items[..i].iter().find(|(k, _)| k.name == key.name) {
+                        self.issue(
+                            key.span,
+                            join("sensitivity.factors", &key.name),
+                            format!("listed twice (first on line {}): each factor once", first.span.line),
+                        );
+                        factors_ok = false;
+                    }
+                }
                 for (key, value) in &items {
                     match self.factor(key, value.as_ref(), method, step_node) {
                         Some(f) => factors.push(f),
@@ -843,11 +868,11 @@ impl Reader {
     fn factor(&mut self, key: &Key, value: Option<&Node>, method: Method, step: Option<&Node>) -> Option<FactorSpec> {
         let shown = join("sensitivity.factors", &key.name);
         let def = self.dotted(key, &shown)?;
-        if def.path == "model" || def.path.starts_with("analyses.") {
+        if def.path == "model" {
             self.issue(
                 key.span,
                 &shown,
-                "is not a track parameter: a factor is a parameter of the model (`study params`)",
+                "the model kind is not a factor: run one sensitivity study per model (`model: track2d` or `track3d`)",
             );
             return None;
         }
