@@ -124,7 +124,7 @@ fi
     elif [ "$cmp_rc" -eq 0 ]; then
         echo "- compared with $(basename "$prev"): no change beyond tolerance"
     else
-        echo "- compared with $(basename "$prev"): **changes beyond tolerance** (compare.json has them all)"
+        echo "- compared with $(basename "$prev"): **changes beyond tolerance** (compare.json: the largest change of each summary, with its case)"
     fi
     if [ -n "$prev" ]; then
         echo

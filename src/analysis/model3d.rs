@@ -207,8 +207,8 @@ impl TrackModel3d {
     /// forces: the elastic forces K_e u of the elements on one side at the nodes of the
     /// section, M = Σ_a f_x,a (z_a - h/2) (the free body's equilibrium, exact for the
     /// discretisation where sampled stresses of tetrahedra are not), averaged over the two
-    /// sides (a section through a seat's rigidly tied top is left out: the tie carries part
-    /// of its moment); and along each line of
+    /// sides; through a seat, plus the share of the seat top's rigid tie (below), so that the
+    /// moment is in equilibrium with the loads there too; and along each line of
     /// bottom nodes across the panel the foundation force per length q = ∫ (k w + c w') dy
     /// (Simpson's rule over the quadratic lines, exact for the quadratic w) and the largest
     /// pressure k w + c w' across the width.
@@ -251,10 +251,33 @@ impl TrackModel3d {
         let mut sides: BTreeMap<i64, SectionSides> = BTreeMap::new();
         let mesh = &solid.mesh;
         let z_mid = 0.5 * t.slab.height;
+        // The seat tops' nodes (tied to the seats' reference nodes) and, for each, the force
+        // lambda = Σ_e (K_e u) of its elements on it: in statics the force of the rigid tie on
+        // the solid there.
+        let references: std::collections::HashSet<usize> = solid.seats.iter().map(|s| s.1).collect();
+        let tied: std::collections::HashSet<usize> =
+            solid.ties.iter().filter(|(_, r)| references.contains(r)).map(|(node, _)| *node).collect();
+        let mut tie_forces: BTreeMap<usize, [BTreeMap<usize, f64>; 3]> = BTreeMap::new();
         for element in &mesh.elements {
             let nodes: [[f64; 3]; 10] = std::array::from_fn(|k| mesh.nodes[element[k]]);
             let (lo, hi) = nodes[..4].iter().fold((f64::MAX, f64::MIN), |(a, b), q| (a.min(q[0]), b.max(q[0])));
             let k_e = crate::fem::tet10::stiffness(&nodes, p.young, p.poisson);
+            for (a, &node_a) in element.iter().enumerate() {
+                if !tied.contains(&solid.ids[node_a]) {
+                    continue;
+                }
+                let lambda = tie_forces.entry(node_a).or_default();
+                for (component, force) in lambda.iter_mut().enumerate() {
+                    for (j, &node) in element.iter().enumerate() {
+                        for (c, dof) in [Dof::Ux, Dof::Uy, Dof::Uz].into_iter().enumerate() {
+                            let kij = k_e[3 * a + component][3 * j + c];
+                            if kij != 0.0 {
+                                accumulate(force, m.dofs.terms(solid.ids[node], dof), kij);
+                            }
+                        }
+                    }
+                }
+            }
             for (xs, side, sign) in [(lo, 1, 1.0), (hi, 0, -1.0)] {
                 if !inside(xs) {
                     continue;
@@ -277,23 +300,51 @@ impl TrackModel3d {
                 }
             }
         }
-        // A rigidly tied seat top carries moment across a section through it, beside the
-        // elements: such sections are left out, and at a seat's edge only the side without
-        // the seat counts (its free body holds no tie).
+        // A section through a seat also cuts the seat top's rigid tie, which carries part of
+        // the moment there (the load enters the panel through it). The free body on the side
+        // away from the seat's centre (where the pad acts) holds the concrete beyond the
+        // section and the part of the tie on that side: the moment is the concrete's, from its
+        // nodal forces, plus the moment of the forces lambda that the tie's part puts on the
+        // solid, about the section's mid-height point,
+        //   side beyond: + Σ_{x_k > s} [(z_k - h/2) lambda_x,k - (x_k - s) lambda_z,k],
+        //   side before: - Σ_{x_k < s} [...],
+        // (the tie's part is in equilibrium under the cut and the forces -lambda from the
+        // solid). At a seat's edge that part is empty; through the seat's centre both sides
+        // are averaged (the vertical pad force there has no arm). lambda is the elastic force,
+        // so in a run the inertia of the seat top's elements is left out of the tie's share.
         let half_seat = 0.5 * p.seat_length;
         let seats: Vec<f64> = solid.seats.iter().map(|&(i, _)| m.x[i]).collect();
-        for (_, (xs, ops, mut present)) in sides {
-            if seats.iter().any(|&x| (xs - x).abs() < half_seat - SAME) {
+        let z_top = t.slab.height + p.seat_height;
+        for (_, (xs, ops, present)) in sides {
+            let seat = seats.iter().copied().find(|&x| (xs - x).abs() <= half_seat + SAME);
+            let used: &[usize] = match seat {
+                None if present[0] && present[1] => &[0, 1],
+                None if present[0] => &[0],
+                None => &[1],
+                Some(x) if (xs - x).abs() <= SAME => &[0, 1],
+                Some(x) if xs < x => &[0],
+                Some(_) => &[1],
+            };
+            if !used.iter().all(|&side| present[side]) {
                 continue;
             }
-            if let Some(&x) = seats.iter().find(|&&x| ((xs - x).abs() - half_seat).abs() <= SAME) {
-                present[usize::from(xs < x)] = false;
-            }
-            let share = if present[0] && present[1] { 0.5 } else { 1.0 };
+            let share = 1.0 / used.len() as f64;
             let mut op = BTreeMap::new();
-            for (side, o) in ops.iter().enumerate() {
-                if present[side] {
-                    accumulate(&mut op, &o.iter().map(|(&k, &v)| (k, v)).collect::<Vec<_>>(), share);
+            for &side in used {
+                accumulate(&mut op, &ops[side].iter().map(|(&k, &v)| (k, v)).collect::<Vec<_>>(), share);
+                let Some(xc) = seat else { continue };
+                let sign = if side == 1 { 1.0 } else { -1.0 };
+                for (&k, lambda) in &tie_forces {
+                    let [xk, _, zk] = mesh.nodes[k];
+                    let on_side = if side == 1 { xk > xs + SAME } else { xk < xs - SAME };
+                    if (xk - xc).abs() > half_seat + SAME || !on_side {
+                        continue;
+                    }
+                    debug_assert!((zk - z_top).abs() < 1e-6, "a seat top node");
+                    let [fx, _, fz] = lambda;
+                    let pairs = |m: &BTreeMap<usize, f64>| m.iter().map(|(&k, &v)| (k, v)).collect::<Vec<_>>();
+                    accumulate(&mut op, &pairs(fx), share * sign * (zk - z_mid));
+                    accumulate(&mut op, &pairs(fz), -share * sign * (xk - xs));
                 }
             }
             stations.push(Station::Moment(xs, op.into_iter().collect()));

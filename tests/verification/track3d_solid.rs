@@ -44,10 +44,12 @@ fn solid_track(density: PanelDensity) -> Track3d {
 /// (-EI dpsi/dx) and in the solid (the section's nodal forces), equals the moment of the
 /// external forces on the free body beyond it, M(s) = ∫_s^L q (x - s) dx - Σ_i P_i (x_i - s)
 /// over the pads beyond s, P_i = k (w_rail - w_panel) (within 2 % of the peak moment, the
-/// trapezoidal rule's error on the bed's moment: measured 1.50 % in 2D, 1.64 % in 3D); the
-/// solid's moments at the mid-spans beside the load agree with the 2D slab's within 12 %
-/// (measured 9.3 %: the load enters through a rigid 0.3 m seat, not at a point) and its
-/// foundation force under the load within 5 % (measured 3.4 %).
+/// trapezoidal rule's error on the bed's moment: measured 1.50 % in 2D, 1.27 % in 3D, where
+/// the sections through the seats, whose moment includes the share of the seat top's rigid
+/// tie, are among them); the 3D peak is at the loaded seat's centre, where the pad force
+/// enters; the solid's moments at the mid-spans beside the load agree with the 2D slab's
+/// within 12 % (measured 9.3 %) and its foundation force under the load within 5 % (measured
+/// 3.4 %).
 #[test]
 fn track3d_slab_fields_with_solid_section_against_statics_and_2d() {
     let track = Track2d::default();
@@ -98,6 +100,8 @@ fn track3d_slab_fields_with_solid_section_against_statics_and_2d() {
         println!("{name}: section moments against statics within {:.3} % of the peak {peak:.4e} N m", 100.0 * worst);
         assert!(worst < 0.02, "{name}: {worst}");
     }
+    let peak_at = p3.element_x[(0..mo3.len()).max_by(|&i, &j| mo3[i].abs().total_cmp(&mo3[j].abs())).unwrap()];
+    assert!((peak_at - mid).abs() < 1e-9, "the 3D peak moment at x = {peak_at}, the load at {mid}");
     let at = |x: &[f64], v: &[f64], xq: f64| {
         let i = x.iter().position(|&xi| xi >= xq - 1e-9).unwrap().max(1);
         v[i - 1] + (v[i] - v[i - 1]) * (xq - x[i - 1]) / (x[i] - x[i - 1])
