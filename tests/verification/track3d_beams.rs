@@ -134,11 +134,13 @@ fn track3d_without_solid_section_gives_the_2d_contact_forces() {
 
 /// With a solid section (10 bays of ten-node tetrahedra, elevated seats, rigid links to the
 /// beam part): the track stiffness along the window (seats 55–67, across both solid/beam
-/// boundaries) agrees with the 2D model within 0.5 % on the low and the medium mesh (the
-/// issue's bound; the thesis finds the solid part "marginally stiffer"), and changes by less
-/// than 0.1 % between them. Through the solid, the harmonic response is reciprocal (rail force
-/// → panel deflection = panel force → rail deflection, 1e-9) and its static limit is the
-/// static stiffness (1e-9).
+/// boundaries) agrees with the 2D model within 0.5 % on the low, medium and high meshes (the
+/// issue's bound; the thesis finds the solid part "marginally stiffer"). It converges from
+/// above, as a displacement-based discretisation does: the mean stiffness is above the 2D
+/// model's on every mesh, falls from low to medium to high, and falls by less from medium to
+/// high than from low to medium (measured +0.13 %, +0.09 %, +0.08 % above 2D). Through the
+/// solid, the harmonic response is reciprocal (rail force → panel deflection = panel force →
+/// rail deflection, 1e-9) and its static limit is the static stiffness (1e-9).
 #[test]
 fn track3d_solid_section_against_2d() {
     use slabtrack::analysis::receptance::transfer;
@@ -148,7 +150,8 @@ fn track3d_solid_section_against_2d() {
     let m2 = TrackModel2d::new(&track).unwrap();
     let s2 = track_stiffness(&m2, &StiffnessWindow::default()).unwrap();
     let mut means = Vec::new();
-    for (name, density) in [("low", PanelDensity::LOW), ("medium", PanelDensity::MEDIUM)] {
+    for (name, density) in [("low", PanelDensity::LOW), ("medium", PanelDensity::MEDIUM), ("high", PanelDensity::HIGH)]
+    {
         let solid = SolidSection { bays: 10, density };
         let m3 = TrackModel3d::new(&Track3d { track: track.clone(), solid, ..Default::default() }).unwrap();
         let s3 = track_stiffness(&m3, &StiffnessWindow::default()).unwrap();
@@ -177,6 +180,10 @@ fn track3d_solid_section_against_2d() {
             assert!(rel(1.0 / direct[0][0][0].re, k) < 1e-9, "static limit {} vs {k}", 1.0 / direct[0][0][0].re);
         }
     }
+    let mean2 = s2.stiffness.iter().sum::<f64>() / s2.stiffness.len() as f64;
+    assert!(means.iter().all(|&m| m > mean2), "marginally stiffer than 2D ({mean2}): {means:?}");
+    assert!(means[0] > means[1] && means[1] > means[2], "falling with the mesh: {means:?}");
+    assert!(means[1] - means[2] < means[0] - means[1], "converging: {means:?}");
     assert!(rel(means[0], means[1]) < 1e-3, "low {} vs medium {}", means[0], means[1]);
 }
 

@@ -121,9 +121,11 @@ fn track3d_slab_fields_with_solid_section_against_statics_and_2d() {
 /// The rigid beam-to-solid joint leaves no reflection (thesis Fig. 3.12): under a unit rail
 /// force over the first seat inside the solid section (0.65 m from the joint), the panel's
 /// deflection under the rail on the beam side of the joint (3 m) is the all-beam panel's within
-/// 1 % of its peak (measured 0.72 %), and inside the solid within 3 % (measured 1.87 %, where
-/// the solid also bends across its width under the rail 0.72 m off the centre line, which a
-/// beam cannot).
+/// 1 % of its peak (measured 0.72 %), and so it is within 0.5 m of the joint on both sides
+/// (measured 0.72 %); inside the solid it is within 3 % (measured 1.87 %, largest 2.6 m from
+/// the joint, rippling with the seats: the solid also bends across its width under the rail
+/// 0.72 m off the centre line and is compressed under the seats, which a beam cannot; with
+/// nu = 0 the difference is 1.65 %, so the Poisson effect is not the cause).
 #[test]
 fn track3d_solid_joint_deflects_as_the_all_beam_panel() {
     let beams =
@@ -148,6 +150,18 @@ fn track3d_solid_joint_deflects_as_the_all_beam_panel() {
     );
     assert!(beam_side < 0.01, "{beam_side}");
     assert!(solid_side < 0.03, "{solid_side}");
+    // A reflection would sit at the joint: there (within 0.5 m either side) the two panels
+    // agree within 1 % (measured 0.72 %), and the solid side's largest difference lies more than
+    // 1 m inside the solid (measured 2.6 m), where the solid's own response differs.
+    let near = xs.iter().filter(|&&x| (x - joint).abs() <= 0.5).map(|&x| diff(x)).fold(0.0, f64::max);
+    let worst_x = xs.iter().copied().filter(|&x| x > joint).max_by(|&a, &b| diff(a).total_cmp(&diff(b))).unwrap();
+    println!(
+        "within 0.5 m of the joint: {:.3} %; the solid side's largest difference {:.2} m inside",
+        100.0 * near,
+        worst_x - joint
+    );
+    assert!(near < 0.01, "{near}");
+    assert!(worst_x - joint > 1.0, "largest difference {} m from the joint", worst_x - joint);
 }
 
 /// The modal receptance of the 3D model with the solid section (low mesh; every real mode
@@ -186,11 +200,15 @@ fn track3d_modal_receptance_against_direct() {
 /// Newmark integration, against the 2D track (thesis section 4.2.3: "good agreement", the
 /// solid/beam transitions visible but small): 8 m at 100 km/h centred on the solid section
 /// (the wheels cross both joints), dt 0.1 ms. The force's mean over the run is the static load
-/// within 0.5 % in both; the 3D force stays within 1 % of Q of the 2D force at every step.
+/// within 0.5 % in both; the 3D force stays within 1 % of Q of the 2D force at every step
+/// (measured 0.085 %). The same by the modal integrator on both tracks (measured 0.096 %), whose
+/// difference to the direct runs is the same on both within 0.1 % of Q (measured 0.042 %).
 #[test]
 fn track3d_contact_on_a_smooth_rail_against_2d() {
+    use slabtrack::analysis::modal::modal_basis;
     use slabtrack::dynamics::fe_track::FeTrack;
     use slabtrack::dynamics::interaction::{RunSettings, run};
+    use slabtrack::dynamics::modal_track::ModalTrack;
     use slabtrack::dynamics::vehicle::Bogie;
     let track = Track2d::default();
     let m2 = TrackModel2d::new(&track).unwrap();
@@ -217,5 +235,35 @@ fn track3d_contact_on_a_smooth_rail_against_2d() {
         );
         assert!(rel(a, q) < 5e-3 && rel(b, q) < 5e-3, "{a} {b} {q}");
         assert!(worst < 0.01 * q, "wheelset {w}: {worst} N");
+    }
+    // The modal integrator (every real mode below 1500 Hz, static correction) on both tracks:
+    // the 3D force against the 2D one within 1 % of Q at every step, and the modal runs against
+    // the direct ones differ by the same amount on both tracks (the two integrators' time
+    // discretisation at dt = 0.1 ms, about 0.5 % of Q) within 0.1 % of Q.
+    let largest = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+    let (b2, b3) = (modal_basis(&m2, &Default::default()).unwrap(), modal_basis(&m3, &Default::default()).unwrap());
+    let hm2 = run(&mut ModalTrack::new(&m2, &b2, s.dt, true).unwrap(), &bogie, &s, &|_| 0.0).unwrap();
+    let hm3 = run(&mut ModalTrack::new(&m3, &b3, s.dt, true).unwrap(), &bogie, &s, &|_| 0.0).unwrap();
+    for w in 0..2 {
+        let against_2d = largest(&hm2.force[w], &hm3.force[w]);
+        let (gap2, gap3) = (largest(&h2.force[w], &hm2.force[w]), largest(&h3.force[w], &hm3.force[w]));
+        let gap_change = h2.force[w]
+            .iter()
+            .zip(&hm2.force[w])
+            .zip(h3.force[w].iter().zip(&hm3.force[w]))
+            .map(|((d2, m2), (d3, m3))| ((m3 - d3) - (m2 - d2)).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "wheelset {}: modal 3D ({} modes) against modal 2D ({} modes) within {:.3} % of Q; modal against direct {:.3} % (2D), {:.3} % (3D), their difference {:.3} % of Q",
+            w + 1,
+            b3.eigenpairs(),
+            b2.eigenpairs(),
+            100.0 * against_2d / q,
+            100.0 * gap2 / q,
+            100.0 * gap3 / q,
+            100.0 * gap_change / q
+        );
+        assert!(against_2d < 0.01 * q, "wheelset {w}: modal 3D against modal 2D {against_2d} N");
+        assert!(gap_change < 1e-3 * q, "wheelset {w}: modal against direct, 3D against 2D: {gap_change} N");
     }
 }
