@@ -166,7 +166,8 @@ fn params_lists_every_parameter_with_unit_and_range() {
 
 /// The 3D model's settings are checked before anything runs: its parameters in a 2D case, a
 /// solid section that is not a whole number of bays, too long for the track, or ending at
-/// mid-spans without a node there, seats off the panel, and a mesh over the equation limit or
+/// mid-spans without a node there, seats off the panel, a beam part whose bending stiffness
+/// or mass is not the solid section's, and a mesh over the equation limit or
 /// the machine's memory (the default 10-bay medium case with its modal basis needs about
 /// 1.9 GiB by the estimate), each named with its line and the allowed values.
 #[test]
@@ -191,6 +192,15 @@ fn track3d_settings_are_checked_before_anything_runs() {
         "{msg}"
     );
     assert!(msg.contains("line 11") && msg.contains("[2, 64]"), "{msg}");
+    // One panel: the beam part's EI and mass are the solid section's (E b h^3 / 12, rho b h),
+    // unless there is no solid part; the message names the value that would make them agree.
+    let msg = bad(&format!(
+        "{head3}cases:\n  - {{slab.bending_stiffness: 40 MN m^2}}\n  - {{slab.height: 0.25 m}}\n  \
+         - {{solid.length: 0 m, slab.mass_per_length: 600 kg/m}}\n  - {{slab.elastic_modulus: 50 GPa, slab.bending_stiffness: 40 MN m^2}}\n"
+    ));
+    assert!(msg.contains("3 problem(s)"), "{msg}");
+    assert!(msg.contains("line 6") && msg.contains("set slab.elastic_modulus: 5.000000e10 Pa"), "{msg}");
+    assert!(msg.contains("line 7") && msg.contains("slab.density") && msg.contains("slab.bending_stiffness"), "{msg}");
     // Over the memory the machine (here: SLABTRACK_MEMORY_GIB) allows, with the estimate.
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("big.yaml"), format!("{head3}  modes: {{}}\n")).unwrap();

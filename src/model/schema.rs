@@ -1104,6 +1104,50 @@ fn cross_check_3d(c: &CaseConfig) -> Vec<(&'static str, String)> {
         )),
         Some(_) => {}
     }
+    // One panel: the beam part's bending stiffness and mass per length are the solid
+    // section's, E b h^3 / 12 and rho b h (b the half panel's width), or the panel would change
+    // at the joints without anyone asking for it.
+    let slab = &c.track.slab;
+    // Reported at the first of the parameters involved that the case moved off its default
+    // (that is where the study file set it).
+    let defaults = CaseConfig::default();
+    let moved = |paths: &[&'static str]| -> &'static str {
+        paths
+            .iter()
+            .copied()
+            .find(|&path| find(path).is_some_and(|d| (d.get)(c) != (d.get)(&defaults)))
+            .unwrap_or(paths[0])
+    };
+    if s.bays(g.seat_spacing).is_some_and(|n| n > 0) {
+        let (b, h) = (slab.width, slab.height);
+        let ei = p.young * b * h.powi(3) / 12.0;
+        if (slab.bending_stiffness - ei).abs() > 1e-3 * ei {
+            out.push((
+                moved(&["slab.bending_stiffness", "slab.elastic_modulus", "slab.height", "slab.width"]),
+                format!(
+                    "slab.bending_stiffness {:.6e} N m^2 for the beam part, but the solid section has E b h^3 / 12 = {ei:.6e} N m^2 \
+                     (slab.elastic_modulus {:.6e} Pa, slab.width {b} m, slab.height {h} m): the panel would change \
+                     stiffness at the solid/beam joints; set slab.elastic_modulus: {:.6e} Pa, or vary the two together (zip:)",
+                    slab.bending_stiffness,
+                    p.young,
+                    12.0 * slab.bending_stiffness / (b * h.powi(3))
+                ),
+            ));
+        }
+        let m = p.density * b * h;
+        if (slab.mass_per_length - m).abs() > 1e-3 * m {
+            out.push((
+                moved(&["slab.mass_per_length", "slab.density", "slab.height", "slab.width"]),
+                format!(
+                    "slab.mass_per_length {} kg/m for the beam part, but the solid section has rho b h = {m:.4} kg/m (slab.density {} kg/m^3, \
+                     slab.width {b} m, slab.height {h} m); set slab.density: {:.4} kg/m^3, or vary the two together (zip:)",
+                    slab.mass_per_length,
+                    p.density,
+                    slab.mass_per_length / (b * h)
+                ),
+            ));
+        }
+    }
     let w = &c.track.slab.width;
     if p.rail_y - 0.5 * p.seat_width <= 0.0 || p.rail_y + 0.5 * p.seat_width >= *w {
         out.push((
