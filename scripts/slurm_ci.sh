@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The README's Slurm flow on a real single-node Slurm cluster on localhost: `study slurm`, sbatch
 # of the job array, a dependent `study collect`, tables compared with a local run; then a larger
-# study with one task cancelled mid-run: collect reports its cases not_run, only that task is
-# resubmitted, and the tables equal the local run again.
+# study with one task cancelled mid-run (or, when it finished before the cancel reached it,
+# cancelled while held): collect reports its cases not_run, only that task is resubmitted, and
+# the tables equal the local run again.
 #
 # Usage: scripts/slurm_ci.sh path/to/study-binary
 # Installs Debian's slurmctld, slurmd, slurm-client and munge if missing (as root); where they
@@ -119,32 +120,54 @@ wait_for "$jid" "$cid"
 cat "$work/smoke/slurm/collect.log"
 same_tables "$work/local-smoke" "$work/smoke"
 
-# 2. A larger study: cancel one task while it runs, collect (not_run, exit 1), resubmit that task.
+# 2. A larger study: cancel one task, collect (its cases not_run, exit 1), resubmit that task,
+# collect again (the local run's tables). First while the task runs; on a machine fast enough
+# that it finished before scancel reached it, again with the task cancelled while held
+# (pending), so that the not_run path is always exercised.
 spec="$repo/studies/foundation.yaml"
 "$study" run "$spec" --out "$work/local-foundation" --quiet
-"$study" slurm "$spec" --shards 3 --out "$work/foundation" --cpus-per-task 1 --time 10 --mem 1G > foundation.sh
-jid=$(sbatch --parsable foundation.sh)
-for _ in $(seq 120); do
-  squeue -h -j "${jid}_1" -o %T 2>/dev/null | grep -q RUNNING && break
-  sleep 0.25
-done
-scancel "${jid}_1"
-wait_for "$jid"
-set +e
-"$study" collect "$spec" --out "$work/foundation" > collect1.txt 2>&1
-code=$?
-set -e
-cat collect1.txt
-if [ "$code" -eq 0 ] && ! grep -q "not run" collect1.txt; then
-  # The task ended before scancel reached it (its cases are all cached): the cancel path was
-  # not exercised this time. Said plainly, not passed silently.
-  echo "slurm test: NOTE: task 1 finished before it could be cancelled; the not_run check did not run"
-elif [ "$code" -ne 1 ] || ! grep -q "not run" collect1.txt; then
-  echo "slurm test: collect after a cancelled task should list its cases not_run and exit 1 (exit $code)"
-  exit 1
+# Cases missing from the collected run: a non-zero count in collect's summary line
+# ("... ok (...), N failed or not run"; N = 0 when every task finished).
+missing() { grep -qE ', [1-9][0-9]* failed or not run' "$1"; }
+cancel_collect_resubmit() { # name, mode (running | held): 0 if the not_run path was exercised
+  local name=$1 mode=$2 out="$work/$1" jid jid2 code
+  "$study" slurm "$spec" --shards 3 --out "$out" --cpus-per-task 1 --time 10 --mem 1G > "$name.sh"
+  if [ "$mode" = held ]; then
+    jid=$(sbatch --parsable --hold "$name.sh")
+    scancel "${jid}_1"
+    scontrol release "${jid}_0" "${jid}_2"
+  else
+    jid=$(sbatch --parsable "$name.sh")
+    for _ in $(seq 120); do
+      squeue -h -j "${jid}_1" -o %T 2>/dev/null | grep -q RUNNING && break
+      sleep 0.25
+    done
+    scancel "${jid}_1"
+  fi
+  wait_for "$jid"
+  set +e
+  "$study" collect "$spec" --out "$out" > "$name-collect.txt" 2>&1
+  code=$?
+  set -e
+  cat "$name-collect.txt"
+  local exercised=0
+  if [ "$code" -eq 0 ] && ! missing "$name-collect.txt"; then
+    echo "slurm test: NOTE: task 1 finished before it could be cancelled ($mode)"
+    exercised=1
+  elif [ "$code" -ne 1 ] || ! missing "$name-collect.txt"; then
+    echo "slurm test: collect after a cancelled task should list its cases not_run and exit 1 (exit $code)"
+    exit 1
+  fi
+  jid2=$(sbatch --parsable --array=1 "$name.sh")
+  wait_for "$jid2"
+  "$study" collect "$spec" --out "$out"
+  same_tables "$work/local-foundation" "$out"
+  return "$exercised"
+}
+if ! cancel_collect_resubmit foundation running; then
+  cancel_collect_resubmit foundation-held held || {
+    echo "slurm test: a task cancelled while held still ran"
+    exit 1
+  }
 fi
-jid2=$(sbatch --parsable --array=1 foundation.sh)
-wait_for "$jid2"
-"$study" collect "$spec" --out "$work/foundation"
-same_tables "$work/local-foundation" "$work/foundation"
 echo "slurm test: passed"
