@@ -187,6 +187,70 @@ fn track3d_solid_section_against_2d() {
     assert!(rel(means[0], means[1]) < 1e-3, "low {} vs medium {}", means[0], means[1]);
 }
 
+/// The solid section on the other beds the 2D model has (thesis section 3.2.2: the bed under
+/// the solid's bottom face follows the same field along x as under the beams): the lumped bed
+/// (per node over its tributary area), a lognormal random bed (cov 0.3, 3 m correlation,
+/// seed 1), a soft zone (bed modulus x 0.3) over seats 58–64 across the solid, and for
+/// reference the whole bed x 0.3. The 3D track stiffness over seats 55–67 (low mesh, 10 solid
+/// bays) agrees with the 2D model's on the same bed at every seat, and each bed changes the 3D
+/// stiffness (against the uniform default bed) by what it changes the 2D one: within 0.5 % on
+/// the lumped and the random bed (measured 0.24 % and 0.44 %), within 1.5 % on the soft beds
+/// (measured 1.14 % in the zone, 0.86 % uniformly soft, both at the middle seat: on a softer
+/// bed the panel's own bending matters more, and the solid's differs from the beam's, as in
+/// the joint test). A field left off under the solid would miss the zone's 27 % by far.
+#[test]
+fn track3d_solid_section_on_lumped_zoned_and_random_beds() {
+    use slabtrack::mesh::track3d::PanelDensity;
+    use slabtrack::model::track2d::{FoundationFormulation, VariationKind, Zone};
+    let base = Track2d::default();
+    let stiffness = |track: &Track2d| {
+        let s2 = track_stiffness(&TrackModel2d::new(track).unwrap(), &StiffnessWindow::default()).unwrap();
+        let solid = SolidSection { bays: 10, density: PanelDensity::LOW };
+        let m3 = TrackModel3d::new(&Track3d { track: track.clone(), solid, ..Default::default() }).unwrap();
+        let s3 = track_stiffness(&m3, &StiffnessWindow::default()).unwrap();
+        (s2.stiffness, s3.stiffness)
+    };
+    let (u2, u3) = stiffness(&base);
+    let mut lumped = base.clone();
+    lumped.foundation.formulation = FoundationFormulation::Lumped;
+    let mut zoned = base.clone();
+    zoned.foundation.variation = VariationKind::Zones;
+    zoned.foundation.zones = vec![Zone { from: base.seat_x(58), to: base.seat_x(64), factor: 0.3 }];
+    let mut random = base.clone();
+    random.foundation.variation = VariationKind::Random;
+    random.foundation.random = slabtrack::model::track2d::RandomField { cov: 0.3, correlation_length: 3.0, seed: 1 };
+    let mut soft = base.clone();
+    soft.foundation.stiffness *= 0.3;
+    for (name, track, bound) in [
+        ("lumped", &lumped, 5e-3),
+        ("random", &random, 5e-3),
+        ("soft zone", &zoned, 0.015),
+        ("uniformly soft", &soft, 0.015),
+    ] {
+        let (k2, k3) = stiffness(track);
+        let worst = k2.iter().zip(&k3).map(|(a, b)| (b / a - 1.0).abs()).fold(0.0, f64::max);
+        // The bed's effect in each model: the stiffness on this bed over the uniform bed's.
+        let effect = k2
+            .iter()
+            .zip(&u2)
+            .zip(k3.iter().zip(&u3))
+            .map(|((a, ua), (b, ub))| ((b / ub) / (a / ua) - 1.0).abs())
+            .fold(0.0, f64::max);
+        let change = k2.iter().zip(&u2).map(|(a, ua)| (a / ua - 1.0).abs()).fold(0.0, f64::max);
+        println!(
+            "{name}: 3D against 2D within {:.3} %; the bed changes the 2D stiffness by up to {:.1} %, the 3D one by the same within {:.3} %",
+            100.0 * worst,
+            100.0 * change,
+            100.0 * effect
+        );
+        assert!(worst < bound, "{name}: {worst}");
+        assert!(effect < bound, "{name}: {effect}");
+        if name != "lumped" {
+            assert!(change > 0.05, "{name}: the field moves the stiffness ({change})");
+        }
+    }
+}
+
 /// The receptance resonances of the 3D model with 10 solid bays (low mesh): the in-phase and
 /// out-of-phase resonances over the middle seat within 2 % of the 2D model's, in frequency and
 /// magnitude (the bound). Measured: 62.51 against 63.17 Hz and 164.99 against
