@@ -22,6 +22,7 @@ use super::lanczos::Modes;
 use super::statics::StaticSolver;
 use faer::sparse::SparseColMat;
 use faer::{Mat, Side, c64};
+use std::borrow::Cow;
 
 #[derive(Debug, Clone)]
 pub struct ComplexModes {
@@ -272,7 +273,33 @@ impl ModalBasis {
         damping: &SparseColMat<usize, f64>,
         loads: &Mat<f64>,
     ) -> Result<ModalBasis> {
-        Self::with_augmentation(self.real.clone(), stiffness, mass, damping, loads)
+        Self::with_augmentation(self.eigenpairs_only()?.real.clone(), stiffness, mass, damping, loads)
+    }
+
+    /// The eigenpairs of this basis alone, with their complex modes: what an extension starts
+    /// from. A vector M-orthogonal to eigenvectors is K-orthogonal to them too (K phi =
+    /// lambda M phi), which [`ritz_extension`] and [`BorderedBasis`] rely on: the reduced
+    /// stiffness stays block diagonal. To augmentation (Ritz) vectors it is not, and an
+    /// extension of a basis that holds them would drop its stiffness coupling to them; their
+    /// place is taken by the extension's own static responses at its points.
+    pub fn eigenpairs_only(&self) -> Result<Cow<'_, ModalBasis>> {
+        if self.ritz_vectors == 0 {
+            return Ok(Cow::Borrowed(self));
+        }
+        let m = self.eigenpairs();
+        let r = &self.real;
+        let real = Modes {
+            values: r.values[..m].to_vec(),
+            vectors: r.vectors.subcols(0, m).to_owned(),
+            factorizations: r.factorizations,
+            lanczos_steps: r.lanczos_steps,
+            slices: r.slices,
+            max_residual: r.max_residual,
+            max_orthogonality_error: r.max_orthogonality_error,
+        };
+        let damping = self.damping.submatrix(0, 0, m, m).to_owned();
+        let complex = complex_modes(&real.values, &damping)?;
+        Ok(Cow::Owned(ModalBasis { real, complex, damping, ritz_vectors: 0 }))
     }
 
     /// The basis of the modes `real` extended as by [`Self::augmented`].
@@ -320,7 +347,8 @@ impl ModalBasis {
 /// (2m (n_out + q)(n_in + q) operations per frequency, against O(m^3) for the eigenproblem).
 #[derive(Debug, Clone)]
 pub struct BorderedBasis<'a> {
-    pub base: &'a ModalBasis,
+    /// The eigenpairs of the basis given ([`ModalBasis::eigenpairs_only`]).
+    pub base: Cow<'a, ModalBasis>,
     /// V (n x q).
     pub vectors: Mat<f64>,
     /// nu, the Rayleigh quotients of V.
@@ -349,6 +377,7 @@ impl<'a> BorderedBasis<'a> {
         damping: &SparseColMat<usize, f64>,
         loads: &Mat<f64>,
     ) -> Result<Self> {
+        let base = base.eigenpairs_only()?;
         let (values, vectors) = static_extension(stiffness, mass, &base.real.vectors, loads)?;
         let c12 = project_between(damping, &base.real.vectors, &vectors);
         let c22 = project(damping, &vectors);

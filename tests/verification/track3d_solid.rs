@@ -166,33 +166,49 @@ fn track3d_solid_joint_deflects_as_the_all_beam_panel() {
 
 /// The modal receptance of the 3D model with the solid section (low mesh; every real mode
 /// below 600 Hz with the static correction) against its direct receptance, rail and panel
-/// over the middle seat, 10–150 Hz: within 0.5 % of the peak magnitude, as in 2D (where the
-/// bound is 0.2 % with modes to 1500 Hz).
+/// over the middle seat and at midspan, 10–150 Hz: within 0.5 % of the peak magnitude
+/// (measured 0.12 %), as in 2D (where the bound is 0.2 % with modes to 1500 Hz); the same with
+/// the seat augmentation.
 #[test]
 fn track3d_modal_receptance_against_direct() {
     use slabtrack::analysis::modal::modal_basis;
     use slabtrack::analysis::receptance::receptance;
     use slabtrack::model::analyses::{ModalSettings, ReceptanceMethod, ReceptanceSettings};
     let m = TrackModel3d::new(&solid_track(PanelDensity::LOW)).unwrap();
-    let basis = modal_basis(&m, &ModalSettings { f_max: 600.0, ..Default::default() }).unwrap();
     let settings = ReceptanceSettings { f_min: 10.0, f_max: 150.0, f_step: 20.0, ..Default::default() };
     let direct = receptance(&m, &settings, None).unwrap();
-    let modal = receptance(
-        &m,
-        &ReceptanceSettings { method: ReceptanceMethod::Modal, ..settings.clone() },
-        Some((&basis, true)),
-    )
-    .unwrap();
-    for (d, md) in direct.iter().zip(&modal) {
-        let peak = d.value.iter().map(|z| z.norm()).fold(0.0, f64::max);
-        let worst = d.value.iter().zip(&md.value).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max) / peak;
-        println!(
-            "{:?}: modal ({} modes) against direct within {:.4} % of the peak",
-            d.response,
-            basis.eigenpairs(),
-            100.0 * worst
-        );
-        assert!(worst < 5e-3, "{:?}: {worst}", d.response);
+    // The basis as it is, and extended by the static responses to a rail force at every seat
+    // (`modes.augmentation: seats`): the static correction extends the eigenpairs alone (an
+    // extension M-orthogonal to Ritz vectors is not K-orthogonal to them, and the reduced
+    // model would lose their coupling: with them kept, 0.72 % of the peak at midspan), so both
+    // give the same receptance, to 1e-12.
+    let mut curves = Vec::new();
+    for augment_seats in [false, true] {
+        let basis = modal_basis(&m, &ModalSettings { f_max: 600.0, augment_seats, ..Default::default() }).unwrap();
+        let modal = receptance(
+            &m,
+            &ReceptanceSettings { method: ReceptanceMethod::Modal, ..settings.clone() },
+            Some((&basis, true)),
+        )
+        .unwrap();
+        for (d, md) in direct.iter().zip(&modal) {
+            let peak = d.value.iter().map(|z| z.norm()).fold(0.0, f64::max);
+            let worst = d.value.iter().zip(&md.value).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max) / peak;
+            println!(
+                "{:?}: modal ({} modes, {} Ritz vectors) against direct within {:.4} % of the peak",
+                d.response,
+                basis.eigenpairs(),
+                basis.ritz_vectors,
+                100.0 * worst
+            );
+            assert!(worst < 5e-3, "{:?}, augmented {augment_seats}: {worst}", d.response);
+        }
+        curves.push(modal);
+    }
+    for (a, b) in curves[0].iter().zip(&curves[1]) {
+        for (x, y) in a.value.iter().zip(&b.value) {
+            assert!((x - y).norm() <= 1e-12 * x.norm(), "plain {x} against augmented {y}");
+        }
     }
 }
 
