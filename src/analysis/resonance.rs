@@ -42,7 +42,10 @@
 //!
 //! **Refinement.** The sweep's sample only brackets the extremum between its neighbours; it is
 //! refined by sub-sweeps of the same receptance (same method and points) on eight frequencies
-//! (one batch of the 2D sweep's lanes) across the bracket, keeping the two intervals beside the best, until the bracket is narrower
+//! (one batch of the 2D sweep's lanes) across the bracket, keeping the two intervals beside the best (the first
+//! bracket moves by half its width, short of its old middle, at most four times, while its
+//! best point is an end: the sample was a narrow spike on the broad peak's flank), until the
+//! bracket is narrower
 //! than [`REFINE_TOLERANCE_HZ`], then by the vertex of the parabola through the last three
 //! samples of ln |H|; |H| is evaluated there. A test checks the result against a golden-section
 //! search on |H| within 1e-3 Hz.
@@ -260,12 +263,26 @@ pub fn stands_out(c: &Candidate) -> bool {
 /// of the parabola through the best and its neighbours, kept if `g` is larger there.
 pub fn refine_maximum(g: &dyn Fn(&[f64]) -> Result<Vec<f64>>, a: f64, b: f64) -> Result<(f64, f64)> {
     const POINTS: usize = 8;
+    // Moves of the first bracket when its best point is one of its ends: the sweep's sample
+    // was then higher than the curve beside it (a narrow resonance of a nearly undamped mode
+    // on the flank of the broad one, as the 3D track's lateral and torsional modes give), and
+    // the broad maximum lies beyond that end.
+    const MOVES: usize = 4;
     let (mut a, mut b) = (a, b);
+    let mut moves = 0;
     loop {
         let h = (b - a) / (POINTS - 1) as f64;
         let f: Vec<f64> = (0..POINTS).map(|k| a + h * k as f64).collect();
         let y = g(&f)?;
         let j = (0..POINTS).max_by(|&p, &q| y[p].total_cmp(&y[q])).expect("eight points");
+        if moves < MOVES && h > 0.0 && (j == 0 || j == POINTS - 1) {
+            // Half a bracket that way, one spacing short of the old middle (the spike's sample).
+            let half = 0.5 * (b - a);
+            (a, b) = if j == 0 { (a - half, a + half - h) } else { (b - half + h, b + half) };
+            moves += 1;
+            continue;
+        }
+        moves = MOVES;
         let (l, r) = (j.saturating_sub(1), (j + 1).min(POINTS - 1));
         if f[r] - f[l] >= REFINE_TOLERANCE_HZ && h > 0.0 {
             (a, b) = (f[l], f[r]);
@@ -387,6 +404,15 @@ mod tests {
         assert_eq!(best_extremum(&f, &flat, w), Err(Missing::NoneInWindow));
         assert_eq!(best_extremum(&f, &flat, Window { from_hz: 300.0, to_hz: 400.0 }), Err(Missing::OutsideSweep));
         assert_eq!(best_extremum(&f, &flat, Window { from_hz: 150.0, to_hz: 400.0 }), Err(Missing::OutsideSweep));
+    }
+
+    /// A broad maximum at 63.9 Hz, outside the bracket [64, 66] that a narrow spike sampled at
+    /// 65 Hz gave: the bracket moves down and the maximum is found to 1e-5 Hz.
+    #[test]
+    fn refinement_beyond_its_first_bracket() {
+        let g = |f: &[f64]| -> Result<Vec<f64>> { Ok(f.iter().map(|x| -((x - 63.9) / 3.0).powi(2).ln_1p()).collect()) };
+        let (f, _) = refine_maximum(&g, 64.0, 66.0).unwrap();
+        assert!((f - 63.9).abs() < 1e-5, "{f}");
     }
 
     /// The refinement finds the maximum of a smooth function to well below its tolerance.

@@ -253,8 +253,10 @@ fn track3d_solid_section_on_lumped_zoned_and_random_beds() {
 
 /// The receptance resonances of the 3D model with 10 solid bays (low mesh): the in-phase and
 /// out-of-phase resonances over the middle seat within 2 % of the 2D model's, in frequency and
-/// magnitude (the bound). Measured: 62.51 against 63.17 Hz and 164.99 against
-/// 167.30 Hz (the solid section's mass and seat elevation lower them by 1.0 and 1.4 %). The
+/// magnitude (the bound). Measured: 62.51 against 63.17 Hz and 164.03 against
+/// 167.30 Hz (the solid section's mass and seat elevation lower them by 1.0 and 2.0 %; a
+/// narrow resonance of a nearly undamped mode at 165.0 Hz on the broad peak's flank is not
+/// taken for it). The
 /// sweep here stops at 300 Hz: a direct 3D frequency (18 609 equations) costs about 1 s on two
 /// cores (the pinned–pinned resonance, rail-dominated, is in the bundled solid-length study).
 #[test]
