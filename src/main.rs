@@ -353,6 +353,15 @@ fn finish(plan: &Plan, report: &StudyReport, quiet: bool) -> ExitCode {
                 report.modal_bases
             );
         }
+        if let (Some((n, most)), Some(limit)) = (report.one_at_a_time, report.memory_limit_bytes) {
+            let gib = (1u64 << 30) as f64;
+            say!(
+                "{}: {n} case(s) run one at a time: each may need up to {:.2} GiB, too much to run several at once in the {:.2} GiB this machine or job allows",
+                plan.name,
+                most / gib,
+                limit / gib
+            );
+        }
     }
     if !report.unknown_outputs.is_empty() {
         tell!(

@@ -222,6 +222,39 @@ fn track3d_settings_are_checked_before_anything_runs() {
     assert!(run("64").status.success());
 }
 
+/// 3D cases that fit the machine's memory one by one but not side by side run one at a time:
+/// two low-mesh stiffness cases (about 0.14 GiB each by the planner's estimate) on two threads
+/// with 0.2 GiB allowed run one after the other, say so, and give the tables of a run with
+/// room for both (64 GiB, side by side, no such line).
+#[test]
+fn cases_too_large_to_run_side_by_side_run_one_at_a_time() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("m.yaml"),
+        "study: m\nmodel: track3d\nbase:\n  mesh: {preset: low}\nanalyses:\n  track_stiffness: {}\n\
+         grid:\n  pads.stiffness: [40 MN/m, 60 MN/m]\n",
+    )
+    .unwrap();
+    let run = |gib: &str, out: &str| {
+        Command::new(env!("CARGO_BIN_EXE_study"))
+            .args(["run", "m.yaml", "--out", out, "-j", "2"])
+            .env("SLABTRACK_MEMORY_GIB", gib)
+            .current_dir(dir.path())
+            .output()
+            .unwrap()
+    };
+    let tight = run("0.2", "tight");
+    assert!(tight.status.success(), "{}", text(&tight));
+    assert!(text(&tight).contains("2 case(s) run one at a time"), "{}", text(&tight));
+    let roomy = run("64", "roomy");
+    assert!(roomy.status.success(), "{}", text(&roomy));
+    assert!(!text(&roomy).contains("one at a time"), "{}", text(&roomy));
+    let table = |run: &str, name: &str| read(&dir.path().join(run).join(format!("{name}.parquet")));
+    assert!(table("tight", "track_stiffness").equals_missing(&table("roomy", "track_stiffness")));
+    let cases = |run: &str| table(run, "cases").drop("elapsed_s").unwrap();
+    assert!(cases("tight").equals_missing(&cases("roomy")));
+}
+
 /// One study with a 2D and a 3D case (thesis section 3.2.2 against 3.2.1): both run; `cases`
 /// records the model kind, the equation count (the 3D one as the model counts it from its
 /// mesh) and the solid section's nodes per bay (518 on the low preset), with the 3D-only

@@ -153,7 +153,7 @@ mod tests {
         let id = crate::study::plan::case_id(&config);
         Plan {
             name: "t".into(),
-            cases: vec![Case { index: 0, id, config, varied: vec![] }],
+            cases: vec![Case { index: 0, id, config, varied: vec![], memory_bytes: 0.0 }],
             varied_paths: vec![],
             warnings: vec![],
             design: None,

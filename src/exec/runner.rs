@@ -275,6 +275,10 @@ pub struct StudyReport {
     /// Requested sensitivity outputs that are not numeric summaries of the study (their rows
     /// in `sensitivity.parquet` say so).
     pub unknown_outputs: Vec<String>,
+    /// (count, largest estimate [bytes]) of the cases run one at a time for memory.
+    pub one_at_a_time: Option<(usize, f64)>,
+    /// The memory the machine or job allows [bytes], where known.
+    pub memory_limit_bytes: Option<f64>,
 }
 
 fn reason(cache: &Cache, case: &Case, force: bool) -> Reason {
@@ -445,9 +449,33 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
         };
         Ok(CaseResult { index: case.index, id: case.id.clone(), elapsed_s, cached: false, outcome })
     };
-    let mut results: Vec<CaseResult> = pool.install(|| selected.par_iter().map(run_one).collect::<Result<_>>())?;
+    // Cases that could not run side by side: as many at once as the pool has threads, their
+    // estimated memory would exceed what the machine or the job allows. They run one at a time
+    // first (each still with the whole pool inside), then the others side by side.
+    let threads = pool.current_num_threads() as f64;
+    let limit = crate::output::files::memory_limit().map(|b| b as f64);
+    let alone = |(case, reason): &(&Case, Reason)| {
+        *reason != Reason::Cached && limit.is_some_and(|l| case.memory_bytes * threads > l)
+    };
+    let (heavy, light): (Vec<usize>, Vec<usize>) = (0..selected.len()).partition(|&i| alone(&selected[i]));
+    let mut slots: Vec<Option<CaseResult>> = (0..selected.len()).map(|_| None).collect();
+    for &i in &heavy {
+        slots[i] = Some(pool.install(|| run_one(&selected[i]))?);
+    }
+    let side_by_side: Vec<CaseResult> =
+        pool.install(|| light.par_iter().map(|&i| run_one(&selected[i])).collect::<Result<_>>())?;
+    for (&i, result) in light.iter().zip(side_by_side) {
+        slots[i] = Some(result);
+    }
+    let mut results: Vec<CaseResult> = slots.into_iter().map(|r| r.expect("every selected case ran")).collect();
     let unknown = if opts.shard.is_none() { write_tables(plan, &mut results, opts)? } else { Vec::new() };
     let mut report = report(&results, cached, store.computed(), opts, opts.shard.is_none());
+    report.one_at_a_time =
+        heavy.iter().map(|&i| selected[i].0.memory_bytes).fold(None, |m: Option<(usize, f64)>, b| {
+            let (n, most) = m.unwrap_or((0, 0.0));
+            Some((n + 1, most.max(b)))
+        });
+    report.memory_limit_bytes = limit;
     report.unknown_outputs = unknown;
     Ok(report)
 }
@@ -497,6 +525,8 @@ fn report(results: &[CaseResult], cached: usize, modal_bases: usize, opts: &RunO
         out_dir: opts.out_dir.clone(),
         tables_written: tables,
         unknown_outputs: Vec::new(),
+        one_at_a_time: None,
+        memory_limit_bytes: None,
     }
 }
 

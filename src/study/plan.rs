@@ -23,6 +23,10 @@ pub struct Case {
     pub config: CaseConfig,
     /// The settings that vary across the study, in axis order.
     pub varied: Vec<(&'static str, Value)>,
+    /// Estimated peak memory of the case [bytes] (3D cases, from the mesh before anything is
+    /// assembled; 0 for the 2D model's, which need a few MB): the runner runs cases that could
+    /// not all fit side by side one at a time.
+    pub memory_bytes: f64,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -223,6 +227,15 @@ const SIZE_PATHS: &[&str] = &[
     "geometry.bays",
 ];
 
+/// The estimated peak memory of a 3D case [bytes]: its model, the modal basis if it needs one,
+/// and a direct receptance's complex factors, one per worker thread.
+fn memory_estimate(config: &CaseConfig, size: &Size) -> f64 {
+    let modal = config.needs_modal_basis().then_some(config.modes.f_max);
+    let direct = config.analyses.receptance.as_ref().is_some_and(|r| r.method == ReceptanceMethod::Direct);
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    size.memory_estimate(modal, direct.then_some(threads))
+}
+
 /// Why a 3D case is too large to run, from its mesh before anything is assembled: over the
 /// equation limit, or an estimated peak memory over `memory_bytes` (the machine's or the job's).
 fn too_large(config: &CaseConfig, size: &Size, memory_bytes: Option<u64>) -> Option<(&'static str, String)> {
@@ -236,7 +249,7 @@ fn too_large(config: &CaseConfig, size: &Size, memory_bytes: Option<u64>) -> Opt
     // A direct receptance factors one frequency per worker thread, at most one per core.
     let direct = config.analyses.receptance.as_ref().is_some_and(|r| r.method == ReceptanceMethod::Direct);
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let estimate = size.memory_estimate(modal, direct.then_some(threads));
+    let estimate = memory_estimate(config, size);
     let what = match (modal.is_some(), direct) {
         (true, true) => format!(" with its modal basis or a direct receptance on {threads} threads"),
         (true, false) => " with its modal basis".to_string(),
@@ -347,9 +360,11 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
         for (path, message) in schema::cross_check(&config) {
             per_case.push(SpecIssue { span: span_of(path), path: path.to_string(), message });
         }
+        let mut case_memory = 0.0;
         if config.model == ModelKind::Track3d && per_case.is_empty() {
             let key = model_canonical(&config);
             let size = *sizes.entry(key).or_insert_with(|| model3d::size(&config.track3d()));
+            case_memory = memory_estimate(&config, &size);
             if let Some((path, message)) = too_large(&config, &size, memory_bytes) {
                 let path = SIZE_PATHS.iter().copied().find(|p| given(p)).unwrap_or(path);
                 per_case.push(SpecIssue { span: span_of(path), path: path.to_string(), message });
@@ -398,7 +413,7 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
             });
         }
         by_id.entry(id.clone()).or_insert(cases.len());
-        cases.push(Case { index: cases.len(), id, config, varied });
+        cases.push(Case { index: cases.len(), id, config, varied, memory_bytes: case_memory });
     }
     // A 3D parameter in `base` is for the study's 3D cases; with none, it is a mistake.
     if !cases.iter().any(|c| c.config.model == ModelKind::Track3d) {
