@@ -192,15 +192,17 @@ fn track3d_settings_are_checked_before_anything_runs() {
         "{msg}"
     );
     assert!(msg.contains("line 11") && msg.contains("[2, 64]"), "{msg}");
-    // One panel: the beam part's EI and mass are the solid section's (E b h^3 / 12, rho b h),
-    // unless there is no solid part; the message names the value that would make them agree.
+    // One panel: a beam-part EI or mass given against the solid section's (E b h^3 / 12,
+    // rho b h) is refused, with the value that would make them agree; a case that changes the
+    // concrete alone has the beam part follow, and one without a solid part keeps its beams'.
     let msg = bad(&format!(
         "{head3}cases:\n  - {{slab.bending_stiffness: 40 MN m^2}}\n  - {{slab.height: 0.25 m}}\n  \
-         - {{solid.length: 0 m, slab.mass_per_length: 600 kg/m}}\n  - {{slab.elastic_modulus: 50 GPa, slab.bending_stiffness: 40 MN m^2}}\n"
+         - {{solid.length: 0 m, slab.mass_per_length: 600 kg/m}}\n  - {{slab.elastic_modulus: 50 GPa, slab.bending_stiffness: 40 MN m^2}}\n  \
+         - {{slab.density: 2500 kg/m^3, slab.mass_per_length: 580 kg/m}}\n"
     ));
-    assert!(msg.contains("3 problem(s)"), "{msg}");
+    assert!(msg.contains("2 problem(s)"), "{msg}");
     assert!(msg.contains("line 6") && msg.contains("set slab.elastic_modulus: 5.000000e10 Pa"), "{msg}");
-    assert!(msg.contains("line 7") && msg.contains("slab.density") && msg.contains("slab.bending_stiffness"), "{msg}");
+    assert!(msg.contains("line 10") && msg.contains("set slab.density: 2416.6667 kg/m^3"), "{msg}");
     // Over the memory the machine (here: SLABTRACK_MEMORY_GIB) allows, with the estimate.
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("big.yaml"), format!("{head3}  modes: {{}}\n")).unwrap();
@@ -220,6 +222,30 @@ fn track3d_settings_are_checked_before_anything_runs() {
         "{msg}"
     );
     assert!(run("64").status.success());
+}
+
+/// In a 3D case with a solid section the beam part follows the concrete (thesis section
+/// 3.2.2, one panel): with slab.elastic_modulus 30 and 45 GPa the beam part's bending
+/// stiffness is E b h^3 / 12 = 24 and 36 MN m^2 (1e-12), and the track is stiffer with the
+/// stiffer concrete.
+#[test]
+fn the_beam_part_follows_the_solid_concrete() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("e.yaml"),
+        "study: e\nmodel: track3d\nbase:\n  geometry: {bays: 20}\n  mesh: {elements_per_bay: 2, preset: low}\n  \
+         solid: {length: 1.3 m}\nanalyses:\n  track_stiffness: {}\ngrid:\n  slab.elastic_modulus: [30 GPa, 45 GPa]\n",
+    )
+    .unwrap();
+    let o = study(&["run", "e.yaml", "--out", "out"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let cases = read(&dir.path().join("out/cases.parquet"));
+    let column = |name: &str| -> Vec<f64> { cases.column(name).unwrap().f64().unwrap().into_no_null_iter().collect() };
+    let (ei, k) = (column("slab.bending_stiffness"), column("stiffness_mean_n_per_m"));
+    for (got, want) in ei.iter().zip([24e6, 36e6]) {
+        assert!((got - want).abs() <= 1e-12 * want, "{got} vs {want}");
+    }
+    assert!(k[1] > k[0], "{k:?}");
 }
 
 /// 3D cases that fit the machine's memory one by one but not side by side run one at a time:

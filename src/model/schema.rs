@@ -523,9 +523,19 @@ pub static PARAMS: &[ParamDef] = &[
         "distance of the rail from the track centre line (half the 1.435 m gauge)",
         panel3d.rail_y
     ),
-    real!("slab.bending_stiffness", pos(Dimension::BENDING_STIFFNESS), "EI of the slab", track.slab.bending_stiffness),
+    real!(
+        "slab.bending_stiffness",
+        pos(Dimension::BENDING_STIFFNESS),
+        "EI of the slab (3D with a solid section: E b h^3 / 12 unless set)",
+        track.slab.bending_stiffness
+    ),
     real!("slab.shear_stiffness", pos(Dimension::FORCE), "k'GA of the slab", track.slab.shear_stiffness),
-    real!("slab.mass_per_length", pos(Dimension::MASS_PER_LENGTH), "slab mass per metre", track.slab.mass_per_length),
+    real!(
+        "slab.mass_per_length",
+        pos(Dimension::MASS_PER_LENGTH),
+        "slab mass per metre (3D with a solid section: rho b h unless set)",
+        track.slab.mass_per_length
+    ),
     real!("slab.width", pos(Dimension::LENGTH), "slab width b_s; multiplies the bed modulus", track.slab.width),
     real!("slab.height", pos(Dimension::LENGTH), "slab height h_s; rotary inertia is m h^2/12", track.slab.height),
     real!(
@@ -921,6 +931,24 @@ pub fn centre_on_track(c: &mut CaseConfig, given: &dyn Fn(&str) -> bool) {
     }
 }
 
+/// One panel (thesis section 3.2.2): in a 3D case with a solid section the beam part's
+/// bending stiffness and mass per length follow the solid's, E b h^3 / 12 and rho b h (b the
+/// half panel's width), unless `given`, so that a study may vary the concrete (its modulus,
+/// density or section) and both parts move together. A given value that disagrees is refused
+/// by [`cross_check`].
+pub fn panel_follows_solid(c: &mut CaseConfig, given: &dyn Fn(&str) -> bool) {
+    if c.model != ModelKind::Track3d || !c.solid.bays(c.track.geometry.seat_spacing).is_some_and(|n| n > 0) {
+        return;
+    }
+    let (p, slab) = (&c.panel3d, &mut c.track.slab);
+    if !given("slab.bending_stiffness") {
+        slab.bending_stiffness = p.young * slab.width * slab.height.powi(3) / 12.0;
+    }
+    if !given("slab.mass_per_length") {
+        slab.mass_per_length = p.density * slab.width * slab.height;
+    }
+}
+
 pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
     let mut out = Vec::new();
     let seats = c.track.seats();
@@ -1127,7 +1155,8 @@ fn cross_check_3d(c: &CaseConfig) -> Vec<(&'static str, String)> {
                 format!(
                     "slab.bending_stiffness {:.6e} N m^2 for the beam part, but the solid section has E b h^3 / 12 = {ei:.6e} N m^2 \
                      (slab.elastic_modulus {:.6e} Pa, slab.width {b} m, slab.height {h} m): the panel would change \
-                     stiffness at the solid/beam joints; set slab.elastic_modulus: {:.6e} Pa, or vary the two together (zip:)",
+                     stiffness at the solid/beam joints; leave slab.bending_stiffness out (the beam part then follows the \
+                     solid) or set slab.elastic_modulus: {:.6e} Pa",
                     slab.bending_stiffness,
                     p.young,
                     12.0 * slab.bending_stiffness / (b * h.powi(3))
@@ -1140,7 +1169,8 @@ fn cross_check_3d(c: &CaseConfig) -> Vec<(&'static str, String)> {
                 moved(&["slab.mass_per_length", "slab.density", "slab.height", "slab.width"]),
                 format!(
                     "slab.mass_per_length {} kg/m for the beam part, but the solid section has rho b h = {m:.4} kg/m (slab.density {} kg/m^3, \
-                     slab.width {b} m, slab.height {h} m); set slab.density: {:.4} kg/m^3, or vary the two together (zip:)",
+                     slab.width {b} m, slab.height {h} m); leave slab.mass_per_length out (the beam part then follows the solid) \
+                     or set slab.density: {:.4} kg/m^3",
                     slab.mass_per_length,
                     p.density,
                     slab.mass_per_length / (b * h)

@@ -326,6 +326,7 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
         apply(&mut config, &settings);
         let given = |path: &str| settings.iter().any(|s| s.path == path) || spec.base.iter().any(|s| s.path == path);
         schema::centre_on_track(&mut config, &given);
+        schema::panel_follows_solid(&mut config, &given);
         let span_of = |path: &str| {
             settings
                 .iter()
