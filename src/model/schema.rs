@@ -937,7 +937,7 @@ pub fn centre_on_track(c: &mut CaseConfig, given: &dyn Fn(&str) -> bool) {
 /// density or section) and both parts move together. A given value that disagrees is refused
 /// by [`cross_check`].
 pub fn panel_follows_solid(c: &mut CaseConfig, given: &dyn Fn(&str) -> bool) {
-    if c.model != ModelKind::Track3d || !c.solid.bays(c.track.geometry.seat_spacing).is_some_and(|n| n > 0) {
+    if c.model != ModelKind::Track3d || c.solid.bays(c.track.geometry.seat_spacing).is_none_or(|n| n == 0) {
         return;
     }
     let (p, slab) = (&c.panel3d, &mut c.track.slab);
