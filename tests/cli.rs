@@ -1671,6 +1671,48 @@ fn an_analysis_setting_is_a_factor() {
     assert!(msg.contains("sensitivity.factors.model") && msg.contains("not a factor"), "{msg}");
 }
 
+/// The catalogue of numeric summaries (what `sensitivity.outputs` may name) against what cases
+/// write: a 2D and a 3D case with every analysis (stiffness, modes, modal receptance, modal
+/// contact with step control and slab fields) write no numeric summary the catalogue lacks;
+/// and a misspelled output is a located error before anything runs, with the nearest name.
+#[test]
+fn sensitivity_outputs_are_the_summaries_cases_write() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = "study: d\nbase:\n  geometry: {bays: 20}\n  mesh: {elements_per_bay: 2, preset: low}\n  modes: {f_max: 300 Hz}\n  \
+                vehicle: {speed: 100 km/h}\nanalyses:\n  track_stiffness: {}\n  modes: {}\n  \
+                receptance: {f_max: 200 Hz, f_step: 10 Hz, method: modal}\n  \
+                contact: {distance: 2 m, margin: 0.5 m, dt: 1e-4, output_rate: 5000 Hz, method: modal, slab_response: on, step_tolerance: 0.01}\n\
+                cases:\n  - {model: track2d}\n  - {model: track3d, solid.length: 1.3 m}\n";
+    std::fs::write(dir.path().join("d.yaml"), spec).unwrap();
+    let o = study(&["run", "d.yaml", "--out", "out"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let plan = slabtrack::study::load_str(spec, Path::new("d.yaml"), &|_| Err("no profiles".into()), None).unwrap();
+    let cases = read(&dir.path().join("out/cases.parquet"));
+    let bookkeeping = ["case_index", "elapsed_s", "model_equations", "solid_nodes_per_bay", "vtk_points", "vtk_cells"];
+    for (i, case) in plan.cases.iter().enumerate() {
+        let known = slabtrack::study::summaries::numeric(&case.config);
+        let mut written = 0;
+        for c in cases.columns() {
+            let name = c.name().as_str();
+            if matches!(c.dtype(), DataType::String)
+                || bookkeeping.contains(&name)
+                || slabtrack::model::schema::PARAMS.iter().any(|p| p.path == name)
+                || c.get(i).map_or(true, |v| v.is_null())
+            {
+                continue;
+            }
+            written += 1;
+            assert!(known.iter().any(|k| k == name), "case {i} writes `{name}`, which the catalogue lacks");
+        }
+        assert!(written > 30, "case {i}: {written} summaries");
+    }
+    let msg =
+        bad("study: t\nanalyses: {track_stiffness: {}}\nsensitivity:\n  method: oat\n  factors: [pads.stiffness]\n  \
+         outputs: [stiffness_mean_n_per_m, stifness_max_n_per_m]\n");
+    assert!(msg.contains("line 6") && msg.contains("sensitivity.outputs[1]"), "{msg}");
+    assert!(msg.contains("did you mean `stiffness_max_n_per_m`"), "{msg}");
+}
+
 /// Bad sensitivity blocks: each problem located with its path, all reported at once, before
 /// anything runs.
 #[test]

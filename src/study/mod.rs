@@ -4,6 +4,7 @@ pub mod design;
 pub mod error;
 pub mod plan;
 pub mod spec;
+pub mod summaries;
 pub mod yaml;
 
 pub use error::{Error, Result, Span, SpecIssue};

@@ -448,6 +448,28 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
             ));
         }
     }
+    // The outputs a sensitivity block names must be numeric summaries its cases write.
+    if let Some((_, sens)) = &design
+        && let Some(outputs) = &sens.outputs
+    {
+        let mut known: Vec<String> = cases.iter().flat_map(|c| super::summaries::numeric(&c.config)).collect();
+        known.sort();
+        known.dedup();
+        for (i, name) in outputs.iter().enumerate() {
+            if !known.contains(name) {
+                let hint = super::spec::suggestion(name, known.iter().map(String::as_str));
+                issues.push(SpecIssue {
+                    span: sens.output_spans.get(i).copied().unwrap_or(sens.span),
+                    path: format!("sensitivity.outputs[{i}]"),
+                    message: format!(
+                        "`{name}` is not a numeric summary of this study's analyses{hint} (they write: {})",
+                        known.join(", ")
+                    ),
+                });
+            }
+        }
+        issues.sort_by_key(|i| (i.span.line, i.span.column));
+    }
     let design = design.map(|(design, sens)| PlannedDesign {
         design,
         cases: point_case,

@@ -118,6 +118,8 @@ pub struct SensitivitySpec {
     pub seed: u64,
     /// Summary columns to analyse (default: every numeric summary).
     pub outputs: Option<Vec<String>>,
+    /// Where each of `outputs` is in the file.
+    pub output_spans: Vec<Span>,
     pub span: Span,
 }
 
@@ -132,7 +134,7 @@ struct Reader {
     issues: Vec<SpecIssue>,
 }
 
-fn suggestion<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+pub(crate) fn suggestion<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
     let best = candidates
         .into_iter()
         .map(|c| (strsim::damerau_levenshtein(word, c), c))
@@ -763,6 +765,10 @@ impl Reader {
             },
             None => Some(0),
         };
+        let output_spans: Vec<Span> = match find("outputs").map(|(_, n)| &n.kind) {
+            Some(NodeKind::List(items)) => items.iter().map(|item| item.span).collect(),
+            _ => Vec::new(),
+        };
         let outputs = match find("outputs") {
             None => Some(None),
             Some((_, n)) => match &n.kind {
@@ -860,6 +866,7 @@ impl Reader {
             samples,
             seed,
             outputs,
+            output_spans,
             span: node.span,
         })
     }
