@@ -193,8 +193,12 @@ impl TrackModel3d {
 type SectionSides = (f64, [std::collections::BTreeMap<usize, f64>; 2], [bool; 2]);
 
 /// Adds `c` times `op` to the sparse accumulator `acc`.
-fn accumulate(acc: &mut std::collections::BTreeMap<usize, f64>, op: &[(usize, f64)], c: f64) {
-    for &(eq, v) in op {
+fn accumulate<'o>(
+    acc: &mut std::collections::BTreeMap<usize, f64>,
+    op: impl IntoIterator<Item = (&'o usize, &'o f64)>,
+    c: f64,
+) {
+    for (&eq, &v) in op {
         *acc.entry(eq).or_default() += c * v;
     }
 }
@@ -229,8 +233,8 @@ impl TrackModel3d {
                 && inside(m.x[e + 1])
             {
                 let mut op = BTreeMap::new();
-                accumulate(&mut op, &self.node_operators(b)[1], -ei / le);
-                accumulate(&mut op, &self.node_operators(a)[1], ei / le);
+                accumulate(&mut op, self.node_operators(b)[1].iter().map(|(k, v)| (k, v)), -ei / le);
+                accumulate(&mut op, self.node_operators(a)[1].iter().map(|(k, v)| (k, v)), ei / le);
                 stations.push(Station::Moment(0.5 * (m.x[e] + m.x[e + 1]), op.into_iter().collect()));
             }
         }
@@ -272,7 +276,7 @@ impl TrackModel3d {
                         for (c, dof) in [Dof::Ux, Dof::Uy, Dof::Uz].into_iter().enumerate() {
                             let kij = k_e[3 * a + component][3 * j + c];
                             if kij != 0.0 {
-                                accumulate(force, m.dofs.terms(solid.ids[node], dof), kij);
+                                accumulate(force, m.dofs.terms(solid.ids[node], dof).iter().map(|(k, v)| (k, v)), kij);
                             }
                         }
                     }
@@ -293,7 +297,11 @@ impl TrackModel3d {
                         for (c, dof) in [Dof::Ux, Dof::Uy, Dof::Uz].into_iter().enumerate() {
                             let kij = k_e[3 * a][3 * j + c];
                             if kij != 0.0 {
-                                accumulate(&mut entry.1[side], m.dofs.terms(solid.ids[node], dof), arm * kij);
+                                accumulate(
+                                    &mut entry.1[side],
+                                    m.dofs.terms(solid.ids[node], dof).iter().map(|(k, v)| (k, v)),
+                                    arm * kij,
+                                );
                             }
                         }
                     }
@@ -331,7 +339,7 @@ impl TrackModel3d {
             let share = 1.0 / used.len() as f64;
             let mut op = BTreeMap::new();
             for &side in used {
-                accumulate(&mut op, &ops[side].iter().map(|(&k, &v)| (k, v)).collect::<Vec<_>>(), share);
+                accumulate(&mut op, &ops[side], share);
                 let Some(xc) = seat else { continue };
                 let sign = if side == 1 { 1.0 } else { -1.0 };
                 for (&k, lambda) in &tie_forces {
@@ -342,9 +350,8 @@ impl TrackModel3d {
                     }
                     debug_assert!((zk - z_top).abs() < 1e-6, "a seat top node");
                     let [fx, _, fz] = lambda;
-                    let pairs = |m: &BTreeMap<usize, f64>| m.iter().map(|(&k, &v)| (k, v)).collect::<Vec<_>>();
-                    accumulate(&mut op, &pairs(fx), share * sign * (zk - z_mid));
-                    accumulate(&mut op, &pairs(fz), -share * sign * (xk - xs));
+                    accumulate(&mut op, fx, share * sign * (zk - z_mid));
+                    accumulate(&mut op, fz, -share * sign * (xk - xs));
                 }
             }
             stations.push(Station::Moment(xs, op.into_iter().collect()));

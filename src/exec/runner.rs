@@ -470,11 +470,8 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
     let mut results: Vec<CaseResult> = slots.into_iter().map(|r| r.expect("every selected case ran")).collect();
     let unknown = if opts.shard.is_none() { write_tables(plan, &mut results, opts)? } else { Vec::new() };
     let mut report = report(&results, cached, store.computed(), opts, opts.shard.is_none());
-    report.one_at_a_time =
-        heavy.iter().map(|&i| selected[i].0.memory_bytes).fold(None, |m: Option<(usize, f64)>, b| {
-            let (n, most) = m.unwrap_or((0, 0.0));
-            Some((n + 1, most.max(b)))
-        });
+    report.one_at_a_time = (!heavy.is_empty())
+        .then(|| (heavy.len(), heavy.iter().map(|&i| selected[i].0.memory_bytes).fold(0.0, f64::max)));
     report.memory_limit_bytes = limit;
     report.unknown_outputs = unknown;
     Ok(report)
