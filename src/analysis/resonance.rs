@@ -44,8 +44,9 @@
 //! refined by sub-sweeps of the same receptance (same method and points) on eight frequencies
 //! (one batch of the 2D sweep's lanes) across the bracket, keeping the two intervals beside the best (the first
 //! bracket moves by half its width, short of its old middle, at most four times, while its
-//! best point is an end: the sample was a narrow spike on the broad peak's flank), until the
-//! bracket is narrower
+//! best point is an end: the sample was a narrow spike on the broad peak's flank; still at an
+//! end after that, the resonance is reported missing, `none_in_window`), until the bracket is
+//! narrower
 //! than [`REFINE_TOLERANCE_HZ`], then by the vertex of the parabola through the last three
 //! samples of ln |H|; |H| is evaluated there. A test checks the result against a golden-section
 //! search on |H| within 1e-3 Hz.
@@ -260,8 +261,10 @@ pub fn stands_out(c: &Candidate) -> bool {
 
 /// Maximum of `g` on [a, b] (module docs, refinement): sub-sweeps of eight points narrowed to the
 /// two intervals beside the best until narrower than [`REFINE_TOLERANCE_HZ`], then the vertex
-/// of the parabola through the best and its neighbours, kept if `g` is larger there.
-pub fn refine_maximum(g: &dyn Fn(&[f64]) -> Result<Vec<f64>>, a: f64, b: f64) -> Result<(f64, f64)> {
+/// of the parabola through the best and its neighbours, kept if `g` is larger there. `None`
+/// when the first bracket's best point is still one of its ends after its moves: the sample
+/// was a narrow spike on a slope, with no maximum near it.
+pub fn refine_maximum(g: &dyn Fn(&[f64]) -> Result<Vec<f64>>, a: f64, b: f64) -> Result<Option<(f64, f64)>> {
     const POINTS: usize = 8;
     // Moves of the first bracket when its best point is one of its ends: the sweep's sample
     // was then higher than the curve beside it (a narrow resonance of a nearly undamped mode
@@ -269,35 +272,39 @@ pub fn refine_maximum(g: &dyn Fn(&[f64]) -> Result<Vec<f64>>, a: f64, b: f64) ->
     // the broad maximum lies beyond that end.
     const MOVES: usize = 4;
     let (mut a, mut b) = (a, b);
-    let mut moves = 0;
+    let (mut moves, mut first) = (0, true);
     loop {
         let h = (b - a) / (POINTS - 1) as f64;
         let f: Vec<f64> = (0..POINTS).map(|k| a + h * k as f64).collect();
         let y = g(&f)?;
         let j = (0..POINTS).max_by(|&p, &q| y[p].total_cmp(&y[q])).expect("eight points");
-        if moves < MOVES && h > 0.0 && (j == 0 || j == POINTS - 1) {
+        if first && h > 0.0 && (j == 0 || j == POINTS - 1) {
+            if moves == MOVES {
+                // Still rising at an end: no maximum near the sample to refine.
+                return Ok(None);
+            }
             // Half a bracket that way, one spacing short of the old middle (the spike's sample).
             let half = 0.5 * (b - a);
             (a, b) = if j == 0 { (a - half, a + half - h) } else { (b - half + h, b + half) };
             moves += 1;
             continue;
         }
-        moves = MOVES;
+        first = false;
         let (l, r) = (j.saturating_sub(1), (j + 1).min(POINTS - 1));
         if f[r] - f[l] >= REFINE_TOLERANCE_HZ && h > 0.0 {
             (a, b) = (f[l], f[r]);
             continue;
         }
         if l == j || r == j {
-            return Ok((f[j], y[j]));
+            return Ok(Some((f[j], y[j])));
         }
         let curvature = y[l] - 2.0 * y[j] + y[r];
         if curvature >= 0.0 {
-            return Ok((f[j], y[j]));
+            return Ok(Some((f[j], y[j])));
         }
         let vertex = f[j] + (0.5 * (y[l] - y[r]) / curvature * h).clamp(-h, h);
         let yv = g(&[vertex])?[0];
-        return Ok(if yv > y[j] { (vertex, yv) } else { (f[j], y[j]) });
+        return Ok(Some(if yv > y[j] { (vertex, yv) } else { (f[j], y[j]) }));
     }
 }
 
@@ -339,7 +346,9 @@ pub fn summarize(receptance: &Receptance, curves: &[ReceptanceCurve]) -> Result<
         let g = |freqs: &[f64]| -> Result<Vec<f64>> {
             Ok(receptance.direct(index, freqs)?.into_iter().map(|h| sign * h.norm().ln()).collect())
         };
-        let (frequency, value) = refine_maximum(&g, f[c.index - 1], f[c.index + 1])?;
+        let Some((frequency, value)) = refine_maximum(&g, f[c.index - 1], f[c.index + 1])? else {
+            return Ok(Err(Missing::NoneInWindow));
+        };
         // The prominence of the refined extremum over the sampled bases.
         c.prominence += value - y[c.index];
         if !stands_out(&c) {
@@ -411,8 +420,16 @@ mod tests {
     #[test]
     fn refinement_beyond_its_first_bracket() {
         let g = |f: &[f64]| -> Result<Vec<f64>> { Ok(f.iter().map(|x| -((x - 63.9) / 3.0).powi(2).ln_1p()).collect()) };
-        let (f, _) = refine_maximum(&g, 64.0, 66.0).unwrap();
+        let (f, _) = refine_maximum(&g, 64.0, 66.0).unwrap().unwrap();
         assert!((f - 63.9).abs() < 1e-5, "{f}");
+    }
+
+    /// A narrow spike sampled at 65 Hz on a slope that keeps rising below it (no maximum
+    /// within the first bracket's moves): nothing is refined, the caller reports it missing.
+    #[test]
+    fn refinement_of_a_spike_on_a_slope_finds_nothing() {
+        let g = |f: &[f64]| -> Result<Vec<f64>> { Ok(f.iter().map(|x| -0.1 * x).collect()) };
+        assert_eq!(refine_maximum(&g, 64.0, 66.0).unwrap(), None);
     }
 
     /// The refinement finds the maximum of a smooth function to well below its tolerance.
@@ -421,7 +438,7 @@ mod tests {
         let g = |f: &[f64]| -> Result<Vec<f64>> {
             Ok(f.iter().map(|x| -((x - 63.123_456) / 3.0).powi(2).ln_1p()).collect())
         };
-        let (f, _) = refine_maximum(&g, 62.0, 64.0).unwrap();
+        let (f, _) = refine_maximum(&g, 62.0, 64.0).unwrap().unwrap();
         assert!((f - 63.123_456).abs() < 1e-5, "{f}");
     }
 }
