@@ -924,8 +924,9 @@ fn long_steps_are_accepted_by_both_integrators() {
 }
 
 /// Slab envelopes through the binary: `slab_moment` and `foundation_force` are written for both
-/// integrators, which agree on the extreme moment and foundation force within 3 %, and the
-/// foundation force peaks near the static wheel load spread over the bed (order Q per metre).
+/// integrators at the slab nodes, which agree on the extreme moment and foundation force within
+/// 3 %, and the foundation force peaks near the static wheel load spread over the bed (order Q
+/// per metre).
 #[test]
 fn slab_moment_and_foundation_force_envelopes() {
     let dir = tempfile::tempdir().unwrap();
@@ -950,9 +951,16 @@ fn slab_moment_and_foundation_force_envelopes() {
     }
     let (force, _) = pair("foundation_force_max_n_per_m");
     assert!(force > 2e4 && force < 1e5, "{force} N/m");
+    for col in
+        ["slab_moment_max_nm", "slab_moment_min_nm", "foundation_force_max_n_per_m", "foundation_pressure_max_pa"]
+    {
+        let (modal, direct) = pair(col);
+        println!("{col}: modal {modal:.1}, direct {direct:.1}");
+    }
+    // Moments at the slab nodes, as the foundation forces.
     let m = read(&dir.path().join("out/slab_moment.parquet"));
     let f = read(&dir.path().join("out/foundation_force.parquet"));
-    assert!(m.height() > 50 && f.height() == m.height() + 2, "{} {}", m.height(), f.height());
+    assert!(m.height() > 50 && f.height() == m.height(), "{} {}", m.height(), f.height());
 }
 
 /// `study compare`: a rerun of the same study is identical (exit 0); the same grid with a stiffer

@@ -224,31 +224,15 @@ impl TrackModel3d {
         let modulus = |x: f64| t.foundation.stiffness * field.at(x);
         let inside = |x: f64| x >= from - SAME && x <= to + SAME;
         let (x_start, x_end) = (m.x[solid.ends.0], m.x[solid.ends.1]);
-        let mut stations = Vec::new();
-        let ei = t.slab.bending_stiffness;
-        let le = m.element_length;
-        for e in 0..m.x.len() - 1 {
-            if let (Some(a), Some(b)) = (m.panel_nodes[e], m.panel_nodes[e + 1])
-                && inside(m.x[e])
-                && inside(m.x[e + 1])
-            {
-                let mut op = BTreeMap::new();
-                accumulate(&mut op, self.node_operators(b)[1].iter().map(|(k, v)| (k, v)), -ei / le);
-                accumulate(&mut op, self.node_operators(a)[1].iter().map(|(k, v)| (k, v)), ei / le);
-                stations.push(Station::Moment(0.5 * (m.x[e] + m.x[e + 1]), op.into_iter().collect()));
-            }
-        }
-        for (i, node) in m.panel_nodes.iter().enumerate() {
-            let x = m.x[i];
-            let at_joint = (x - x_start).abs() < SAME || (x - x_end).abs() < SAME;
-            if let Some(node) = node
-                && inside(x)
-                && !at_joint
-            {
-                let [w, _] = self.node_operators(*node);
-                stations.push(Station::Foundation(x, vec![(w, t.slab.width, modulus(x))]));
-            }
-        }
+        // The beam part as in 2D, but for the joints' nodes, whose sections are the solid's end faces.
+        let (x, bed) = self.foundation();
+        let keep = |i: usize| {
+            let at_joint = (x[i] - x_start).abs() < SAME || (x[i] - x_end).abs() < SAME;
+            inside(x[i]) && !at_joint
+        };
+        let mut stations = super::slab::line_stations(t, &x, &bed, m.element_length, keep, |i| {
+            m.panel_nodes[i].map(|node| self.node_operators(node))
+        });
         // Cross-sections at the corner planes: the moment of the elastic nodal forces K_e u of
         // the elements on each side at the section's nodes (side 1: elements beyond it).
         let key = |x: f64| (x * 1e9).round() as i64;
@@ -439,7 +423,7 @@ impl TrackModel for TrackModel3d {
         }
         let (x, bed) = self.foundation();
         Ok(SlabProbe::on_line(&self.params.track, &x, &bed, self.mesh.element_length, from, to, |i| {
-            self.node_operators(self.mesh.panel_nodes[i].expect("every panel node without a solid section"))
+            self.mesh.panel_nodes[i].map(|node| self.node_operators(node))
         }))
     }
     fn at_dof(&self, e: solve::Error) -> Error {

@@ -2,23 +2,28 @@
 //! thesis proposes as further work (section 5) for design criteria of the panel and the
 //! foundation.
 //!
-//! Sign convention: displacements positive downwards. The bending moment at an element's
-//! midpoint is M = -EI dpsi/dx, with dpsi/dx = (psi_2 - psi_1) / l exact there for the
-//! interdependent interpolation (thesis eq. 2.9), so sagging (tension at the bottom of the
-//! slab) is positive. The foundation force per length at a slab node is
-//! q = k_w f(x) b w + c_w b w' (positive pressing the ground), k_w f(x) the bed modulus used.
+//! Sign convention: displacements positive downwards, sagging (tension at the bottom of the
+//! slab) positive. On a beam line the bending moment is taken at the nodes from the end forces
+//! of the elements beside them, f_e = K_e u_e with K_e the element's stiffness and its share of
+//! the bed ([`node_moment`]): that is the moment of the free body's loads, exact for the
+//! discretisation also at a seat, where the pad force makes a kink that a value sampled at the
+//! element midpoints (M = -EI dpsi/dx) misses by the shear times half an element. The
+//! foundation force per length at a slab node is q = k_w f(x) b w + c_w b w' (positive
+//! pressing the ground), k_w f(x) the bed modulus used.
 
 use crate::assembly::PointOperator;
-use crate::assembly::track2d::bed_modulus_at_nodes;
+use crate::assembly::track2d::{Bed, bed_modulus_at_nodes, slab_element_stiffness};
+use crate::fem::timoshenko2d::Mat4;
 use crate::mesh::Dof;
 use crate::mesh::Track2dMesh;
 use crate::model::track2d::Track2d;
+use std::collections::BTreeMap;
 
 /// Where the slab fields are evaluated and how, for the slab nodes in a stretch of track.
 #[derive(Debug, Clone)]
 pub struct SlabProbe {
-    /// x of the foundation stations (nodes) and of the moment stations (element midpoints of a
-    /// beam line, cross-sections of a solid) [m], ascending.
+    /// x of the foundation stations (nodes) and of the moment stations (nodes of a beam line,
+    /// cross-sections of a solid) [m], ascending.
     pub node_x: Vec<f64>,
     pub element_x: Vec<f64>,
     /// Operators of the displacements the fields are made of.
@@ -26,22 +31,14 @@ pub struct SlabProbe {
     fields: Fields,
 }
 
-/// How the fields follow from the displacements at the operators.
+/// How the fields follow from the displacements at the operators: operators that give each
+/// moment directly (the first `element_x.len()`), then the downward displacements of bed
+/// points; each foundation station integrates its points, q = Σ_p a_p (k_p w_p + c w_p')
+/// [N/m], and its pressure is the largest k_p w_p + c w_p'.
 #[derive(Debug, Clone)]
-enum Fields {
-    /// A beam line: (w, psi) of each node interleaved; M = -EI dpsi/dx at the midpoints and
-    /// q = k b w + c b w' at the nodes.
-    Beam {
-        bending_stiffness: f64,
-        element_length: f64,
-        bed_stiffness_per_length: Vec<f64>,
-        bed_damping_per_length: f64,
-        width: f64,
-    },
-    /// Operators that give each moment directly (the first `element_x.len()`), then the
-    /// downward displacements of bed points; each foundation station integrates its points,
-    /// q = Σ_p a_p (k_p w_p + c w_p') [N/m], and its pressure is the largest k_p w_p + c w_p'.
-    Stations { stations: Vec<Vec<BedPoint>>, damping: f64 },
+struct Fields {
+    stations: Vec<Vec<BedPoint>>,
+    damping: f64,
 }
 
 /// A point of the bed: its operator (index into the probe's operators), its weight across the
@@ -67,12 +64,13 @@ impl SlabProbe {
     pub fn new(t: &Track2d, mesh: &Track2dMesh, from: f64, to: f64) -> Self {
         let bed = bed_modulus_at_nodes(t, mesh);
         Self::on_line(t, &mesh.x, &bed, mesh.element_length, from, to, |i| {
-            [Dof::Uz, Dof::Ry].map(|d| mesh.dofs.terms(mesh.slab_nodes[i], d).to_vec())
+            Some([Dof::Uz, Dof::Ry].map(|d| mesh.dofs.terms(mesh.slab_nodes[i], d).to_vec()))
         })
     }
 
     /// The nodes with from <= x <= to of a slab beam line with nodes at `x`, bed modulus `bed`
-    /// at them, and `operators(i)` = the operators of (w, psi) of node i.
+    /// at them, and `operators(i)` = the operators of (w, psi) of node i (`None` where the
+    /// line has no node: another part carries the slab there).
     pub fn on_line(
         t: &Track2d,
         x: &[f64],
@@ -80,22 +78,12 @@ impl SlabProbe {
         element_length: f64,
         from: f64,
         to: f64,
-        operators: impl Fn(usize) -> [PointOperator; 2],
+        operators: impl Fn(usize) -> Option<[PointOperator; 2]>,
     ) -> Self {
-        let nodes: Vec<usize> = (0..x.len()).filter(|&i| x[i] >= from && x[i] <= to).collect();
-        let node_x: Vec<f64> = nodes.iter().map(|&i| x[i]).collect();
-        SlabProbe {
-            element_x: node_x.windows(2).map(|p| 0.5 * (p[0] + p[1])).collect(),
-            node_x,
-            operators: nodes.iter().flat_map(|&i| operators(i)).collect(),
-            fields: Fields::Beam {
-                bending_stiffness: t.slab.bending_stiffness,
-                element_length,
-                bed_stiffness_per_length: nodes.iter().map(|&i| bed[i] * t.slab.width).collect(),
-                bed_damping_per_length: t.foundation.damping * t.slab.width,
-                width: t.slab.width,
-            },
-        }
+        Self::stations(
+            line_stations(t, x, bed, element_length, |i| x[i] >= from && x[i] <= to, operators),
+            t.foundation.damping,
+        )
     }
 
     /// A probe of moment and foundation stations given one by one (a panel of beams and a
@@ -122,7 +110,7 @@ impl SlabProbe {
             }
             list.push(station);
         }
-        SlabProbe { node_x, element_x, operators, fields: Fields::Stations { stations: list, damping } }
+        SlabProbe { node_x, element_x, operators, fields: Fields { stations: list, damping } }
     }
 
     /// The operators whose displacement and velocity [`Self::fields`] needs.
@@ -134,33 +122,87 @@ impl SlabProbe {
     /// largest foundation pressure across the width [Pa] at the foundation stations, from the
     /// displacements `u` and velocities `v` of [`Self::operators`].
     pub fn fields(&self, u: &[f64], v: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-        match &self.fields {
-            Fields::Beam {
-                bending_stiffness,
-                element_length,
-                bed_stiffness_per_length,
-                bed_damping_per_length,
-                width,
-            } => {
-                let nodes = self.node_x.len();
-                let moment = (0..nodes.saturating_sub(1))
-                    .map(|e| -bending_stiffness * (u[2 * e + 3] - u[2 * e + 1]) / element_length)
-                    .collect();
-                let force: Vec<f64> = (0..nodes)
-                    .map(|i| bed_stiffness_per_length[i] * u[2 * i] + bed_damping_per_length * v[2 * i])
-                    .collect();
-                let pressure = force.iter().map(|f| f / width).collect();
-                (moment, force, pressure)
-            }
-            Fields::Stations { stations, damping } => {
-                let moment = u[..self.element_x.len()].to_vec();
-                let at = |p: &BedPoint| p.modulus * u[p.operator] + damping * v[p.operator];
-                let force = stations.iter().map(|s| s.iter().map(|p| p.weight * at(p)).sum()).collect();
-                let pressure = stations.iter().map(|s| s.iter().map(at).fold(f64::MIN, f64::max)).collect();
-                (moment, force, pressure)
+        let Fields { stations, damping } = &self.fields;
+        let moment = u[..self.element_x.len()].to_vec();
+        let at = |p: &BedPoint| p.modulus * u[p.operator] + damping * v[p.operator];
+        let force = stations.iter().map(|s| s.iter().map(|p| p.weight * at(p)).sum()).collect();
+        let pressure = stations.iter().map(|s| s.iter().map(at).fold(f64::MIN, f64::max)).collect();
+        (moment, force, pressure)
+    }
+}
+
+/// The moment and foundation stations of the nodes i of a slab beam line (nodes at `x`, bed
+/// modulus `bed` at them) for which `keep(i)`: the moment at each node ([`node_moment`]) and
+/// the bed under it, q = b (k w + c w'). `operators(i)` gives (w, psi) of node i, `None`
+/// where the line has no node.
+pub fn line_stations(
+    t: &Track2d,
+    x: &[f64],
+    bed: &[f64],
+    element_length: f64,
+    keep: impl Fn(usize) -> bool,
+    operators: impl Fn(usize) -> Option<[PointOperator; 2]>,
+) -> Vec<Station> {
+    let beds = Bed::new(t);
+    let element = |e: usize| slab_element_stiffness(t, &beds, x[e], element_length);
+    let mut stations = Vec::new();
+    for i in (0..x.len()).filter(|&i| keep(i)) {
+        let Some([w, _]) = operators(i) else { continue };
+        if let Some(m) = node_moment(i, x.len(), &operators, &element) {
+            stations.push(Station::Moment(x[i], m));
+        }
+        stations.push(Station::Foundation(x[i], vec![(w, t.slab.width, bed[i])]));
+    }
+    stations
+}
+
+/// The bending moment at node i of a beam line of `count` nodes as an operator on the state:
+/// from the end forces f = K_e u_e of the elements beside it, in (w1, psi1, w2, psi2),
+/// M_i = f[psi1] of the element beyond the node and -f[psi2] of the element before it (for
+/// pure bending f[psi1] = -EI (psi2 - psi1) / l = -EI dpsi/dx), averaged where both exist.
+/// In statics the two agree (no moment acts on a node) and either is the moment of the loads
+/// on the free body on its side, exact for the discretisation since the interpolation holds
+/// the rigid rotation. In a run the elements' own inertia and damping loads q are left out of
+/// f: they shift the moment by about q l^2 / 12 (13 N m for 580 kg/m at 10 m/s^2 on the default
+/// 0.1625 m elements).
+/// `element(e)` is K_e of the element between nodes e and e + 1 (with the bed's share); an
+/// element exists where both its nodes do. `None` for a node without elements.
+pub fn node_moment(
+    i: usize,
+    count: usize,
+    operators: &dyn Fn(usize) -> Option<[PointOperator; 2]>,
+    element: &dyn Fn(usize) -> Mat4,
+) -> Option<PointOperator> {
+    let ends = |e: usize| -> Option<[PointOperator; 4]> {
+        let ([wa, pa], [wb, pb]) = (operators(e)?, operators(e + 1)?);
+        Some([wa, pa, wb, pb])
+    };
+    let mut sides: Vec<(usize, [PointOperator; 4], f64)> = Vec::new();
+    if i + 1 < count
+        && let Some(ops) = ends(i)
+    {
+        sides.push((1, ops, 1.0));
+    }
+    if i > 0
+        && let Some(ops) = ends(i - 1)
+    {
+        sides.push((3, ops, -1.0));
+    }
+    if sides.is_empty() {
+        return None;
+    }
+    let share = 1.0 / sides.len() as f64;
+    let mut acc: BTreeMap<usize, f64> = BTreeMap::new();
+    for (row, ops, sign) in &sides {
+        let e = if *row == 1 { i } else { i - 1 };
+        let k = element(e);
+        for (j, op) in ops.iter().enumerate() {
+            for &(eq, c) in op {
+                *acc.entry(eq).or_default() += share * sign * k[*row][j] * c;
             }
         }
     }
+    Some(acc.into_iter().collect())
 }
 
 /// Running maxima and minima of a field.

@@ -94,6 +94,24 @@ pub fn blocks(track: &Track2d, mesh: &Track2dMesh) -> Vec<Block> {
     out
 }
 
+/// One slab element's stiffness with its share of the bed, in (w1, psi1, w2, psi2): the beam's
+/// (thesis eq. 2.9) plus, for the consistent bed, ∫ k(x) N_wᵀ N_w dx over the element from
+/// `x_start` (the lumped bed acts at the nodes, not on the element). In statics the element's
+/// end forces are this times its nodal displacements.
+pub fn slab_element_stiffness(track: &Track2d, bed: &Bed, x_start: f64, length: f64) -> timoshenko2d::Mat4 {
+    let s = track.slab.section();
+    let mut k = timoshenko2d::stiffness(s.bending_stiffness, s.shear_stiffness, length);
+    if track.foundation.formulation == FoundationFormulation::Consistent {
+        let beta = timoshenko2d::shear_parameter(s.bending_stiffness, s.shear_stiffness, length);
+        let k_at = GAUSS4.0.map(|p| bed.stiffness_per_length * bed.factor.at(x_start + p * length));
+        let b = timoshenko2d::weighted_nn(beta, length, k_at, 0.0);
+        for (row, bed_row) in k.iter_mut().zip(b) {
+            row.iter_mut().zip(bed_row).for_each(|(a, b)| *a += b);
+        }
+    }
+    k
+}
+
 /// Bed modulus actually used at each slab node [N/m^3] (the output `foundation` table).
 pub fn bed_modulus_at_nodes(track: &Track2d, mesh: &Track2dMesh) -> Vec<f64> {
     let field = FactorField::new(&track.foundation, track.length());

@@ -32,7 +32,9 @@ fn static_state(model: &TrackModel2d, q: f64) -> Vec<f64> {
     (0..n).map(|i| u[(i, 0)]).collect()
 }
 
-/// The default track under the static bogie (wheels at 37.7 and 40.3 m).
+/// The default track under the static bogie (wheels at 37.7 and 40.3 m); the moments, taken
+/// at the nodes from the elements' end forces, against the free body's statics within 1e-4
+/// of the peak (measured 4e-6: Simpson's rule on the bed reaction).
 #[test]
 fn static_slab_fields_satisfy_equilibrium() {
     let t = Track2d::default();
@@ -72,6 +74,7 @@ fn static_slab_fields_satisfy_equilibrium() {
         .collect();
     let peak = moment.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let mut checked = 0;
+    let mut worst = 0.0f64;
     for (e, &x) in probe.element_x.iter().enumerate() {
         if (x - 39.0).abs() > 4.0 {
             continue;
@@ -79,14 +82,58 @@ fn static_slab_fields_satisfy_equilibrium() {
         let reaction = simpson(&|s: f64| bed(s) * (x - s), x);
         let loads: f64 = pads.iter().filter(|p| p.0 < x).map(|p| p.1 * (x - p.0)).sum();
         let statics = reaction - loads;
-        assert!((moment[e] - statics).abs() < 0.01 * peak, "x = {x}: FE {} vs statics {statics} N m", moment[e]);
+        worst = worst.max((moment[e] - statics).abs() / peak);
+        assert!((moment[e] - statics).abs() < 1e-4 * peak, "x = {x}: FE {} vs statics {statics} N m", moment[e]);
         checked += 1;
     }
     assert!(checked > 40);
+    println!("section moments against statics within {:.4} % of the peak", 100.0 * worst);
     println!(
         "peak slab moment {peak:.0} N m, foundation force max {:.0} N/m",
         force.iter().cloned().fold(0.0, f64::max)
     );
+}
+
+/// Mesh convergence of the largest slab moment (static bogie, wheels at 37.7 and 40.3 m): it
+/// lies at a seat node, where the pad force makes a kink in the moment, and with 4, 8 and 16
+/// elements per bay it agrees with the 16-element value within 0.1 % (measured 3e-5).
+/// Sampled at the element midpoints, half an element from the seat, the 4-element value
+/// would read low by the shear times l / 2 (measured 17 % low; asserted more than 5 %, to show
+/// what the nodal stations buy).
+#[test]
+fn slab_moment_peak_converges_at_the_seats() {
+    let q = Bogie::default().static_wheel_load();
+    let peak = |elements: usize| {
+        let mut t = Track2d::default();
+        t.mesh.elements_per_bay = elements;
+        let model = TrackModel2d::new(&t).unwrap();
+        let u = static_state(&model, q);
+        let probe = model.slab_probe(30.0, 48.0).unwrap();
+        let values: Vec<f64> = probe.operators().iter().map(|op| apply(op, |eq| u[eq])).collect();
+        let (moment, _, _) = probe.fields(&values, &vec![0.0; values.len()]);
+        let i = (0..moment.len()).max_by(|&a, &b| moment[a].abs().total_cmp(&moment[b].abs())).unwrap();
+        let at_seat = (1..=t.seats()).any(|s| (t.seat_x(s) - probe.element_x[i]).abs() < 1e-9);
+        assert!(at_seat, "{elements} elements per bay: peak at x = {}", probe.element_x[i]);
+        // -EI dpsi/dx at the midpoints of the elements beside the peak's node.
+        let psi = |x: f64| {
+            let node = model.mesh.x.iter().position(|&xn| (xn - x).abs() < 1e-9).unwrap();
+            model.mesh.dofs.value(&u, model.mesh.slab_nodes[node], Dof::Ry)
+        };
+        let (x, l) = (probe.element_x[i], model.mesh.element_length);
+        let ei = t.slab.bending_stiffness;
+        let midpoint = [(x - l, x), (x, x + l)].map(|(a, b)| -ei * (psi(b) - psi(a)) / l);
+        (moment[i], midpoint[0].abs().max(midpoint[1].abs()))
+    };
+    let (p4, m4) = peak(4);
+    let (p8, _) = peak(8);
+    let (p16, _) = peak(16);
+    println!(
+        "largest slab moment: {p4:.1} / {p8:.1} / {p16:.1} N m with 4 / 8 / 16 elements per bay; 4 at midpoints {m4:.1}"
+    );
+    for p in [p4, p8] {
+        assert!(rel(p, p16) < 1e-3, "{p} vs {p16}");
+    }
+    assert!(m4.abs() < 0.95 * p16.abs(), "midpoint {m4} vs {p16}");
 }
 
 /// The modal integrator's slab state (complex modes plus residual flexibility) at walking speed

@@ -44,12 +44,16 @@ fn solid_track(density: PanelDensity) -> Track3d {
 /// (-EI dpsi/dx) and in the solid (the section's nodal forces), equals the moment of the
 /// external forces on the free body beyond it, M(s) = ∫_s^L q (x - s) dx - Σ_i P_i (x_i - s)
 /// over the pads beyond s, P_i = k (w_rail - w_panel) (within 2 % of the peak moment, the
-/// trapezoidal rule's error on the bed's moment: measured 1.50 % in 2D, 1.27 % in 3D, where
+/// trapezoidal rule's error on the bed's moment: measured 0.87 % in 2D, 1.27 % in 3D, where
 /// the sections through the seats, whose moment includes the share of the seat top's rigid
 /// tie, are among them); the 3D peak is at the loaded seat's centre, where the pad force
-/// enters; the solid's moments at the mid-spans beside the load agree with the 2D slab's
-/// within 12 % (measured 9.3 %) and its foundation force under the load within 5 % (measured
-/// 3.4 %).
+/// enters; the solid's moments at the load and at the mid-spans beside it exceed the 2D
+/// beam's by less than 15 % (measured 7.9 % and 12.4 %), and its foundation force under the
+/// load agrees within 5 % (measured 3.4 %). The moment difference is the panel's, not an error
+/// of either: both moments hold the statics above, and the 3D one is not the Poisson effect
+/// (nu = 0 changes it by 0.1 %) nor the seats (lower seats raise it: with 2 mm seats, 12.5 %
+/// and 19.6 %). The half panel is a plate 1.2 m wide loaded at 0.72 m from the centre line,
+/// whose bed reaction is not spread along x as a beam's is.
 #[test]
 fn track3d_slab_fields_with_solid_section_against_statics_and_2d() {
     let track = Track2d::default();
@@ -106,10 +110,10 @@ fn track3d_slab_fields_with_solid_section_against_statics_and_2d() {
         let i = x.iter().position(|&xi| xi >= xq - 1e-9).unwrap().max(1);
         v[i - 1] + (v[i] - v[i - 1]) * (xq - x[i - 1]) / (x[i] - x[i - 1])
     };
-    for d in [-0.325, 0.325] {
+    for d in [-0.325, 0.0, 0.325] {
         let (a, b) = (at(&p2.element_x, &mo2, mid + d), at(&p3.element_x, &mo3, mid + d));
-        println!("mid-span at {d:+} m: moment 2D {a:.5e}, 3D {b:.5e} N m");
-        assert!(rel(b, a) < 0.12, "{b} vs {a}");
+        println!("at {d:+} m from the load: moment 2D {a:.5e}, 3D {b:.5e} N m ({:+.2} %)", 100.0 * (b / a - 1.0));
+        assert!(b > a && rel(b, a) < 0.15, "{b} vs {a}");
     }
     let (q2_mid, q3_mid) = (at(&p2.node_x, &q2, mid), at(&p3.node_x, &q3, mid));
     println!("under the load: force 2D {q2_mid:.5e}, 3D {q3_mid:.5e} N/m");
