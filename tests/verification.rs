@@ -29,3 +29,5 @@ mod track2d_properties;
 mod track3d_beams;
 #[path = "verification/track3d_solid.rs"]
 mod track3d_solid;
+#[path = "verification/wheelsets.rs"]
+mod wheelsets;

@@ -22,13 +22,12 @@ impl std::fmt::Display for State {
 
 #[derive(Debug, Clone, thiserror::Error)]
 pub enum Error {
-    /// Newton's method for the two Hertz contact forces of one step did not converge.
+    /// Newton's method for the Hertz contact forces of one step did not converge.
     #[error(
-        "the contact force iteration did not converge at t = {t_s:.6} s: {iterations} Newton iterations, residual {residual_n:.3e} N before the last (forces {:.1} N and {:.1} N)",
-        forces_n[0],
-        forces_n[1]
+        "the contact force iteration did not converge at t = {t_s:.6} s: {iterations} Newton iterations, residual {residual_n:.3e} N before the last (forces {})",
+        newtons(forces_n)
     )]
-    ContactNotConverged { t_s: f64, iterations: usize, residual_n: f64, forces_n: [f64; 2] },
+    ContactNotConverged { t_s: f64, iterations: usize, residual_n: f64, forces_n: Vec<f64> },
 
     #[error("non-finite result in the contact run at t = {t_s:.6} s ({state})")]
     NonFinite { t_s: f64, state: State },
@@ -45,6 +44,16 @@ pub enum Error {
 
     #[error(transparent)]
     Solve(#[from] crate::solve::Error),
+}
+
+/// "83385.0 N and 83385.0 N", "1.0 N, 2.0 N and 3.0 N".
+fn newtons(forces: &[f64]) -> String {
+    let parts: Vec<String> = forces.iter().map(|f| format!("{f:.1} N")).collect();
+    match parts.split_last() {
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} and {last}", rest.join(", ")),
+        None => "none".into(),
+    }
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;

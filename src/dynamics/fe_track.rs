@@ -17,8 +17,8 @@ pub struct FeTrack<'a> {
     stepper: LinearStepper<'a>,
     /// Of the current step: force-free prediction, unit-force responses, contact operators.
     prediction: Mat<f64>,
-    ops: [PointOperator; 2],
-    x: [f64; 2],
+    ops: Vec<PointOperator>,
+    x: Vec<f64>,
 }
 
 impl<'a> FeTrack<'a> {
@@ -26,15 +26,15 @@ impl<'a> FeTrack<'a> {
     pub fn new(model: &'a dyn TrackModel, dt: f64, alpha: f64) -> Result<Self> {
         let s = model.system();
         let stepper = LinearStepper::new(&s.stiffness, &s.damping, &s.mass, dt, alpha).map_err(|e| model.at_dof(e))?;
-        Ok(FeTrack { model, stepper, prediction: Mat::zeros(s.n(), 3), ops: [Vec::new(), Vec::new()], x: [0.0; 2] })
+        Ok(FeTrack { model, stepper, prediction: Mat::zeros(s.n(), 1), ops: Vec::new(), x: Vec::new() })
     }
 
-    fn operators(&self, x: &[f64; 2]) -> Result<[PointOperator; 2]> {
-        Ok([self.model.point(Line::Rail, x[0])?, self.model.point(Line::Rail, x[1])?])
+    fn operators(&self, x: &[f64]) -> Result<Vec<PointOperator>> {
+        x.iter().map(|&x| Ok(self.model.point(Line::Rail, x)?)).collect()
     }
 
     /// The load vector of contact forces `f` at the current contact points.
-    fn load(&self, f: &[f64; 2]) -> Vec<f64> {
+    fn load(&self, f: &[f64]) -> Vec<f64> {
         let mut load = vec![0.0; self.model.system().n()];
         for (op, fi) in self.ops.iter().zip(f) {
             for &(eq, c) in op {
@@ -43,38 +43,44 @@ impl<'a> FeTrack<'a> {
         }
         load
     }
+
+    /// Σ c u over each contact operator of the committed state.
+    fn at_contacts(&self, u: &[f64]) -> Vec<f64> {
+        self.ops.iter().map(|op| apply(op, |eq| u[eq])).collect()
+    }
 }
 
 impl TrackStep for FeTrack<'_> {
-    fn equilibrium(&mut self, x: &[f64; 2], loads: &[f64; 2]) -> Result<[f64; 2]> {
+    fn equilibrium(&mut self, x: &[f64], loads: &[f64]) -> Result<Vec<f64>> {
         self.ops = self.operators(x)?;
-        self.x = *x;
+        self.x = x.to_vec();
         let load = self.load(loads);
         let n = load.len();
         let u = StaticSolver::new(&self.model.system().stiffness)?.solve(&Mat::from_fn(n, 1, |i, _| load[i]));
         let u: Vec<f64> = (0..n).map(|i| u[(i, 0)]).collect();
-        let w = [apply(&self.ops[0], |eq| u[eq]), apply(&self.ops[1], |eq| u[eq])];
+        let w = self.at_contacts(&u);
         self.stepper.start_static(u, load);
         Ok(w)
     }
 
-    fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])> {
+    fn predict(&mut self, x: &[f64]) -> Result<(Vec<f64>, Mat<f64>)> {
         self.ops = self.operators(x)?;
-        self.x = *x;
+        self.x = x.to_vec();
         self.prediction = self.stepper.predict(&unit_loads(self.model.system().n(), &self.ops));
         let p = &self.prediction;
-        let w0 = [apply(&self.ops[0], |eq| p[(eq, 0)]), apply(&self.ops[1], |eq| p[(eq, 0)])];
-        let g = std::array::from_fn(|i| std::array::from_fn(|j| apply(&self.ops[i], |eq| p[(eq, j + 1)])));
+        let w0 = self.ops.iter().map(|op| apply(op, |eq| p[(eq, 0)])).collect();
+        let g = Mat::from_fn(x.len(), x.len(), |i, j| apply(&self.ops[i], |eq| p[(eq, j + 1)]));
         Ok((w0, g))
     }
 
-    fn commit(&mut self, f: &[f64; 2]) -> [f64; 2] {
+    fn commit(&mut self, f: &[f64]) -> Vec<f64> {
         let p = &self.prediction;
-        let u_new: Vec<f64> = (0..p.nrows()).map(|i| p[(i, 0)] + f[0] * p[(i, 1)] + f[1] * p[(i, 2)]).collect();
+        let u_new: Vec<f64> = (0..p.nrows())
+            .map(|i| p[(i, 0)] + f.iter().enumerate().map(|(j, fj)| fj * p[(i, j + 1)]).sum::<f64>())
+            .collect();
         let load = self.load(f);
         self.stepper.commit(&u_new, load);
-        let u = &self.stepper.u;
-        [apply(&self.ops[0], |eq| u[eq]), apply(&self.ops[1], |eq| u[eq])]
+        self.at_contacts(&self.stepper.u)
     }
 
     fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>) {
@@ -86,12 +92,15 @@ impl TrackStep for FeTrack<'_> {
         self.stepper.energy()
     }
 
-    fn contact_slope(&self) -> [f64; 2] {
+    fn contact_slope(&self) -> Vec<f64> {
         let u = &self.stepper.u;
-        std::array::from_fn(|i| {
-            let op = self.model.slope(Line::Rail, self.x[i]).expect("the contact point is on the track");
-            apply(&op, |eq| u[eq])
-        })
+        self.x
+            .iter()
+            .map(|&x| {
+                let op = self.model.slope(Line::Rail, x).expect("the contact point is on the track");
+                apply(&op, |eq| u[eq])
+            })
+            .collect()
     }
 }
 

@@ -1,4 +1,5 @@
-//! Vertical vehicle–track interaction in the time domain: the bogie by Newmark integration
+//! Vertical vehicle–track interaction in the time domain: the vehicle (any [`Vehicle`], the
+//! bogie of Table 3.2 by default) by Newmark integration
 //! (average acceleration, gamma = 1/2, beta = 1/4) in physical coordinates, the track behind
 //! [`TrackStep`] (direct FE integration or modal superposition), coupled through nonlinear Hertz contact (thesis sections 2.3, 3.3.2). This is
 //! the independent check for the modal (DIFF) integrator; it is exact in the linear parts and
@@ -12,32 +13,35 @@
 
 use super::contact;
 use super::error::{Error, Result, State};
-use super::vehicle::Bogie;
+use super::vehicle::Vehicle;
 use crate::assembly::PointOperator;
 use crate::solve::newmark::Newmark;
+use faer::Mat;
 
 /// What the coupled integrator needs from a track: at each step, the rail deflection under
 /// each wheel if no contact force acted (w0) and the flexibility G_ij = dw_i / dF_j of the
-/// effective (Newmark) system; then, once the forces are known, the state update.
+/// effective (Newmark) system; then, once the forces are known, the state update. There is one
+/// contact per wheelset of the vehicle, as many as the slices passed hold.
 pub trait TrackStep {
     /// Static rail deflection under the wheels for static wheel loads `loads` at `x`; sets the
     /// track's initial state to that equilibrium.
-    fn equilibrium(&mut self, x: &[f64; 2], loads: &[f64; 2]) -> Result<[f64; 2]>;
-    /// Prepares the step to contact positions `x`: returns (w0, G).
-    fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])>;
+    fn equilibrium(&mut self, x: &[f64], loads: &[f64]) -> Result<Vec<f64>>;
+    /// Prepares the step to contact positions `x`: returns (w0, G), G square of the contacts.
+    fn predict(&mut self, x: &[f64]) -> Result<(Vec<f64>, Mat<f64>)>;
     /// Completes the step with contact forces `f`; returns the rail deflections under the wheels.
-    fn commit(&mut self, f: &[f64; 2]) -> [f64; 2];
+    fn commit(&mut self, f: &[f64]) -> Vec<f64>;
     /// Displacement and velocity Σ c_i u_i of each operator in the committed state.
     fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>);
     /// Kinetic plus strain energy of the track's inertial part in the committed state [J]
     /// (massless parts, the residual flexibility and the local compliance, excluded).
     fn energy(&self) -> f64;
     /// Slope dw/dx of the rail under each wheel in the committed state, of the same part.
-    fn contact_slope(&self) -> [f64; 2];
+    fn contact_slope(&self) -> Vec<f64>;
     /// The massless compliance between the contact points in the committed state (residual
     /// flexibility, local deflection): their deflection is R F, their energy F R F / 2.
-    fn massless_compliance(&self) -> [[f64; 2]; 2] {
-        [[0.0; 2]; 2]
+    /// `None` when there is none.
+    fn massless_compliance(&self) -> Option<Mat<f64>> {
+        None
     }
 }
 
@@ -49,23 +53,23 @@ pub trait TrackStep {
 pub struct LocalDeflection<'a, T> {
     pub inner: T,
     pub compliance: Box<dyn Fn(f64) -> f64 + 'a>,
-    current: [f64; 2],
+    current: Vec<f64>,
 }
 
 impl<'a, T> LocalDeflection<'a, T> {
     pub fn new(inner: T, compliance: Box<dyn Fn(f64) -> f64 + 'a>) -> Self {
-        LocalDeflection { inner, compliance, current: [0.0; 2] }
+        LocalDeflection { inner, compliance, current: Vec::new() }
     }
 }
 
 impl<T: TrackStep + ?Sized> TrackStep for Box<T> {
-    fn equilibrium(&mut self, x: &[f64; 2], loads: &[f64; 2]) -> Result<[f64; 2]> {
+    fn equilibrium(&mut self, x: &[f64], loads: &[f64]) -> Result<Vec<f64>> {
         (**self).equilibrium(x, loads)
     }
-    fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])> {
+    fn predict(&mut self, x: &[f64]) -> Result<(Vec<f64>, Mat<f64>)> {
         (**self).predict(x)
     }
-    fn commit(&mut self, f: &[f64; 2]) -> [f64; 2] {
+    fn commit(&mut self, f: &[f64]) -> Vec<f64> {
         (**self).commit(f)
     }
     fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>) {
@@ -74,31 +78,31 @@ impl<T: TrackStep + ?Sized> TrackStep for Box<T> {
     fn energy(&self) -> f64 {
         (**self).energy()
     }
-    fn contact_slope(&self) -> [f64; 2] {
+    fn contact_slope(&self) -> Vec<f64> {
         (**self).contact_slope()
     }
-    fn massless_compliance(&self) -> [[f64; 2]; 2] {
+    fn massless_compliance(&self) -> Option<Mat<f64>> {
         (**self).massless_compliance()
     }
 }
 
 impl<T: TrackStep> TrackStep for LocalDeflection<'_, T> {
-    fn equilibrium(&mut self, x: &[f64; 2], loads: &[f64; 2]) -> Result<[f64; 2]> {
+    fn equilibrium(&mut self, x: &[f64], loads: &[f64]) -> Result<Vec<f64>> {
         let w = self.inner.equilibrium(x, loads)?;
-        self.current = [(self.compliance)(x[0]), (self.compliance)(x[1])];
-        Ok(std::array::from_fn(|i| w[i] + self.current[i] * loads[i]))
+        self.current = x.iter().map(|&x| (self.compliance)(x)).collect();
+        Ok(w.iter().zip(&self.current).zip(loads).map(|((w, c), f)| w + c * f).collect())
     }
-    fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])> {
+    fn predict(&mut self, x: &[f64]) -> Result<(Vec<f64>, Mat<f64>)> {
         let (w0, mut g) = self.inner.predict(x)?;
-        self.current = [(self.compliance)(x[0]), (self.compliance)(x[1])];
-        for i in 0..2 {
-            g[i][i] += self.current[i];
+        self.current = x.iter().map(|&x| (self.compliance)(x)).collect();
+        for (i, c) in self.current.iter().enumerate() {
+            g[(i, i)] += c;
         }
         Ok((w0, g))
     }
-    fn commit(&mut self, f: &[f64; 2]) -> [f64; 2] {
+    fn commit(&mut self, f: &[f64]) -> Vec<f64> {
         let w = self.inner.commit(f);
-        std::array::from_fn(|i| w[i] + self.current[i] * f[i])
+        w.iter().zip(&self.current).zip(f).map(|((w, c), f)| w + c * f).collect()
     }
     /// The local deflection stays inside the loaded rail element.
     fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>) {
@@ -108,30 +112,35 @@ impl<T: TrackStep> TrackStep for LocalDeflection<'_, T> {
     fn energy(&self) -> f64 {
         self.inner.energy()
     }
-    fn contact_slope(&self) -> [f64; 2] {
+    fn contact_slope(&self) -> Vec<f64> {
         self.inner.contact_slope()
     }
-    fn massless_compliance(&self) -> [[f64; 2]; 2] {
-        let mut r = self.inner.massless_compliance();
-        for i in 0..2 {
-            r[i][i] += self.current[i];
+    fn massless_compliance(&self) -> Option<Mat<f64>> {
+        let n = self.current.len();
+        let mut r = self.inner.massless_compliance().unwrap_or_else(|| Mat::zeros(n, n));
+        for (i, c) in self.current.iter().enumerate() {
+            r[(i, i)] += c;
         }
-        r
+        Some(r)
     }
 }
 
 /// A rigid rail: no deflection (for checking the vehicle and contact alone).
-pub struct RigidTrack;
+#[derive(Debug, Default)]
+pub struct RigidTrack {
+    contacts: usize,
+}
 
 impl TrackStep for RigidTrack {
-    fn equilibrium(&mut self, _: &[f64; 2], _: &[f64; 2]) -> Result<[f64; 2]> {
-        Ok([0.0; 2])
+    fn equilibrium(&mut self, x: &[f64], _: &[f64]) -> Result<Vec<f64>> {
+        self.contacts = x.len();
+        Ok(vec![0.0; x.len()])
     }
-    fn predict(&mut self, _: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])> {
-        Ok(([0.0; 2], [[0.0; 2]; 2]))
+    fn predict(&mut self, x: &[f64]) -> Result<(Vec<f64>, Mat<f64>)> {
+        Ok((vec![0.0; x.len()], Mat::zeros(x.len(), x.len())))
     }
-    fn commit(&mut self, _: &[f64; 2]) -> [f64; 2] {
-        [0.0; 2]
+    fn commit(&mut self, f: &[f64]) -> Vec<f64> {
+        vec![0.0; f.len()]
     }
     fn state(&self, ops: &[PointOperator]) -> (Vec<f64>, Vec<f64>) {
         (vec![0.0; ops.len()], vec![0.0; ops.len()])
@@ -139,8 +148,8 @@ impl TrackStep for RigidTrack {
     fn energy(&self) -> f64 {
         0.0
     }
-    fn contact_slope(&self) -> [f64; 2] {
-        [0.0; 2]
+    fn contact_slope(&self) -> Vec<f64> {
+        vec![0.0; self.contacts]
     }
 }
 
@@ -148,22 +157,23 @@ impl TrackStep for RigidTrack {
 #[derive(Debug, Clone)]
 pub struct RunSettings {
     pub speed: f64,
-    /// x of the bogie centre at t = 0 [m]; wheelset 1 leads at + l_b / 2.
+    /// x of the vehicle's reference point at t = 0 [m] (the bogie's centre; wheelset 1 leads at
+    /// + l_b / 2).
     pub start: f64,
     pub distance: f64,
     pub dt: f64,
     pub hertz_constant: f64,
 }
 
-/// Time histories, one sample per step (t = 0 first), per wheelset.
+/// Time histories, one sample per step (t = 0 first), per wheelset (outer index).
 #[derive(Debug, Clone, Default)]
 pub struct History {
     pub t: Vec<f64>,
-    pub x: [Vec<f64>; 2],
-    pub force: [Vec<f64>; 2],
-    pub wheel: [Vec<f64>; 2],
-    pub rail: [Vec<f64>; 2],
-    pub irregularity: [Vec<f64>; 2],
+    pub x: Vec<Vec<f64>>,
+    pub force: Vec<Vec<f64>>,
+    pub wheel: Vec<Vec<f64>>,
+    pub rail: Vec<Vec<f64>>,
+    pub irregularity: Vec<Vec<f64>>,
     /// The energy balance of the run ([`EnergyAudit`]).
     pub energy: EnergyAudit,
 }
@@ -227,38 +237,42 @@ impl History {
             let sum: f64 = steps.iter().map(|&k| (self.force[w][k] - finer.force[w][2 * k]).powi(2)).sum();
             (sum / steps.len().max(1) as f64).sqrt()
         };
-        rms(0).max(rms(1))
+        (0..self.force.len()).map(rms).fold(0.0, f64::max)
     }
 }
 
-/// 4x4 solve by Gaussian elimination with partial pivoting (the bogie's effective matrix).
-fn solve4(a: &[[f64; 4]; 4], b: &[f64; 4]) -> [f64; 4] {
-    let mut m = *a;
-    let mut x = *b;
-    for k in 0..4 {
-        let p = (k..4).max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs())).unwrap_or(k);
-        m.swap(k, p);
-        x.swap(k, p);
-        for i in k + 1..4 {
-            let f = m[i][k] / m[k][k];
-            for j in k..4 {
-                m[i][j] -= f * m[k][j];
+/// Solves A x = b (A square, small: the vehicle's effective matrix, the contacts' Newton
+/// matrix) by Gaussian elimination with partial pivoting.
+fn solve_dense(a: &Mat<f64>, b: &[f64]) -> Vec<f64> {
+    let n = b.len();
+    let mut m = a.clone();
+    let mut x = b.to_vec();
+    for k in 0..n {
+        let p = (k..n).max_by(|&i, &j| m[(i, k)].abs().total_cmp(&m[(j, k)].abs())).unwrap_or(k);
+        if p != k {
+            for j in 0..n {
+                let t = m[(k, j)];
+                m[(k, j)] = m[(p, j)];
+                m[(p, j)] = t;
+            }
+            x.swap(k, p);
+        }
+        for i in k + 1..n {
+            let f = m[(i, k)] / m[(k, k)];
+            for j in k..n {
+                m[(i, j)] -= f * m[(k, j)];
             }
             x[i] -= f * x[k];
         }
     }
-    for k in (0..4).rev() {
-        x[k] = (x[k] - (k + 1..4).map(|j| m[k][j] * x[j]).sum::<f64>()) / m[k][k];
+    for k in (0..n).rev() {
+        x[k] = (x[k] - (k + 1..n).map(|j| m[(k, j)] * x[j]).sum::<f64>()) / m[(k, k)];
     }
     x
 }
 
-fn mul4(a: &[[f64; 4]; 4], x: &[f64]) -> [f64; 4] {
-    let mut y = [0.0; 4];
-    for i in 0..4 {
-        y[i] = (0..4).map(|j| a[i][j] * x[j]).sum();
-    }
-    y
+fn mul(a: &Mat<f64>, x: &[f64]) -> Vec<f64> {
+    (0..a.nrows()).map(|i| (0..a.ncols()).map(|j| a[(i, j)] * x[j]).sum()).collect()
 }
 
 /// Newton iterations of the contact forces of one step.
@@ -267,39 +281,38 @@ const CONTACT_ITERATIONS: usize = 50;
 /// The last iterate of a contact-force iteration that did not converge: its forces and the
 /// largest residual of the iterate before them [N].
 struct Unconverged {
-    forces_n: [f64; 2],
+    forces_n: Vec<f64>,
     residual_n: f64,
 }
 
 /// Contact forces F solving F_i = C_H max(z0_i - Σ H_ij F_j - w0_i - Σ G_ij F_j + r_i, 0)^1.5
-/// by Newton's method from `guess` (the previous step's forces).
+/// by Newton's method from `guess` (the previous step's forces), one per wheelset.
 fn contact_forces(
     c_h: f64,
-    z0: [f64; 2],
-    h: [[f64; 2]; 2],
-    w0: [f64; 2],
-    g: [[f64; 2]; 2],
-    r: [f64; 2],
-    guess: [f64; 2],
-) -> std::result::Result<[f64; 2], Unconverged> {
-    let mut f = guess;
+    z0: &[f64],
+    h: &Mat<f64>,
+    w0: &[f64],
+    g: &Mat<f64>,
+    r: &[f64],
+    guess: &[f64],
+) -> std::result::Result<Vec<f64>, Unconverged> {
+    let n = guess.len();
+    let mut f = guess.to_vec();
     let mut residual = f64::INFINITY;
     for _ in 0..CONTACT_ITERATIONS {
-        let delta: [f64; 2] =
-            std::array::from_fn(|i| z0[i] - w0[i] + r[i] - (0..2).map(|j| (h[i][j] + g[i][j]) * f[j]).sum::<f64>());
-        let res: [f64; 2] = std::array::from_fn(|i| f[i] - contact::force(c_h, delta[i]));
-        let scale = f[0].abs().max(f[1].abs()).max(1.0);
-        residual = res[0].abs().max(res[1].abs());
+        let delta: Vec<f64> = (0..n)
+            .map(|i| z0[i] - w0[i] + r[i] - (0..n).map(|j| (h[(i, j)] + g[(i, j)]) * f[j]).sum::<f64>())
+            .collect();
+        let res: Vec<f64> = (0..n).map(|i| f[i] - contact::force(c_h, delta[i])).collect();
+        let scale = f.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        residual = res.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         if residual < 1e-10 * scale {
             return Ok(f);
         }
-        let slope: [f64; 2] = std::array::from_fn(|i| if delta[i] > 0.0 { 1.5 * c_h * delta[i].sqrt() } else { 0.0 });
-        let j: [[f64; 2]; 2] = std::array::from_fn(|i| {
-            std::array::from_fn(|k| f64::from(u8::from(i == k)) + slope[i] * (h[i][k] + g[i][k]))
-        });
-        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-        let step = [(j[1][1] * res[0] - j[0][1] * res[1]) / det, (j[0][0] * res[1] - j[1][0] * res[0]) / det];
-        for i in 0..2 {
+        let slope: Vec<f64> = delta.iter().map(|&d| if d > 0.0 { 1.5 * c_h * d.sqrt() } else { 0.0 }).collect();
+        let j = Mat::<f64>::from_fn(n, n, |i, k| f64::from(u8::from(i == k)) + slope[i] * (h[(i, k)] + g[(i, k)]));
+        let step = solve_dense(&j, &res);
+        for i in 0..n {
             // A force cannot become tensile: a negative iterate means contact is lost.
             f[i] = (f[i] - step[i]).max(0.0);
         }
@@ -307,14 +320,14 @@ fn contact_forces(
     Err(Unconverged { forces_n: f, residual_n: residual })
 }
 
-/// Runs the bogie over `track` with rail irregularity `r(x)`.
+/// Runs the vehicle over `track` with rail irregularity `r(x)`.
 pub fn run(
     track: &mut dyn TrackStep,
-    bogie: &Bogie,
+    vehicle: &dyn Vehicle,
     s: &RunSettings,
     irregularity: &dyn Fn(f64) -> f64,
 ) -> Result<History> {
-    run_with_wheels(track, bogie, s, irregularity, &|_, _| 0.0, &mut |_, _| {})
+    run_with_wheels(track, vehicle, s, irregularity, &|_, _| 0.0, &mut |_, _| {})
 }
 
 /// As [`run`], with wheel irregularities too: `wheel(i, rolled)` is the depth [m] of the tread
@@ -323,47 +336,60 @@ pub fn run(
 /// called after every step with its time and the track (for fields beyond the contact points).
 pub fn run_with_wheels(
     track: &mut dyn TrackStep,
-    bogie: &Bogie,
+    vehicle: &dyn Vehicle,
     s: &RunSettings,
     rail: &dyn Fn(f64) -> f64,
     wheel: &dyn Fn(usize, f64) -> f64,
     observe: &mut dyn FnMut(f64, &dyn TrackStep),
 ) -> Result<History> {
     let irregularity = |i: usize, x: f64, t: f64| rail(x) - wheel(i, s.speed * t);
-    let half = 0.5 * bogie.wheelset_spacing;
-    let xs = |t: f64| [s.start + half + s.speed * t, s.start - half + s.speed * t];
-    let q = bogie.static_wheel_load();
-    // Static equilibrium: each wheel carries Q (the bogie is statically determinate).
+    let offsets = vehicle.wheelset_offsets();
+    let nw = offsets.len();
+    let xs = |t: f64| -> Vec<f64> { offsets.iter().map(|o| s.start + o + s.speed * t).collect() };
+    let loads = vehicle.static_wheel_loads();
+    // Static equilibrium: each wheel carries its static load.
     let x0 = xs(0.0);
-    let w = track.equilibrium(&x0, &[q, q])?;
-    let delta0 = contact::static_compression(s.hertz_constant, q);
-    let mut z = [0.0; 4];
-    for i in 0..2 {
-        z[i] = w[i] - irregularity(i, x0[i], 0.0) + delta0;
+    let w = track.equilibrium(&x0, &loads)?;
+    let delta0: Vec<f64> = loads.iter().map(|&q| contact::static_compression(s.hertz_constant, q)).collect();
+    let (kv, cv, mv) = (vehicle.stiffness(), vehicle.damping(), vehicle.mass());
+    let nd = kv.nrows();
+    let fext = vehicle.external_forces();
+    let mut z = vec![0.0; nd];
+    for i in 0..nw {
+        z[i] = w[i] - irregularity(i, x0[i], 0.0) + delta0[i];
     }
-    let (kv, cv, mv) = (bogie.stiffness(), bogie.damping(), bogie.mass());
-    let fext = bogie.external_forces();
-    // Frame: rows 2, 3 of K z = f_ext with the wheelsets at their static positions.
-    let (b2, b3) = (fext[2] - kv[2][0] * z[0] - kv[2][1] * z[1], fext[3] - kv[3][0] * z[0] - kv[3][1] * z[1]);
-    let det = kv[2][2] * kv[3][3] - kv[2][3] * kv[3][2];
-    z[2] = (kv[3][3] * b2 - kv[2][3] * b3) / det;
-    z[3] = (kv[2][2] * b3 - kv[3][2] * b2) / det;
-    let (mut zv, mut za) = ([0.0; 4], [0.0; 4]);
+    // The other DOFs: their rows of K z = f_ext with the wheelsets at their static positions.
+    let others = nd - nw;
+    let k_rest = Mat::<f64>::from_fn(others, others, |i, j| kv[(nw + i, nw + j)]);
+    let b_rest: Vec<f64> =
+        (0..others).map(|i| fext[nw + i] - (0..nw).map(|j| kv[(nw + i, j)] * z[j]).sum::<f64>()).collect();
+    z[nw..].copy_from_slice(&solve_dense(&k_rest, &b_rest));
+    let (mut zv, mut za) = (vec![0.0; nd], vec![0.0; nd]);
     let nm = Newmark::average_acceleration(s.dt);
-    let keff: [[f64; 4]; 4] =
-        std::array::from_fn(|i| std::array::from_fn(|j| kv[i][j] + nm.a0 * mv[i][j] + nm.a1 * cv[i][j]));
-    // Wheel flexibility of the bogie's effective system: H_ij = (K_eff⁻¹)_ij for the wheel DOFs.
-    let h: [[f64; 2]; 2] = {
-        let c0 = solve4(&keff, &[1.0, 0.0, 0.0, 0.0]);
-        let c1 = solve4(&keff, &[0.0, 1.0, 0.0, 0.0]);
-        [[c0[0], c1[0]], [c0[1], c1[1]]]
-    };
+    let keff = Mat::<f64>::from_fn(nd, nd, |i, j| kv[(i, j)] + nm.a0 * mv[(i, j)] + nm.a1 * cv[(i, j)]);
+    // Wheel flexibility of the vehicle's effective system: H_ij = (K_eff⁻¹)_ij for the wheel DOFs.
+    let columns: Vec<Vec<f64>> = (0..nw)
+        .map(|j| {
+            let mut e = vec![0.0; nd];
+            e[j] = 1.0;
+            solve_dense(&keff, &e)
+        })
+        .collect();
+    let h = Mat::<f64>::from_fn(nw, nw, |i, j| columns[j][i]);
     let steps = (s.distance / (s.speed * s.dt)).round() as usize;
-    let mut out = History::default();
-    let mut f = [q, q];
-    let record = |out: &mut History, t: f64, x: [f64; 2], f: [f64; 2], z: &[f64; 4], w: [f64; 2]| {
+    let per_wheel = || vec![Vec::with_capacity(steps + 1); nw];
+    let mut out = History {
+        x: per_wheel(),
+        force: per_wheel(),
+        wheel: per_wheel(),
+        rail: per_wheel(),
+        irregularity: per_wheel(),
+        ..Default::default()
+    };
+    let mut f = loads.clone();
+    let record = |out: &mut History, t: f64, x: &[f64], f: &[f64], z: &[f64], w: &[f64]| {
         out.t.push(t);
-        for i in 0..2 {
+        for i in 0..nw {
             out.x[i].push(x[i]);
             out.force[i].push(f[i]);
             out.wheel[i].push(z[i]);
@@ -371,30 +397,31 @@ pub fn run_with_wheels(
             out.irregularity[i].push(irregularity(i, x[i], t));
         }
     };
-    record(&mut out, 0.0, x0, f, &z, w);
+    record(&mut out, 0.0, &x0, &f, &z, &w);
     // The energy balance (EnergyAudit).
-    let vehicle_energy = |z: &[f64; 4], zv: &[f64; 4]| {
-        let (kz, mz) = (mul4(&kv, z), mul4(&mv, zv));
-        (0..4).map(|i| 0.5 * zv[i] * mz[i] + 0.5 * z[i] * kz[i] - fext[i] * z[i]).sum::<f64>()
+    let vehicle_energy = |z: &[f64], zv: &[f64]| {
+        let (kz, mz) = (mul(&kv, z), mul(&mv, zv));
+        (0..nd).map(|i| 0.5 * zv[i] * mz[i] + 0.5 * z[i] * kz[i] - fext[i] * z[i]).sum::<f64>()
     };
-    let quadratic = |r: &[[f64; 2]; 2], f: &[f64; 2]| {
-        0.5 * (0..2).map(|i| (0..2).map(|j| f[i] * r[i][j] * f[j]).sum::<f64>()).sum::<f64>()
+    let quadratic = |r: &Option<Mat<f64>>, f: &[f64]| match r {
+        Some(r) => 0.5 * (0..nw).map(|i| (0..nw).map(|j| f[i] * r[(i, j)] * f[j]).sum::<f64>()).sum::<f64>(),
+        None => 0.0,
     };
-    let contact_energy = |f: &[f64; 2], r: &[[f64; 2]; 2]| -> f64 {
+    let contact_energy = |f: &[f64], r: &Option<Mat<f64>>| -> f64 {
         let hertz: f64 =
             f.iter().map(|&fi| if fi > 0.0 { 0.4 * fi * (fi / s.hertz_constant).powf(2.0 / 3.0) } else { 0.0 }).sum();
         hertz + quadratic(r, f)
     };
-    let total_energy = |z: &[f64; 4], zv: &[f64; 4], f: &[f64; 2], track: &dyn TrackStep| {
+    let total_energy = |z: &[f64], zv: &[f64], f: &[f64], track: &dyn TrackStep| {
         vehicle_energy(z, zv) + contact_energy(f, &track.massless_compliance()) + track.energy()
     };
     let e0 = total_energy(&z, &zv, &f, &*track);
-    out.energy.static_j = (0..2).map(|i| q * (w[i] + delta0)).sum();
+    out.energy.static_j = (0..nw).map(|i| loads[i] * (w[i] + delta0[i])).sum();
     let mut work = 0.0;
-    let mut prev_r: [f64; 2] = std::array::from_fn(|i| out.irregularity[i][0]);
+    let mut prev_r: Vec<f64> = (0..nw).map(|i| out.irregularity[i][0]).collect();
     let mut prev_slope = track.contact_slope();
     let mut prev_compliance = track.massless_compliance();
-    let mut prev_f = f;
+    let mut prev_f = f.clone();
     let audit = |out: &mut History, t: f64, e: f64, work: f64| -> Result<()> {
         let created = e - e0 - work;
         if created > out.energy.created_max_j {
@@ -419,12 +446,12 @@ pub fn run_with_wheels(
         let t = n as f64 * s.dt;
         let x = xs(t);
         let (hm, hc) = nm.history(&z, &zv, &za);
-        let (mh, ch) = (mul4(&mv, &hm), mul4(&cv, &hc));
-        let rhs: [f64; 4] = std::array::from_fn(|i| fext[i] + mh[i] + ch[i]);
-        let z0 = solve4(&keff, &rhs);
+        let (mh, ch) = (mul(&mv, &hm), mul(&cv, &hc));
+        let rhs: Vec<f64> = (0..nd).map(|i| fext[i] + mh[i] + ch[i]).collect();
+        let z0 = solve_dense(&keff, &rhs);
         let (w0, g) = track.predict(&x)?;
-        let r = [irregularity(0, x[0], t), irregularity(1, x[1], t)];
-        f = contact_forces(s.hertz_constant, [z0[0], z0[1]], h, w0, g, r, f).map_err(|u| {
+        let r: Vec<f64> = (0..nw).map(|i| irregularity(i, x[i], t)).collect();
+        f = contact_forces(s.hertz_constant, &z0[..nw], &h, &w0, &g, &r, &f).map_err(|u| {
             Error::ContactNotConverged {
                 t_s: t,
                 iterations: CONTACT_ITERATIONS,
@@ -432,8 +459,10 @@ pub fn run_with_wheels(
                 forces_n: u.forces_n,
             }
         })?;
-        let corr0 = solve4(&keff, &[f[0], f[1], 0.0, 0.0]);
-        let z_new: [f64; 4] = std::array::from_fn(|i| z0[i] - corr0[i]);
+        let mut wheel_forces = vec![0.0; nd];
+        wheel_forces[..nw].copy_from_slice(&f);
+        let corr0 = solve_dense(&keff, &wheel_forces);
+        let z_new: Vec<f64> = (0..nd).map(|i| z0[i] - corr0[i]).collect();
         nm.update(&z_new, &mut z, &mut zv, &mut za);
         let w = track.commit(&f);
         let finite = |v: &[f64]| v.iter().all(|v| v.is_finite());
@@ -444,11 +473,11 @@ pub fn run_with_wheels(
                 return Err(Error::NonFinite { t_s: t, state });
             }
         }
-        record(&mut out, t, x, f, &z, w);
+        record(&mut out, t, &x, &f, &z, &w);
         let (slope, compliance) = (track.contact_slope(), track.massless_compliance());
-        let mean: [f64; 2] = std::array::from_fn(|i| 0.5 * (prev_f[i] + f[i]));
+        let mean: Vec<f64> = (0..nw).map(|i| 0.5 * (prev_f[i] + f[i])).collect();
         let mut dw = 0.0;
-        for i in 0..2 {
+        for i in 0..nw {
             let r = out.irregularity[i][n];
             dw += mean[i] * (r - prev_r[i]) - 0.5 * s.dt * s.speed * (prev_f[i] * prev_slope[i] + f[i] * slope[i]);
             prev_r[i] = r;
@@ -456,7 +485,7 @@ pub fn run_with_wheels(
         dw -= quadratic(&compliance, &mean) - quadratic(&prev_compliance, &mean);
         work += dw;
         out.energy.throughput_j += dw.abs();
-        (prev_slope, prev_compliance, prev_f) = (slope, compliance, f);
+        (prev_slope, prev_compliance, prev_f) = (slope, compliance, f.clone());
         if n % AUDIT_EVERY == 0 || n == steps {
             audit(&mut out, t, total_energy(&z, &zv, &f, &*track), work)?;
         }
@@ -468,6 +497,7 @@ pub fn run_with_wheels(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dynamics::vehicle::Bogie;
 
     /// A wheel (mass m on the linearised Hertz spring k_H, held by a soft damped suspension to a
     /// very heavy frame) on a rigid rail with a small harmonic irregularity r = R sin(2 pi x / L):
@@ -492,7 +522,7 @@ mod tests {
         let (speed, wavelength, amp) = (30.0, 0.3, 1e-6);
         let s = RunSettings { speed, start: 0.0, distance: 6.0, dt: 1e-5, hertz_constant: c_h };
         let r = |x: f64| amp * (std::f64::consts::TAU * x / wavelength).sin();
-        let h = run(&mut RigidTrack, &b, &s, &r).unwrap();
+        let h = run(&mut RigidTrack::default(), &b, &s, &r).unwrap();
         let w = std::f64::consts::TAU * speed / wavelength;
         let k = k_h + b.suspension_stiffness;
         let denom = faer::c64::new(k - b.wheelset_mass * w * w, b.suspension_damping * w);
@@ -510,7 +540,7 @@ mod tests {
     fn smooth_rigid_rail_keeps_static_load() {
         let b = Bogie::default();
         let s = RunSettings { speed: 70.0, start: 0.0, distance: 5.0, dt: 5e-5, hertz_constant: 93e9 };
-        let h = run(&mut RigidTrack, &b, &s, &|_| 0.0).unwrap();
+        let h = run(&mut RigidTrack::default(), &b, &s, &|_| 0.0).unwrap();
         let q = b.static_wheel_load();
         for i in 0..2 {
             assert!(h.force[i].iter().all(|f| (f - q).abs() < 1e-6 * q));

@@ -127,19 +127,21 @@ pub struct ModalTrack<'a> {
     /// e^{lambda h} and the weights of the start and end forces, per mode.
     propagator: Vec<(c64, c64, c64)>,
     q: Vec<c64>,
-    /// Force terms of the previous step end: b_n(x_i(t)) and F_i(t).
-    b_prev: [Vec<c64>; 2],
-    f_prev: [f64; 2],
+    /// Force terms of the previous step end: b_n(x_i(t)) and F_i(t), per contact.
+    b_prev: Vec<Vec<c64>>,
+    f_prev: Vec<f64>,
     /// Of the current step.
     q_free: Vec<c64>,
-    b_new: [Vec<c64>; 2],
-    ops: [PointOperator; 2],
+    b_new: Vec<Vec<c64>>,
+    ops: Vec<PointOperator>,
     /// Contact operators of the committed state.
-    ops_prev: [PointOperator; 2],
-    c_new: [Vec<c64>; 2],
-    contact_residual: [[f64; 2]; 2],
+    ops_prev: Vec<PointOperator>,
+    c_new: Vec<Vec<c64>>,
+    /// Residual flexibility between the contacts (contacts x contacts; empty without the static
+    /// correction).
+    contact_residual: Mat<f64>,
     /// The contact points of the current step.
-    x: [f64; 2],
+    x: Vec<f64>,
     /// The operators last asked for by [`TrackStep::state`], their modal rows c_n and their rows
     /// of the residual flexibility.
     state_rows: std::cell::RefCell<StateRows>,
@@ -256,15 +258,15 @@ impl<'a> ModalTrack<'a> {
             inv_a,
             propagator,
             q: vec![c64::new(0.0, 0.0); nm],
-            b_prev: [Vec::new(), Vec::new()],
-            f_prev: [0.0; 2],
+            b_prev: Vec::new(),
+            f_prev: Vec::new(),
             q_free: Vec::new(),
-            b_new: [Vec::new(), Vec::new()],
-            ops: [Vec::new(), Vec::new()],
-            ops_prev: [Vec::new(), Vec::new()],
-            c_new: [Vec::new(), Vec::new()],
-            contact_residual: [[0.0; 2]; 2],
-            x: [0.0; 2],
+            b_new: Vec::new(),
+            ops: Vec::new(),
+            ops_prev: Vec::new(),
+            c_new: Vec::new(),
+            contact_residual: Mat::zeros(0, 0),
+            x: Vec::new(),
             state_rows: Default::default(),
         })
     }
@@ -298,20 +300,36 @@ impl<'a> ModalTrack<'a> {
         c
     }
 
-    /// Residual flexibility between the two contact points.
-    fn residual(&self, ops: &[PointOperator; 2]) -> [[f64; 2]; 2] {
-        let Some(residual) = &self.residual else { return [[0.0; 2]; 2] };
-        std::array::from_fn(|i| {
-            std::array::from_fn(|j| {
-                let mut r = 0.0;
-                for &(a, ca) in &ops[i] {
-                    for &(b, cb) in &ops[j] {
-                        r += ca * cb * residual.between_rail(a, b);
-                    }
+    /// Residual flexibility between the contact points (zero without the static correction).
+    fn residual(&self, ops: &[PointOperator]) -> Mat<f64> {
+        let n = ops.len();
+        let Some(residual) = &self.residual else { return Mat::zeros(n, n) };
+        Mat::from_fn(n, n, |i, j| {
+            let mut r = 0.0;
+            for &(a, ca) in &ops[i] {
+                for &(b, cb) in &ops[j] {
+                    r += ca * cb * residual.between_rail(a, b);
                 }
-                r
-            })
+            }
+            r
         })
+    }
+
+    /// Σ_i b_n(x_i) F_i for mode k over the contacts.
+    fn forcing(b: &[Vec<c64>], f: &[f64], k: usize) -> c64 {
+        b.iter().zip(f).map(|(b, &f)| b[k] * f).sum()
+    }
+
+    /// The modal part of the deflection under each contact plus the residual flexibility's
+    /// response R f.
+    fn contact_deflections(&self, c: &[Vec<c64>], q: &[c64], r: &Mat<f64>, f: &[f64]) -> Vec<f64> {
+        (0..c.len())
+            .map(|i| Self::deflection(&c[i], q) + f.iter().enumerate().map(|(j, fj)| r[(i, j)] * fj).sum::<f64>())
+            .collect()
+    }
+
+    fn operators(&self, x: &[f64]) -> Result<Vec<PointOperator>> {
+        x.iter().map(|&x| Ok(self.model.point(Line::Rail, x)?)).collect()
     }
 
     fn deflection(c: &[c64], q: &[c64]) -> f64 {
@@ -321,69 +339,57 @@ impl<'a> ModalTrack<'a> {
     /// q_n' = lambda_n q_n + Σ_i b_n(x_i) F_i in the committed state.
     fn rate(&self) -> Vec<c64> {
         let lambda = &self.lambda;
-        (0..self.q.len())
-            .map(|k| lambda[k] * self.q[k] + self.b_prev[0][k] * self.f_prev[0] + self.b_prev[1][k] * self.f_prev[1])
-            .collect()
+        (0..self.q.len()).map(|k| lambda[k] * self.q[k] + Self::forcing(&self.b_prev, &self.f_prev, k)).collect()
     }
 }
 
 impl TrackStep for ModalTrack<'_> {
-    fn equilibrium(&mut self, x: &[f64; 2], loads: &[f64; 2]) -> Result<[f64; 2]> {
-        let ops = [self.model.point(Line::Rail, x[0])?, self.model.point(Line::Rail, x[1])?];
-        let (c0, b0) = self.point(&ops[0]);
-        let (c1, b1) = self.point(&ops[1]);
+    fn equilibrium(&mut self, x: &[f64], loads: &[f64]) -> Result<Vec<f64>> {
+        let ops = self.operators(x)?;
+        let (c, b): (Vec<_>, Vec<_>) = ops.iter().map(|op| self.point(op)).unzip();
         let lambda = &self.lambda;
-        self.q = (0..lambda.len()).map(|k| -(b0[k] * loads[0] + b1[k] * loads[1]) / lambda[k]).collect();
+        self.q = (0..lambda.len()).map(|k| -Self::forcing(&b, loads, k) / lambda[k]).collect();
         let r = self.residual(&ops);
+        let w = self.contact_deflections(&c, &self.q, &r, loads);
         self.contact_residual = r;
-        self.x = *x;
-        let w = [
-            Self::deflection(&c0, &self.q) + r[0][0] * loads[0] + r[0][1] * loads[1],
-            Self::deflection(&c1, &self.q) + r[1][0] * loads[0] + r[1][1] * loads[1],
-        ];
-        self.b_prev = [b0, b1];
-        self.f_prev = *loads;
+        self.x = x.to_vec();
+        self.b_prev = b;
+        self.f_prev = loads.to_vec();
         self.ops_prev = ops;
-        self.c_new = [c0, c1];
+        self.c_new = c;
         Ok(w)
     }
 
-    fn predict(&mut self, x: &[f64; 2]) -> Result<([f64; 2], [[f64; 2]; 2])> {
-        self.ops = [self.model.point(Line::Rail, x[0])?, self.model.point(Line::Rail, x[1])?];
-        self.x = *x;
-        let (c0, b0) = self.point(&self.ops[0]);
-        let (c1, b1) = self.point(&self.ops[1]);
+    fn predict(&mut self, x: &[f64]) -> Result<(Vec<f64>, Mat<f64>)> {
+        self.ops = self.operators(x)?;
+        self.x = x.to_vec();
+        let (c, b): (Vec<_>, Vec<_>) = self.ops.iter().map(|op| self.point(op)).unzip();
         self.q_free = (0..self.q.len())
             .map(|k| {
                 let (e, p0, _) = self.propagator[k];
-                e * self.q[k] + p0 * (self.b_prev[0][k] * self.f_prev[0] + self.b_prev[1][k] * self.f_prev[1])
+                e * self.q[k] + p0 * Self::forcing(&self.b_prev, &self.f_prev, k)
             })
             .collect();
         self.contact_residual = self.residual(&self.ops);
-        let c = [c0, c1];
-        let b = [b0, b1];
-        let w0 = [Self::deflection(&c[0], &self.q_free), Self::deflection(&c[1], &self.q_free)];
-        let g = std::array::from_fn(|i| {
-            std::array::from_fn(|j| {
-                let modal: f64 = (0..self.q.len()).map(|k| (c[i][k] * self.propagator[k].2 * b[j][k]).re).sum();
-                modal + self.contact_residual[i][j]
-            })
+        let w0 = c.iter().map(|c| Self::deflection(c, &self.q_free)).collect();
+        let g = Mat::from_fn(x.len(), x.len(), |i, j| {
+            let modal: f64 = (0..self.q.len()).map(|k| (c[i][k] * self.propagator[k].2 * b[j][k]).re).sum();
+            modal + self.contact_residual[(i, j)]
         });
         self.c_new = c;
         self.b_new = b;
         Ok((w0, g))
     }
 
-    fn commit(&mut self, f: &[f64; 2]) -> [f64; 2] {
+    fn commit(&mut self, f: &[f64]) -> Vec<f64> {
         for k in 0..self.q.len() {
             let p1 = self.propagator[k].2;
-            self.q[k] = self.q_free[k] + p1 * (self.b_new[0][k] * f[0] + self.b_new[1][k] * f[1]);
+            self.q[k] = self.q_free[k] + p1 * Self::forcing(&self.b_new, f, k);
         }
         self.b_prev = std::mem::take(&mut self.b_new);
-        self.f_prev = *f;
+        self.f_prev = f.to_vec();
         self.ops_prev = std::mem::take(&mut self.ops);
-        let r = self.contact_residual;
-        std::array::from_fn(|i| Self::deflection(&self.c_new[i], &self.q) + r[i][0] * f[0] + r[i][1] * f[1])
+        self.contact_deflections(&self.c_new, &self.q, &self.contact_residual, f)
     }
 
     /// Modal part Re Σ_n c_n q_n (velocity Re Σ_n c_n q_n', q_n' = lambda_n q_n + b_n F) plus the
@@ -404,7 +410,7 @@ impl TrackStep for ModalTrack<'_> {
         for (i, c) in rows.1.iter().enumerate() {
             let mut residual = 0.0;
             if let Some(r) = &self.residual {
-                for (contact, f) in self.ops_prev.iter().zip(self.f_prev) {
+                for (contact, f) in self.ops_prev.iter().zip(&self.f_prev) {
                     for &(b, cb) in contact {
                         residual += cb * f * rows.2[i][r.column[b]];
                     }
@@ -431,15 +437,18 @@ impl TrackStep for ModalTrack<'_> {
         (0..eta.nrows()).map(|j| 0.5 * (eta[(j, 1)] * eta[(j, 1)] + values[j] * eta[(j, 0)] * eta[(j, 0)])).sum()
     }
 
-    fn contact_slope(&self) -> [f64; 2] {
-        std::array::from_fn(|i| {
-            let op = self.model.slope(Line::Rail, self.x[i]).expect("the contact point is on the track");
-            Self::deflection(&self.row(&op), &self.q)
-        })
+    fn contact_slope(&self) -> Vec<f64> {
+        self.x
+            .iter()
+            .map(|&x| {
+                let op = self.model.slope(Line::Rail, x).expect("the contact point is on the track");
+                Self::deflection(&self.row(&op), &self.q)
+            })
+            .collect()
     }
 
-    fn massless_compliance(&self) -> [[f64; 2]; 2] {
-        self.contact_residual
+    fn massless_compliance(&self) -> Option<Mat<f64>> {
+        self.residual.as_ref().map(|_| self.contact_residual.clone())
     }
 }
 

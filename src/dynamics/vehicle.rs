@@ -4,8 +4,36 @@
 //! share of the load is a constant force on the frame. x is along the track, wheelset 1 leads.
 
 pub use crate::model::vehicle::Bogie;
+use faer::Mat;
 
 pub type Mat4 = [[f64; 4]; 4];
+
+/// A vehicle for the coupled integrator ([`super::interaction`]): a linear system
+/// M z'' + C z' + K z = f_ext - Σ_i F_i e_i in its own DOFs z (vertical, positive downwards),
+/// whose first `wheelsets()` DOFs are the wheelsets, each in contact with the rail through a
+/// Hertz spring; F_i are the contact forces. Any number of wheelsets: nothing downstream
+/// assumes two.
+pub trait Vehicle {
+    /// x of each wheelset relative to the vehicle's reference point [m], along the direction
+    /// of travel (the leading wheelset first).
+    fn wheelset_offsets(&self) -> Vec<f64>;
+    /// Mass, stiffness and damping matrices over all DOFs, the wheelsets first.
+    fn mass(&self) -> Mat<f64>;
+    fn stiffness(&self) -> Mat<f64>;
+    fn damping(&self) -> Mat<f64>;
+    /// Constant external forces on the DOFs (gravity, car-body loads) [N].
+    fn external_forces(&self) -> Vec<f64>;
+    /// The static load of each wheel on the rail [N] (their sum balances `external_forces`).
+    fn static_wheel_loads(&self) -> Vec<f64>;
+    /// Number of wheelsets.
+    fn wheelsets(&self) -> usize {
+        self.wheelset_offsets().len()
+    }
+}
+
+fn to_mat(m: &Mat4) -> Mat<f64> {
+    Mat::from_fn(4, 4, |i, j| m[i][j])
+}
 
 impl Bogie {
     /// Constant car-body force on the frame [N], chosen so that each wheel carries the static
@@ -15,7 +43,7 @@ impl Bogie {
     }
 
     /// Mass matrix for (z1, z2, zf, thf).
-    pub fn mass(&self) -> Mat4 {
+    pub fn mass4(&self) -> Mat4 {
         let mut m = [[0.0; 4]; 4];
         m[0][0] = self.wheelset_mass;
         m[1][1] = self.wheelset_mass;
@@ -46,17 +74,98 @@ impl Bogie {
         m
     }
 
-    pub fn stiffness(&self) -> Mat4 {
+    pub fn stiffness4(&self) -> Mat4 {
         self.suspension(self.suspension_stiffness)
     }
-    pub fn damping(&self) -> Mat4 {
+    pub fn damping4(&self) -> Mat4 {
         self.suspension(self.suspension_damping)
     }
 
     /// External forces on (z1, z2, zf, thf), z positive downwards: gravity and the body force.
-    pub fn external_forces(&self) -> [f64; 4] {
+    pub fn external_forces4(&self) -> [f64; 4] {
         let g = self.gravity;
         [self.wheelset_mass * g, self.wheelset_mass * g, self.frame_mass * g + self.body_force(), 0.0]
+    }
+}
+
+/// The bogie of Table 3.2: DOFs (z1, z2, zf, thf), wheelsets at ±l_b/2 from the frame centre.
+impl Vehicle for Bogie {
+    fn wheelset_offsets(&self) -> Vec<f64> {
+        vec![0.5 * self.wheelset_spacing, -0.5 * self.wheelset_spacing]
+    }
+    fn mass(&self) -> Mat<f64> {
+        to_mat(&self.mass4())
+    }
+    fn stiffness(&self) -> Mat<f64> {
+        to_mat(&self.stiffness4())
+    }
+    fn damping(&self) -> Mat<f64> {
+        to_mat(&self.damping4())
+    }
+    fn external_forces(&self) -> Vec<f64> {
+        self.external_forces4().to_vec()
+    }
+    fn static_wheel_loads(&self) -> Vec<f64> {
+        vec![self.static_wheel_load(); 2]
+    }
+}
+
+/// Several bogies in a row that share no spring, each carrying its own car-body load: the two
+/// bogies of a car, or the adjacent bogies of two coupled cars, with the car bodies' share as
+/// constant forces. `centres` are the bogie centres relative to the vehicle's reference point
+/// (leading first). DOFs: the wheelsets of all bogies in order, then each bogie's (zf, thf).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bogies {
+    pub bogies: Vec<Bogie>,
+    pub centres: Vec<f64>,
+}
+
+impl Bogies {
+    /// The index in the whole vehicle of DOF `k` of bogie `b` (k as in [`Bogie::mass4`]).
+    fn dof(&self, b: usize, k: usize) -> usize {
+        if k < 2 { 2 * b + k } else { 2 * self.bogies.len() + 2 * b + (k - 2) }
+    }
+
+    fn assemble(&self, part: impl Fn(&Bogie) -> Mat4) -> Mat<f64> {
+        let n = 4 * self.bogies.len();
+        let mut m = Mat::zeros(n, n);
+        for (b, bogie) in self.bogies.iter().enumerate() {
+            let p = part(bogie);
+            for i in 0..4 {
+                for j in 0..4 {
+                    m[(self.dof(b, i), self.dof(b, j))] += p[i][j];
+                }
+            }
+        }
+        m
+    }
+}
+
+impl Vehicle for Bogies {
+    fn wheelset_offsets(&self) -> Vec<f64> {
+        let centres = self.bogies.iter().zip(&self.centres);
+        centres.flat_map(|(b, &c)| b.wheelset_offsets().into_iter().map(move |o| c + o)).collect()
+    }
+    fn mass(&self) -> Mat<f64> {
+        self.assemble(Bogie::mass4)
+    }
+    fn stiffness(&self) -> Mat<f64> {
+        self.assemble(Bogie::stiffness4)
+    }
+    fn damping(&self) -> Mat<f64> {
+        self.assemble(Bogie::damping4)
+    }
+    fn external_forces(&self) -> Vec<f64> {
+        let mut f = vec![0.0; 4 * self.bogies.len()];
+        for (b, bogie) in self.bogies.iter().enumerate() {
+            for (k, v) in bogie.external_forces4().into_iter().enumerate() {
+                f[self.dof(b, k)] += v;
+            }
+        }
+        f
+    }
+    fn static_wheel_loads(&self) -> Vec<f64> {
+        self.bogies.iter().flat_map(|b| b.static_wheel_loads()).collect()
     }
 }
 
@@ -71,8 +180,8 @@ mod tests {
     fn static_loads_and_equilibrium() {
         let b = Bogie::default();
         assert!((b.static_wheel_load() - 83_385.0).abs() < 1.0);
-        let k = b.stiffness();
-        let f = b.external_forces();
+        let k = b.stiffness4();
+        let f = b.external_forces4();
         // Frame DOFs free (2x2 system), wheelsets fixed at 0.
         let (a11, a12, a22) = (k[2][2], k[2][3], k[3][3]);
         let det = a11 * a22 - a12 * a12;

@@ -12,6 +12,7 @@ use crate::dynamics::interaction::{History, LocalDeflection, RunSettings, TrackS
 use crate::dynamics::irregularity::{harmonic, interpolate, iso3095, iso3095_sources, wheel_flat};
 use crate::dynamics::modal_track::ModalTrack;
 use crate::dynamics::spectrum::{dft, lowpass};
+use crate::dynamics::vehicle::Vehicle;
 use crate::error::{Error, Result};
 use crate::model::analyses::{ContactMethod, ContactSettings};
 use crate::model::vehicle::IrregularityKind;
@@ -247,7 +248,9 @@ fn contact_analysis(
             0.0
         }
     };
-    let q = bogie.static_wheel_load();
+    let loads = bogie.static_wheel_loads();
+    // The step control and `contact_static_load_n` use the largest static wheel load.
+    let q = loads.iter().cloned().fold(0.0, f64::max);
     let (t0, t1) = (c.margin / bogie.speed, (c.distance - c.margin) / bogie.speed);
     let start = 0.5 * (length - c.distance);
     let reach = 0.5 * bogie.wheelset_spacing + SLAB_REACH;
@@ -292,7 +295,7 @@ fn contact_analysis(
     let stride = ((1.0 / (dt * c.output_rate)).round() as usize).max(1);
     let mut table = Table::default();
     let mut spectrum = Table::default();
-    for w in 0..2 {
+    for w in 0..h.force.len() {
         let rows: Vec<usize> = (0..h.t.len()).step_by(stride).collect();
         let pick = |v: &Vec<f64>| rows.iter().map(|&i| v[i]).collect::<Vec<f64>>();
         let step = stride as f64 * dt;
@@ -327,7 +330,7 @@ fn contact_analysis(
         put(out, &format!("contact_force_min_n_{sfx}"), Some(min));
         put(out, &format!("contact_force_mean_n_{sfx}"), Some(mean));
         put(out, &format!("contact_force_std_n_{sfx}"), Some(std));
-        put(out, &format!("dynamic_amplification_{sfx}"), Some(max / q));
+        put(out, &format!("dynamic_amplification_{sfx}"), Some(max / loads[w]));
         put(out, &format!("contact_loss_s_{sfx}"), Some(lost.iter().filter(|&&l| l).count() as f64 * step));
         out.summaries.push((format!("contact_loss_events_{sfx}"), Scalar::I64(events as i64)));
         // Amplitude of the line at the rail-seat passing frequency v / spacing (DFT at that frequency).
