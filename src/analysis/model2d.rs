@@ -28,7 +28,7 @@ impl TrackModel2d {
         }
         let mesh = Track2dMesh::new(track.geometry.bays, track.geometry.seat_spacing, track.mesh.elements_per_bay);
         let blocks = assembly::track2d::blocks(track, &mesh);
-        let system = assembly::assemble(&mesh.dofs, &blocks)?;
+        let system = assembly::assemble(&mesh.dofs, &[&blocks])?;
         Ok(TrackModel2d { track: track.clone(), mesh, system })
     }
 

@@ -120,8 +120,9 @@ impl TrackModel3d {
             return Err(Error::TooLarge { equations, limit: super::model2d::MAX_EQUATIONS });
         }
         let mesh = mesh_of(params);
-        let blocks = assembly::track3d::blocks(params, &mesh);
-        let system = assembly::assemble(&mesh.dofs, &blocks)?;
+        let elements = assembly::track3d::elements(params, &mesh);
+        let system = assembly::assemble(&mesh.dofs, &elements.sets())?;
+        drop(elements);
         Ok(TrackModel3d { params: params.clone(), mesh, system })
     }
 

@@ -6,6 +6,7 @@ use crate::fem::tet10;
 use crate::mesh::dofmap::kinds;
 use crate::mesh::solid::SolidMesh;
 use crate::mesh::{Dof, NodeId};
+use std::borrow::Cow;
 
 /// Isotropic elastic material.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -18,20 +19,39 @@ pub struct Elastic {
     pub density: f64,
 }
 
-/// One block per tetrahedron; `ids[i]` is the DOF-map node of mesh node i (a SOLID node).
-/// Elements side by side on the rayon pool (the blocks in element order).
+/// The ten-node tetrahedra of a solid mesh as [`super::Elements`]: their matrices are formed
+/// when assembled; `ids[i]` is the DOF-map node of mesh node i (a SOLID node).
+#[derive(Debug, Clone, Copy)]
+pub struct Tet10Elements<'a> {
+    pub mesh: &'a SolidMesh,
+    pub ids: &'a [NodeId],
+    pub material: Elastic,
+}
+
+impl super::Elements for Tet10Elements<'_> {
+    fn count(&self) -> usize {
+        self.mesh.elements.len()
+    }
+    fn dofs(&self, e: usize) -> Cow<'_, [(NodeId, Dof)]> {
+        let ids = self.ids;
+        Cow::Owned(self.mesh.elements[e].iter().flat_map(|&n| kinds::SOLID.iter().map(move |&d| (ids[n], d))).collect())
+    }
+    fn block(&self, e: usize) -> Cow<'_, Block> {
+        let nodes = self.mesh.element_nodes(e);
+        let m = &self.material;
+        Cow::Owned(
+            Block::new(self.dofs(e).into_owned())
+                .with_stiffness(&tet10::stiffness(&nodes, m.young, m.poisson))
+                .with_mass(&tet10::mass(&nodes, m.density)),
+        )
+    }
+}
+
+/// One block per tetrahedron, all at once (for tests that change blocks before assembling).
 pub fn tet10_blocks(mesh: &SolidMesh, ids: &[NodeId], material: &Elastic) -> Vec<Block> {
-    use rayon::prelude::*;
-    (0..mesh.elements.len())
-        .into_par_iter()
-        .map(|e| {
-            let nodes = mesh.element_nodes(e);
-            let dofs = mesh.elements[e].iter().flat_map(|&n| kinds::SOLID.iter().map(move |&d| (ids[n], d))).collect();
-            Block::new(dofs)
-                .with_stiffness(&tet10::stiffness(&nodes, material.young, material.poisson))
-                .with_mass(&tet10::mass(&nodes, material.density))
-        })
-        .collect()
+    use super::Elements;
+    let set = Tet10Elements { mesh, ids, material: *material };
+    (0..set.count()).map(|e| set.block(e).into_owned()).collect()
 }
 
 /// The block of a 3D beam between 6-DOF nodes `a` and `b` at `xa`, `xb` (local z towards `up`).

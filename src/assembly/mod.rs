@@ -1,5 +1,8 @@
 //! Local → global: element blocks are scattered through the DOF map into sparse K, C and M
-//! that share one sparsity pattern, built once; values are refilled for new parameters.
+//! that share one sparsity pattern, built once; values are refilled for new parameters. The
+//! symbolic step reads only the elements' DOFs; the numeric step forms each element's dense
+//! matrices when it scatters them, a chunk at a time ([`Elements`]), so that the matrices of a
+//! solid mesh never all exist at once.
 
 pub mod elements3d;
 pub mod error;
@@ -11,6 +14,7 @@ use crate::mesh::{Dof, DofMap, NodeId};
 pub use error::{Error, Result};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 pub use operator::{PointOperator, apply, unit_loads};
+use std::borrow::Cow;
 
 /// One element's contribution: its node DOFs and dense local matrices (row-major n x n).
 /// A matrix left empty contributes nothing.
@@ -40,6 +44,29 @@ impl Block {
     }
 }
 
+/// Element contributions by index: the DOFs of each (all the pattern needs) and its dense
+/// matrices, borrowed where they are stored or formed on demand.
+pub trait Elements: Sync {
+    fn count(&self) -> usize;
+    fn dofs(&self, e: usize) -> Cow<'_, [(NodeId, Dof)]>;
+    fn block(&self, e: usize) -> Cow<'_, Block>;
+}
+
+impl Elements for Vec<Block> {
+    fn count(&self) -> usize {
+        self.len()
+    }
+    fn dofs(&self, e: usize) -> Cow<'_, [(NodeId, Dof)]> {
+        Cow::Borrowed(&self[e].dofs)
+    }
+    fn block(&self, e: usize) -> Cow<'_, Block> {
+        Cow::Borrowed(&self[e])
+    }
+}
+
+/// Elements whose matrices are formed at once, on the rayon pool, per chunk of this many.
+const CHUNK: usize = 1024;
+
 /// The assembled K, C and M on one shared pattern (so their value arrays align).
 #[derive(Debug, Clone)]
 pub struct System {
@@ -54,7 +81,8 @@ impl System {
     }
 }
 
-/// The sparsity pattern of a block list, computed once and reused to refill values.
+/// The sparsity pattern of element sets, computed once from their DOFs and reused to refill
+/// values.
 #[derive(Debug, Clone)]
 pub struct Pattern {
     symbolic: SymbolicSparseColMat<usize>,
@@ -81,14 +109,22 @@ fn mirror_entries(symbolic: &SymbolicSparseColMat<usize>) -> Option<Vec<(usize, 
     Some(out)
 }
 
-/// Scatters every block through the DOF map, calling `emit(row, col, k, c, m)` per entry.
-fn scatter(dofs: &DofMap, blocks: &[Block], mut emit: impl FnMut(usize, usize, f64, f64, f64)) {
-    for b in blocks {
-        scatter_block(dofs, b, &mut emit);
+/// The global (row, col, coefficient) of each local entry (i, j) of an element with `dofs`,
+/// in the order [`scatter_block`] emits them.
+fn scatter_dofs(dofs: &DofMap, b: &[(NodeId, Dof)], mut emit: impl FnMut(usize, usize)) {
+    let terms: Vec<&[(usize, f64)]> = b.iter().map(|&(node, dof)| dofs.terms(node, dof)).collect();
+    for i in 0..b.len() {
+        for j in 0..b.len() {
+            for &(ei, _) in terms[i] {
+                for &(ej, _) in terms[j] {
+                    emit(ei, ej);
+                }
+            }
+        }
     }
 }
 
-/// The entries of one block, as [`scatter`].
+/// The entries of one block, calling `emit(row, col, k, c, m)` per entry.
 fn scatter_block(dofs: &DofMap, b: &Block, mut emit: impl FnMut(usize, usize, f64, f64, f64)) {
     let n = b.dofs.len();
     let terms: Vec<&[(usize, f64)]> = b.dofs.iter().map(|&(node, dof)| dofs.terms(node, dof)).collect();
@@ -109,11 +145,15 @@ fn scatter_block(dofs: &DofMap, b: &Block, mut emit: impl FnMut(usize, usize, f6
 impl Pattern {
     /// The rows of each column (sorted, each once, columns side by side on the rayon pool),
     /// then the stored index of each scattered entry by a search in its column.
-    pub fn new(dofs: &DofMap, blocks: &[Block]) -> Result<Self> {
+    pub fn new(dofs: &DofMap, sets: &[&dyn Elements]) -> Result<Self> {
         use rayon::prelude::*;
         let n = dofs.n_equations();
         let mut columns: Vec<Vec<usize>> = vec![Vec::new(); n];
-        scatter(dofs, blocks, |i, j, _, _, _| columns[j].push(i));
+        for set in sets {
+            for e in 0..set.count() {
+                scatter_dofs(dofs, &set.dofs(e), |i, j| columns[j].push(i));
+            }
+        }
         columns.par_iter_mut().for_each(|rows| {
             rows.sort_unstable();
             rows.dedup();
@@ -125,37 +165,47 @@ impl Pattern {
         }
         let row_idx: Vec<usize> = columns.concat();
         drop(columns);
-        let positions: Vec<usize> = blocks
-            .par_iter()
-            .flat_map_iter(|b| {
+        let mut positions: Vec<usize> = Vec::new();
+        for set in sets {
+            positions.par_extend((0..set.count()).into_par_iter().flat_map_iter(|e| {
                 let mut positions = Vec::new();
-                scatter_block(dofs, b, |i, j, _, _, _| {
+                scatter_dofs(dofs, &set.dofs(e), |i, j| {
                     let column = &row_idx[col_ptr[j]..col_ptr[j + 1]];
                     positions
                         .push(col_ptr[j] + column.binary_search(&i).expect("every scattered row is in its column"));
                 });
                 positions
-            })
-            .collect();
+            }));
+        }
         let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let mirror = mirror_entries(&symbolic).ok_or(Error::Unsymmetric { n })?;
         Ok(Pattern { symbolic, positions, mirror })
     }
 
-    /// Assembles K, C, M for blocks with the same structure as those the pattern was built from:
-    /// each scattered value added at its stored index, in the order scattered.
-    pub fn assemble(&self, dofs: &DofMap, blocks: &[Block]) -> Result<System> {
+    /// Assembles K, C, M for elements with the same structure as those the pattern was built
+    /// from: each scattered value added at its stored index, in the order scattered. The
+    /// elements' matrices are formed [`CHUNK`] at a time on the rayon pool.
+    pub fn assemble(&self, dofs: &DofMap, sets: &[&dyn Elements]) -> Result<System> {
+        use rayon::prelude::*;
         let nnz = self.symbolic.row_idx().len();
         let (mut k, mut c, mut m) = (vec![0.0; nnz], vec![0.0; nnz], vec![0.0; nnz]);
         let mut entries = 0;
-        scatter(dofs, blocks, |_, _, kv, cv, mv| {
-            if let Some(&p) = self.positions.get(entries) {
-                k[p] += kv;
-                c[p] += cv;
-                m[p] += mv;
+        for set in sets {
+            for start in (0..set.count()).step_by(CHUNK) {
+                let chunk: Vec<Cow<'_, Block>> =
+                    (start..(start + CHUNK).min(set.count())).into_par_iter().map(|e| set.block(e)).collect();
+                for b in &chunk {
+                    scatter_block(dofs, b, |_, _, kv, cv, mv| {
+                        if let Some(&p) = self.positions.get(entries) {
+                            k[p] += kv;
+                            c[p] += cv;
+                            m[p] += mv;
+                        }
+                        entries += 1;
+                    });
+                }
             }
-            entries += 1;
-        });
+        }
         if entries != self.positions.len() {
             return Err(Error::EntryCount { entries, pattern: self.positions.len() });
         }
@@ -174,8 +224,8 @@ impl Pattern {
 }
 
 /// Pattern and values in one call.
-pub fn assemble(dofs: &DofMap, blocks: &[Block]) -> Result<System> {
-    Pattern::new(dofs, blocks)?.assemble(dofs, blocks)
+pub fn assemble(dofs: &DofMap, sets: &[&dyn Elements]) -> Result<System> {
+    Pattern::new(dofs, sets)?.assemble(dofs, sets)
 }
 
 #[cfg(test)]
@@ -197,7 +247,7 @@ mod tests {
         let map = b.build().unwrap();
         let s = |a, c, k| Block::new(vec![(a, Dof::Uz), (c, Dof::Uz)]).with_stiffness(&crate::fem::spring(k));
         let blocks = vec![s(n[0], n[1], 3.0), s(n[1], n[2], 5.0), s(n[2], n[3], 7.0)];
-        let sys = assemble(&map, &blocks).unwrap();
+        let sys = assemble(&map, &[&blocks]).unwrap();
         let k = sys.stiffness.to_dense();
         assert_eq!(sys.n(), 2);
         // Third spring with u3 = 2 u2 is 7 (2u2 - u2)^2 / 2 → adds 7 to K22.

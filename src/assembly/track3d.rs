@@ -153,8 +153,27 @@ pub fn pad_nodes(mesh: &Track3dMesh) -> Vec<(NodeId, NodeId, bool)> {
         .collect()
 }
 
-/// All blocks of the 3D half track.
-pub fn blocks(t: &Track3d, mesh: &Track3dMesh) -> Vec<Block> {
+/// The elements of the 3D half track: the stored blocks of beams, pads and beds, and the
+/// solid's tetrahedra, formed when assembled.
+pub struct Elements3d<'a> {
+    pub blocks: Vec<Block>,
+    pub solid: Option<super::elements3d::Tet10Elements<'a>>,
+}
+
+impl Elements3d<'_> {
+    /// The sets to assemble, in order.
+    pub fn sets(&self) -> Vec<&dyn super::Elements> {
+        let mut sets: Vec<&dyn super::Elements> = vec![&self.blocks];
+        if let Some(solid) = &self.solid {
+            sets.push(solid);
+        }
+        sets
+    }
+}
+
+/// All elements of the 3D half track.
+pub fn elements<'a>(t: &Track3d, mesh: &'a Track3dMesh) -> Elements3d<'a> {
+    let mut solid_elements = None;
     let track = &t.track;
     let rail: Vec<Option<NodeId>> = mesh.rail_nodes.iter().map(|&n| Some(n)).collect();
     let mut out = beam_line(&rail, mesh, &rail_section(t), t.panel.rail_y);
@@ -165,7 +184,8 @@ pub fn blocks(t: &Track3d, mesh: &Track3dMesh) -> Vec<Block> {
     if let Some(solid) = &mesh.solid {
         let concrete =
             super::elements3d::Elastic { young: t.panel.young, poisson: t.panel.poisson, density: t.panel.density };
-        out.extend(super::elements3d::tet10_blocks(&solid.mesh, &solid.ids, &concrete));
+        solid_elements =
+            Some(super::elements3d::Tet10Elements { mesh: &solid.mesh, ids: &solid.ids, material: concrete });
         out.extend(solid_bed(t, solid, &Bed::new(track), track.foundation.formulation));
     }
     let bed = Bed::new(track);
@@ -194,5 +214,5 @@ pub fn blocks(t: &Track3d, mesh: &Track3dMesh) -> Vec<Block> {
             out.extend(super::track2d::lumped_bed_blocks(&bed, &mesh.x, le, &mesh.panel_nodes))
         }
     }
-    out
+    Elements3d { blocks: out, solid: solid_elements }
 }

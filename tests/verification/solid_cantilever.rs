@@ -4,7 +4,7 @@
 //! the thesis's 3D model (section 3.2.2, Fig. 3.12): half solid, half beam deflects as the
 //! whole beam.
 
-use slabtrack::assembly::elements3d::{Elastic, beam3d_block, tet10_blocks};
+use slabtrack::assembly::elements3d::{Elastic, Tet10Elements, beam3d_block, tet10_blocks};
 use slabtrack::assembly::{Block, assemble};
 use slabtrack::fem::beam3d::Section3d;
 use slabtrack::mesh::dofmap::kinds;
@@ -32,7 +32,7 @@ fn tet10_patch_test() {
     let ids: Vec<NodeId> = mesh.nodes.iter().map(|_| builder.add_node(kinds::SOLID)).collect();
     let dofs = builder.build().unwrap();
     let material = Elastic { poisson: 0.3, ..CONCRETE };
-    let k = assemble(&dofs, &tet10_blocks(&mesh, &ids, &material)).unwrap().stiffness.to_dense();
+    let k = assemble(&dofs, &[&Tet10Elements { mesh: &mesh, ids: &ids, material }]).unwrap().stiffness.to_dense();
     let eq = |n: usize, c: usize| dofs.terms(ids[n], kinds::SOLID[c])[0].0;
     let (mut inner, mut outer) = (Vec::new(), Vec::new());
     for (n, p) in mesh.nodes.iter().enumerate() {
@@ -114,7 +114,7 @@ fn cantilever(n: [usize; 3], solid_to: f64, beam_elements: usize) -> Cantilever 
 }
 
 fn tip_deflection(c: &Cantilever, p: f64) -> f64 {
-    let system = assemble(&c.dofs, &c.blocks).unwrap();
+    let system = assemble(&c.dofs, &[&c.blocks]).unwrap();
     let mut f = faer::Mat::<f64>::zeros(system.n(), 1);
     for &(eq, coef) in c.dofs.terms(c.tip, Dof::Uz) {
         f[(eq, 0)] += coef * p;
@@ -157,4 +157,22 @@ fn solid_to_beam_rigid_connection() {
     println!("tip: solid + beam {mixed:e}, all solid {solid:e}, Timoshenko {exact:e} m");
     assert!((mixed - solid).abs() < 0.002 * solid, "{mixed} vs {solid}");
     assert!((mixed - exact).abs() < 0.002 * exact, "{mixed} vs {exact}");
+}
+
+/// The tetrahedra formed while they are assembled (a chunk at a time) give the same K and M, bit
+/// for bit, as the same elements formed beforehand and stored: a grid of 6 x 6 x 6 cells
+/// (1296 tetrahedra, more than one chunk).
+#[test]
+fn streamed_tetrahedra_assemble_as_stored_blocks() {
+    let axis = uniform(0.0, 1.0, 6);
+    let mesh = SolidMesh::grid(&axis, &axis, &axis, |_, _, _| true);
+    assert!(mesh.elements.len() > 1024, "{} tetrahedra", mesh.elements.len());
+    let mut builder = DofMapBuilder::default();
+    let ids: Vec<NodeId> = mesh.nodes.iter().map(|_| builder.add_node(kinds::SOLID)).collect();
+    let dofs = builder.build().unwrap();
+    let streamed = assemble(&dofs, &[&Tet10Elements { mesh: &mesh, ids: &ids, material: CONCRETE }]).unwrap();
+    let stored = assemble(&dofs, &[&tet10_blocks(&mesh, &ids, &CONCRETE)]).unwrap();
+    assert_eq!(streamed.stiffness.val(), stored.stiffness.val());
+    assert_eq!(streamed.mass.val(), stored.mass.val());
+    assert_eq!(streamed.stiffness.symbolic().row_idx(), stored.stiffness.symbolic().row_idx());
 }

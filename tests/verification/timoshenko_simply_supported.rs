@@ -24,7 +24,7 @@ fn fe_frequencies(ei: f64, kga: f64, rho_a: f64, rho_i: f64, length: f64, n_el: 
                 .with_mass(&timoshenko2d::mass(ei, kga, le, rho_a, rho_i))
         })
         .collect();
-    let sys = assemble(&map, &blocks).unwrap();
+    let sys = assemble(&map, &[&blocks]).unwrap();
     let (values, _) = dense_generalized(&sys.stiffness.to_dense(), &sys.mass.to_dense()).unwrap();
     values.iter().map(|l| l.sqrt() / (2.0 * std::f64::consts::PI)).collect()
 }
