@@ -458,7 +458,7 @@ fn print_comparison(
 fn print_params(o: &mut dyn Write) -> std::io::Result<()> {
     let defaults = CaseConfig::default();
     let mut t = TextTable::new(&["path", "model", "unit", "default", "allowed", "meaning"], &[Align::Left; 6]);
-    for def in schema::PARAMS {
+    for def in schema::all_params() {
         let (unit, range) = def.kind.describe();
         let model = if schema::applies(def.path, ModelKind::Track2d) { "both" } else { "track3d" };
         t.push(vec![

@@ -1704,7 +1704,7 @@ fn sensitivity_outputs_are_the_summaries_cases_write() {
             let name = c.name().as_str();
             if matches!(c.dtype(), DataType::String)
                 || bookkeeping.contains(&name)
-                || slabtrack::model::schema::PARAMS.iter().any(|p| p.path == name)
+                || slabtrack::model::schema::all_params().any(|p| p.path == name)
                 || c.get(i).map_or(true, |v| v.is_null())
             {
                 continue;

@@ -246,8 +246,9 @@ macro_rules! contact_switch {
     };
 }
 
-/// Every parameter. Paths under `analyses.` belong to an analysis; setting one requests it.
-pub static PARAMS: &[ParamDef] = &[
+/// The parameters both model kinds read. Paths under `analyses.` belong to an analysis;
+/// setting one requests it.
+pub static SHARED: &[ParamDef] = &[
     ParamDef {
         path: "model",
         kind: Kind::Choice(ModelKind::NAMES),
@@ -486,43 +487,6 @@ pub static PARAMS: &[ParamDef] = &[
         "rotary inertia per metre rho I (default 60 kg/m x I/A of a 60E1 rail)",
         track.rail.rotary_inertia
     ),
-    real!("rail.axial_stiffness", pos(Dimension::FORCE), "EA of the rail (60E1)", rail3d.axial_stiffness),
-    real!(
-        "rail.lateral_bending_stiffness",
-        pos(Dimension::BENDING_STIFFNESS),
-        "EI about the vertical axis (60E1: 210 GPa x 512.3 cm^4)",
-        rail3d.lateral_bending_stiffness
-    ),
-    real!(
-        "rail.lateral_shear_stiffness",
-        pos(Dimension::FORCE),
-        "k GA for lateral shear (0.4 x 81 GPa x 76.70 cm^2)",
-        rail3d.lateral_shear_stiffness
-    ),
-    real!(
-        "rail.torsional_stiffness",
-        pos(Dimension::BENDING_STIFFNESS),
-        "GJ of the rail (81 GPa x 213 cm^4)",
-        rail3d.torsional_stiffness
-    ),
-    real!(
-        "rail.lateral_rotary_inertia",
-        nonneg(Dimension::ROTARY_INERTIA_PER_LENGTH),
-        "rho I about the vertical axis per metre",
-        rail3d.lateral_rotary_inertia
-    ),
-    real!(
-        "rail.polar_inertia",
-        pos(Dimension::ROTARY_INERTIA_PER_LENGTH),
-        "rho I_p per metre (torsional inertia)",
-        rail3d.polar_inertia
-    ),
-    real!(
-        "rail.lateral_position",
-        pos(Dimension::LENGTH),
-        "distance of the rail from the track centre line (half the 1.435 m gauge)",
-        panel3d.rail_y
-    ),
     real!(
         "slab.bending_stiffness",
         pos(Dimension::BENDING_STIFFNESS),
@@ -538,57 +502,8 @@ pub static PARAMS: &[ParamDef] = &[
     ),
     real!("slab.width", pos(Dimension::LENGTH), "slab width b_s; multiplies the bed modulus", track.slab.width),
     real!("slab.height", pos(Dimension::LENGTH), "slab height h_s; rotary inertia is m h^2/12", track.slab.height),
-    real!(
-        "slab.elastic_modulus",
-        pos(Dimension::PRESSURE),
-        "E of the solid section's concrete (37.5 GPa gives E b h^3/12 = slab.bending_stiffness on the default panel)",
-        panel3d.young
-    ),
-    real!(
-        "slab.poisson_ratio",
-        Kind::Real { dim: Dimension::NONE, range: Range { min: Bound::Inclusive(0.0), max: Bound::Exclusive(0.5) } },
-        "Poisson's ratio of the concrete",
-        panel3d.poisson
-    ),
-    real!(
-        "slab.density",
-        pos(Dimension::DENSITY),
-        "density of the concrete (2416.7 kg/m^3 gives slab.mass_per_length on the default panel)",
-        panel3d.density
-    ),
-    real!(
-        "slab.seat_length",
-        pos(Dimension::LENGTH),
-        "length of an elevated rail seat along the track",
-        panel3d.seat_length
-    ),
-    real!("slab.seat_width", pos(Dimension::LENGTH), "width of an elevated rail seat", panel3d.seat_width),
-    real!(
-        "slab.seat_height",
-        pos(Dimension::LENGTH),
-        "height of an elevated rail seat above the panel",
-        panel3d.seat_height
-    ),
     real!("pads.stiffness", pos(Dimension::STIFFNESS), "rail pad stiffness per rail seat", track.pads.stiffness),
     real!("pads.damping", nonneg(Dimension::DAMPING), "rail pad viscous damping per rail seat", track.pads.damping),
-    real!(
-        "pads.longitudinal_stiffness",
-        pos(Dimension::STIFFNESS),
-        "pad stiffness along the rail (an assumed 20 MN/m; the thesis gives the vertical pad only)",
-        pads3d.longitudinal
-    ),
-    real!(
-        "pads.lateral_stiffness",
-        pos(Dimension::STIFFNESS),
-        "pad stiffness across the rail (an assumed 30 MN/m)",
-        pads3d.lateral
-    ),
-    real!(
-        "pads.torsional_stiffness",
-        pos(Dimension::TORSIONAL_STIFFNESS),
-        "pad stiffness about the rail's axis (an assumed 50 kN m/rad)",
-        pads3d.torsional
-    ),
     real!(
         "foundation.stiffness",
         pos(Dimension::BED_MODULUS),
@@ -671,38 +586,6 @@ pub static PARAMS: &[ParamDef] = &[
         get: |c| Value::Int(c.track.mesh.elements_per_bay as i64),
         set: |c, v| c.track.mesh.elements_per_bay = int(v),
     },
-    real!(
-        "solid.length",
-        nonneg(Dimension::LENGTH),
-        "length of the panel's solid section, a whole number of bays centred on the middle seat (0: all beams)",
-        solid.length
-    ),
-    ParamDef {
-        path: "mesh.preset",
-        kind: Kind::Choice(MeshPreset::NAMES),
-        doc: "the solid section's mesh (thesis 4.2.3): low, medium, high = 518, 1362, 2262 nodes per bay (the thesis's 532, 1374, 2284)",
-        get: |c| Value::Text(c.solid.preset.name().into()),
-        set: |c, v| c.solid.preset = pick(v, MeshPreset::NAMES, MeshPreset::ALL),
-    },
-    density!(
-        "mesh.rail_seat",
-        1.0,
-        "elements along half a rail seat, in x and in y (thesis Fig. 3.10; overrides the preset)",
-        rail_seat
-    ),
-    density!(
-        "mesh.lateral",
-        2.0,
-        "elements across the panel beside the seat, both sides together (overrides the preset)",
-        lateral
-    ),
-    density!(
-        "mesh.longitudinal",
-        1.0,
-        "elements along the panel between a seat's edge and mid-span (overrides the preset)",
-        longitudinal
-    ),
-    density!("mesh.vertical", 1.0, "elements through the panel's height (overrides the preset)", vertical),
     ParamDef {
         path: "analyses.track_stiffness.first_seat",
         kind: SEAT,
@@ -769,26 +652,140 @@ pub static PARAMS: &[ParamDef] = &[
     },
 ];
 
-/// The parameters only the 3D model reads; every other one is read by both model kinds (the
-/// panel's beam part in 3D is the 2D slab).
-pub const ONLY_3D: &[&str] = &[
-    "rail.axial_stiffness",
-    "rail.lateral_bending_stiffness",
-    "rail.lateral_shear_stiffness",
-    "rail.torsional_stiffness",
-    "rail.lateral_rotary_inertia",
-    "rail.polar_inertia",
-    "rail.lateral_position",
+/// The parameters of the 3D model alone (thesis section 3.2.2): the rail's lateral,
+/// torsional and axial properties, the pads' other stiffnesses, the panel's concrete and
+/// rail seats, the solid section and its mesh. The panel's beam part in 3D is the 2D slab,
+/// so everything else is [`SHARED`].
+pub static TRACK3D: &[ParamDef] = &[
+    real!("rail.axial_stiffness", pos(Dimension::FORCE), "EA of the rail (60E1)", rail3d.axial_stiffness),
+    real!(
+        "rail.lateral_bending_stiffness",
+        pos(Dimension::BENDING_STIFFNESS),
+        "EI about the vertical axis (60E1: 210 GPa x 512.3 cm^4)",
+        rail3d.lateral_bending_stiffness
+    ),
+    real!(
+        "rail.lateral_shear_stiffness",
+        pos(Dimension::FORCE),
+        "k GA for lateral shear (0.4 x 81 GPa x 76.70 cm^2)",
+        rail3d.lateral_shear_stiffness
+    ),
+    real!(
+        "rail.torsional_stiffness",
+        pos(Dimension::BENDING_STIFFNESS),
+        "GJ of the rail (81 GPa x 213 cm^4)",
+        rail3d.torsional_stiffness
+    ),
+    real!(
+        "rail.lateral_rotary_inertia",
+        nonneg(Dimension::ROTARY_INERTIA_PER_LENGTH),
+        "rho I about the vertical axis per metre",
+        rail3d.lateral_rotary_inertia
+    ),
+    real!(
+        "rail.polar_inertia",
+        pos(Dimension::ROTARY_INERTIA_PER_LENGTH),
+        "rho I_p per metre (torsional inertia)",
+        rail3d.polar_inertia
+    ),
+    real!(
+        "rail.lateral_position",
+        pos(Dimension::LENGTH),
+        "distance of the rail from the track centre line (half the 1.435 m gauge)",
+        panel3d.rail_y
+    ),
+    real!(
+        "slab.elastic_modulus",
+        pos(Dimension::PRESSURE),
+        "E of the solid section's concrete (37.5 GPa gives E b h^3/12 = slab.bending_stiffness on the default panel)",
+        panel3d.young
+    ),
+    real!(
+        "slab.poisson_ratio",
+        Kind::Real { dim: Dimension::NONE, range: Range { min: Bound::Inclusive(0.0), max: Bound::Exclusive(0.5) } },
+        "Poisson's ratio of the concrete",
+        panel3d.poisson
+    ),
+    real!(
+        "slab.density",
+        pos(Dimension::DENSITY),
+        "density of the concrete (2416.7 kg/m^3 gives slab.mass_per_length on the default panel)",
+        panel3d.density
+    ),
+    real!(
+        "slab.seat_length",
+        pos(Dimension::LENGTH),
+        "length of an elevated rail seat along the track",
+        panel3d.seat_length
+    ),
+    real!("slab.seat_width", pos(Dimension::LENGTH), "width of an elevated rail seat", panel3d.seat_width),
+    real!(
+        "slab.seat_height",
+        pos(Dimension::LENGTH),
+        "height of an elevated rail seat above the panel",
+        panel3d.seat_height
+    ),
+    real!(
+        "pads.longitudinal_stiffness",
+        pos(Dimension::STIFFNESS),
+        "pad stiffness along the rail (an assumed 20 MN/m; the thesis gives the vertical pad only)",
+        pads3d.longitudinal
+    ),
+    real!(
+        "pads.lateral_stiffness",
+        pos(Dimension::STIFFNESS),
+        "pad stiffness across the rail (an assumed 30 MN/m)",
+        pads3d.lateral
+    ),
+    real!(
+        "pads.torsional_stiffness",
+        pos(Dimension::TORSIONAL_STIFFNESS),
+        "pad stiffness about the rail's axis (an assumed 50 kN m/rad)",
+        pads3d.torsional
+    ),
+    real!(
+        "solid.length",
+        nonneg(Dimension::LENGTH),
+        "length of the panel's solid section, a whole number of bays centred on the middle seat (0: all beams)",
+        solid.length
+    ),
+    ParamDef {
+        path: "mesh.preset",
+        kind: Kind::Choice(MeshPreset::NAMES),
+        doc: "the solid section's mesh (thesis 4.2.3): low, medium, high = 518, 1362, 2262 nodes per bay (the thesis's 532, 1374, 2284)",
+        get: |c| Value::Text(c.solid.preset.name().into()),
+        set: |c, v| c.solid.preset = pick(v, MeshPreset::NAMES, MeshPreset::ALL),
+    },
+    density!(
+        "mesh.rail_seat",
+        1.0,
+        "elements along half a rail seat, in x and in y (thesis Fig. 3.10; overrides the preset)",
+        rail_seat
+    ),
+    density!(
+        "mesh.lateral",
+        2.0,
+        "elements across the panel beside the seat, both sides together (overrides the preset)",
+        lateral
+    ),
+    density!(
+        "mesh.longitudinal",
+        1.0,
+        "elements along the panel between a seat's edge and mid-span (overrides the preset)",
+        longitudinal
+    ),
+    density!("mesh.vertical", 1.0, "elements through the panel's height (overrides the preset)", vertical),
+];
+
+/// The parameters only the 3D model's solid section reads: without one (`solid.length: 0`)
+/// they change nothing.
+pub const SOLID_ONLY: &[&str] = &[
     "slab.elastic_modulus",
     "slab.poisson_ratio",
     "slab.density",
     "slab.seat_length",
     "slab.seat_width",
     "slab.seat_height",
-    "pads.longitudinal_stiffness",
-    "pads.lateral_stiffness",
-    "pads.torsional_stiffness",
-    "solid.length",
     "mesh.preset",
     "mesh.rail_seat",
     "mesh.lateral",
@@ -796,19 +793,34 @@ pub const ONLY_3D: &[&str] = &[
     "mesh.vertical",
 ];
 
+/// The registry of a model kind: the shared parameters, then its own.
+pub fn registry(kind: ModelKind) -> impl Iterator<Item = &'static ParamDef> {
+    let own: &'static [ParamDef] = match kind {
+        ModelKind::Track2d => &[],
+        ModelKind::Track3d => TRACK3D,
+    };
+    SHARED.iter().chain(own)
+}
+
+/// Every parameter of every model kind (to recognise a parameter's column in a table).
+pub fn all_params() -> impl Iterator<Item = &'static ParamDef> {
+    SHARED.iter().chain(TRACK3D)
+}
+
 /// Whether a model of `kind` reads the parameter at `path` (`model` itself belongs to both).
 pub fn applies(path: &str, kind: ModelKind) -> bool {
-    kind == ModelKind::Track3d || !ONLY_3D.contains(&path)
+    registry(kind).any(|d| d.path == path)
 }
 
 /// The parameters of a case: those its model kind reads. A 2D case lists neither `model` nor
 /// the 3D parameters, so its canonical text and id are those of the 2D-only engine.
 pub fn case_params(c: &CaseConfig) -> impl Iterator<Item = &'static ParamDef> + '_ {
-    PARAMS.iter().filter(move |d| applies(d.path, c.model) && (d.path != "model" || c.model != ModelKind::Track2d))
+    registry(c.model).filter(move |d| d.path != "model" || c.model != ModelKind::Track2d)
 }
 
+/// The parameter at `path` in any model kind's registry.
 pub fn find(path: &str) -> Option<&'static ParamDef> {
-    PARAMS.iter().find(|p| p.path == path)
+    all_params().find(|p| p.path == path)
 }
 
 /// The analysis names that may appear under `analyses:`.
@@ -882,11 +894,7 @@ pub fn used_by_analyses(c: &CaseConfig, path: &str) -> bool {
     let modal = a.modes
         || a.receptance.as_ref().is_some_and(|r| r.method == super::analyses::ReceptanceMethod::Modal)
         || a.contact.as_ref().is_some_and(|r| r.method == ContactMethod::Modal);
-    let solid_only = path.starts_with("solid.")
-        || path.starts_with("slab.seat_")
-        || ["slab.elastic_modulus", "slab.poisson_ratio", "slab.density"].contains(&path)
-        || (path.starts_with("mesh.") && path != "mesh.elements_per_bay");
-    if !applies(path, c.model) || (solid_only && path != "solid.length" && c.solid.length == 0.0) {
+    if !applies(path, c.model) || (SOLID_ONLY.contains(&path) && c.solid.length == 0.0) {
         false
     } else if path.starts_with("vehicle.") || path.starts_with("irregularity.") || path.starts_with("analyses.contact.")
     {
@@ -1205,24 +1213,25 @@ mod tests {
     #[test]
     fn registry_round_trips_and_defaults_are_valid() {
         let mut c = CaseConfig::default();
-        for def in PARAMS {
+        for def in all_params() {
             let v = (def.get)(&c);
             check(def, &v).unwrap_or_else(|e| panic!("{}: default {v} fails: {e}", def.path));
             (def.set)(&mut c, v.clone());
             assert_eq!((def.get)(&c), v, "{}", def.path);
         }
         assert!(cross_check(&c).is_empty());
-        let mut paths: Vec<_> = PARAMS.iter().map(|p| p.path).collect();
+        let mut paths: Vec<_> = all_params().map(|p| p.path).collect();
+        let count = paths.len();
         paths.sort();
         paths.dedup();
-        assert_eq!(paths.len(), PARAMS.len(), "duplicate path in the registry");
+        assert_eq!(paths.len(), count, "duplicate path in the registries");
     }
 
     /// Every allowed value of every choice sets a value that reads back as itself (so no two
     /// names share a variant and no variant is left without its name).
     #[test]
     fn every_choice_round_trips() {
-        for def in PARAMS {
+        for def in all_params() {
             if let Kind::Choice(names) = def.kind {
                 for name in names {
                     let mut c = CaseConfig::default();

@@ -6,7 +6,7 @@
 use super::error::Result;
 use super::parquet;
 use super::table::{Column, Table};
-use crate::model::schema::PARAMS;
+use crate::model::schema::all_params;
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
@@ -187,7 +187,7 @@ fn number(c: &Column, row: usize) -> Option<Option<f64>> {
 
 /// Columns that are neither parameters nor bookkeeping.
 fn is_summary(name: &str) -> bool {
-    !PARAMS.iter().any(|p| p.path == name) && !["case_id", "case_index", "elapsed_s", "status", "error"].contains(&name)
+    !all_params().any(|p| p.path == name) && !["case_id", "case_index", "elapsed_s", "status", "error"].contains(&name)
 }
 
 pub fn compare(old_dir: &Path, new_dir: &Path, tolerances: &Tolerances) -> Result<Comparison> {
@@ -220,7 +220,7 @@ pub fn compare(old_dir: &Path, new_dir: &Path, tolerances: &Tolerances) -> Resul
         new_rows.iter().filter_map(|(k, &n)| old_rows.get(k).map(|&o| (k, o, n))).collect();
     out.matched = pairs.len();
     out.by_design = by_design;
-    for p in PARAMS.iter().filter(|p| by_design || !keys.iter().any(|k| k == p.path)) {
+    for p in all_params().filter(|p| by_design || !keys.iter().any(|k| k == p.path)) {
         if let (Some(a), Some(b)) = (column(&old, p.path), column(&new, p.path)) {
             let values: HashMap<String, String> = pairs.iter().map(|&(_, o, n)| (cell(&a, o), cell(&b, n))).collect();
             for (x, y) in values.into_iter().filter(|(x, y)| x != y) {

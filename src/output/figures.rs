@@ -109,8 +109,8 @@ fn first_line(text: &str, max: usize) -> String {
 
 /// The unit of a parameter as the tables carry it (SI).
 pub fn unit_of(path: &str) -> String {
-    use crate::model::schema::{Kind, PARAMS};
-    match PARAMS.iter().find(|p| p.path == path).map(|p| &p.kind) {
+    use crate::model::schema::{Kind, all_params};
+    match all_params().find(|p| p.path == path).map(|p| &p.kind) {
         Some(k @ Kind::Real { .. }) => k.describe().0,
         _ => String::new(),
     }
@@ -165,7 +165,7 @@ pub fn cases(dir: &Path, select: &[String]) -> Result<Cases> {
         .get_column_names()
         .iter()
         .map(|c| c.to_string())
-        .filter(|c| crate::model::schema::PARAMS.iter().any(|p| p.path == c))
+        .filter(|c| crate::model::schema::all_params().any(|p| p.path == c))
         .map(|p| (p.clone(), numbers(&df, &p), texts(&df, &p)))
         .collect();
     let mut list = Vec::new();
@@ -607,7 +607,7 @@ pub fn summary_columns(df: &pl::DataFrame) -> Vec<String> {
         .iter()
         .filter(|c| c.dtype().is_primitive_numeric())
         .map(|c| c.name().to_string())
-        .filter(|n| !skip.contains(&n.as_str()) && !crate::model::schema::PARAMS.iter().any(|p| p.path == n))
+        .filter(|n| !skip.contains(&n.as_str()) && !crate::model::schema::all_params().any(|p| p.path == n))
         .collect()
 }
 

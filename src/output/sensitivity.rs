@@ -77,7 +77,7 @@ pub fn numeric_outputs(cases: &Table) -> Vec<String> {
         .iter()
         .filter(|(name, c)| {
             !matches!(c, Column::Str(_))
-                && !schema::PARAMS.iter().any(|p| p.path == name)
+                && !schema::all_params().any(|p| p.path == name)
                 && !NOT_OUTPUTS.contains(&name.as_str())
         })
         .map(|(name, _)| name.clone())

@@ -17,7 +17,7 @@ pub fn cases(dir: &Path) -> Result<pl::DataFrame> {
         .get_column_names()
         .iter()
         .map(|c| c.to_string())
-        .filter(|c| !crate::model::schema::PARAMS.iter().any(|p| p.path == c) || varied.contains(c))
+        .filter(|c| !crate::model::schema::all_params().any(|p| p.path == c) || varied.contains(c))
         .filter(|c| c != "error" || df.column("error").map(|e| e.null_count() < df.height()).unwrap_or(false))
         .collect();
     df.select(keep).map_err(|e| fail(e.into()))

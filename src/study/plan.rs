@@ -160,11 +160,15 @@ const MODEL_GROUPS: &[&str] = &["geometry.", "rail.", "pads.", "slab.", "foundat
 
 /// Canonical text of what a case's track model and modal settings are made of: the model kind
 /// and the parameters of [`MODEL_GROUPS`] (cases that differ only in the vehicle, the
-/// irregularity or the analyses' settings share one model and one modal basis).
+/// irregularity or the analyses' settings share one model and one modal basis). A 3D track
+/// without a solid section leaves out the solid's own parameters ([`schema::SOLID_ONLY`]): it
+/// is the same model whatever its mesh densities or concrete, so such cases share it too.
 pub fn model_canonical(config: &CaseConfig) -> String {
     let mut s = format!("engine={}\nmodel={}\n", crate::ENGINE_VERSION, config.model.name());
-    for def in
-        schema::case_params(config).filter(|d| d.path != "model" && MODEL_GROUPS.iter().any(|g| d.path.starts_with(g)))
+    let no_solid = config.model == ModelKind::Track3d && config.track3d().solid.bays == 0;
+    let read = |path: &str| !(no_solid && schema::SOLID_ONLY.contains(&path));
+    for def in schema::case_params(config)
+        .filter(|d| d.path != "model" && MODEL_GROUPS.iter().any(|g| d.path.starts_with(g)) && read(d.path))
     {
         s += &format!("{}={}\n", def.path, canonical_value(&(def.get)(config)));
     }
@@ -509,5 +513,28 @@ mod tests {
             ]
         );
         assert!(super::canonical_differences(a, a).is_empty());
+    }
+
+    /// 3D cases without a solid section that differ only in the solid's mesh or concrete share
+    /// one model (and modal basis); with a solid section they do not.
+    #[test]
+    fn a_3d_track_without_solid_ignores_the_solids_parameters() {
+        use crate::model::track3d::MeshPreset;
+        use crate::model::{CaseConfig, ModelKind};
+        let base = CaseConfig { model: ModelKind::Track3d, ..Default::default() };
+        let variant = |length: f64, preset: MeshPreset, young: f64| {
+            let mut c = base.clone();
+            c.solid.length = length;
+            c.solid.preset = preset;
+            c.solid.lateral = Some(7);
+            c.panel3d.young = young;
+            if preset == MeshPreset::High {
+                c.solid.lateral = None;
+            }
+            super::model_canonical(&c)
+        };
+        assert_eq!(variant(0.0, MeshPreset::Low, 37.5e9), variant(0.0, MeshPreset::High, 30e9));
+        assert_ne!(variant(6.5, MeshPreset::Low, 37.5e9), variant(6.5, MeshPreset::High, 37.5e9));
+        assert_ne!(variant(0.0, MeshPreset::Low, 37.5e9), variant(6.5, MeshPreset::Low, 37.5e9));
     }
 }

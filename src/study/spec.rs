@@ -199,15 +199,14 @@ impl Reader {
                 if let Some(value) = self.value(def, child, &shown) {
                     out.push(Setting { path: def.path, value, span: child.span });
                 }
-            } else if schema::PARAMS.iter().any(|p| p.path.starts_with(&format!("{path}."))) {
+            } else if schema::all_params().any(|p| p.path.starts_with(&format!("{path}."))) {
                 self.params(child, &path, &shown, out);
             } else {
-                let siblings: Vec<&str> = schema::PARAMS
-                    .iter()
+                let siblings: Vec<&str> = schema::all_params()
                     .filter_map(|p| p.path.strip_prefix(prefix).map(|r| r.trim_start_matches('.')))
                     .filter_map(|r| r.split('.').next())
                     .collect();
-                let hint = suggestion(&key.name, siblings.iter().copied().chain(schema::PARAMS.iter().map(|p| p.path)));
+                let hint = suggestion(&key.name, siblings.iter().copied().chain(schema::all_params().map(|p| p.path)));
                 self.issue(key.span, shown, format!("unknown parameter{hint} (`study params` lists them all)"));
             }
         }
@@ -243,7 +242,7 @@ impl Reader {
     fn dotted(&mut self, key: &Key, shown: &str) -> Option<&'static ParamDef> {
         let found = schema::find(&key.name);
         if found.is_none() {
-            let hint = suggestion(&key.name, schema::PARAMS.iter().map(|p| p.path));
+            let hint = suggestion(&key.name, schema::all_params().map(|p| p.path));
             self.issue(key.span, shown, format!("unknown parameter path{hint} (`study params` lists them all)"));
         }
         found
