@@ -2095,3 +2095,61 @@ fn a_study_with_export_writes_every_case() {
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("unknown format `stl`; choose from mtx, vtu, inp"), "{}", text(&o));
 }
+
+/// Two bogies in a row (`vehicle.bogies: 2`, centres 6 m apart: the adjacent bogies of two
+/// coupled cars): the contact table holds four wheelsets with their positions 2.6 and 6 m
+/// apart, every wheel's mean force stays within 1 % of the static load on a smooth rail, the
+/// summaries run to `_w4`, the slab moment under two adjacent bogies exceeds one bogie's, and a
+/// spacing that would overlap the bogies is a located error before anything runs.
+#[test]
+fn two_bogies_in_a_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        dir.path(),
+        "bogies.yaml",
+        concat!(
+            "study: bogies\n",
+            "base:\n  vehicle: {bogie_spacing: 6 m}\n",
+            "analyses:\n  contact: {distance: 4 m, dt: 4e-5, output_rate: 5000 Hz, margin: 0.5 m, slab_response: on}\n",
+            "grid:\n  vehicle.bogies: [1, 2]\n",
+        ),
+    );
+    let o = study(&["run", spec.to_str().unwrap(), "--out", "out", "--quiet"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let cases = read(&dir.path().join("out/cases.parquet"));
+    let q = 0.5 * 17_000.0 * 9.81;
+    for w in 1..=4 {
+        let mean = cases.column(&format!("contact_force_mean_n_w{w}")).unwrap().f64().unwrap().get(1).unwrap();
+        assert!((mean - q).abs() < 0.01 * q, "wheelset {w}: mean {mean} N");
+    }
+    assert!(cases.column("contact_force_mean_n_w3").unwrap().f64().unwrap().get(0).is_none(), "one bogie has no w3");
+    let moment = cases.column("slab_moment_max_nm").unwrap().f64().unwrap();
+    let (one, two) = (moment.get(0).unwrap(), moment.get(1).unwrap());
+    println!("largest slab moment: one bogie {one:.1} N m, two bogies 6 m apart {two:.1} N m");
+    assert!(two > one, "{two} vs {one}");
+    let contact = read(&dir.path().join("out/contact_force.parquet"));
+    let ids = contact.column("case_id").unwrap().str().unwrap();
+    let two_id = cases.column("case_id").unwrap().str().unwrap().get(1).unwrap().to_string();
+    let (wheel, x) =
+        (contact.column("wheelset").unwrap().i64().unwrap(), contact.column("x_m").unwrap().f64().unwrap());
+    let first_x = |w: i64| {
+        (0..contact.height())
+            .find(|&i| ids.get(i) == Some(&two_id) && wheel.get(i) == Some(w))
+            .map(|i| x.get(i).unwrap())
+            .unwrap()
+    };
+    let (x1, x2, x3, x4) = (first_x(1), first_x(2), first_x(3), first_x(4));
+    for (d, expected) in [(x1 - x2, 2.6), (x2 - x3, 3.4), (x3 - x4, 2.6), (x1 - x3, 6.0)] {
+        assert!((d - expected).abs() < 1e-9, "{d} vs {expected}");
+    }
+    // Bogies that would overlap.
+    let bad = write_spec(
+        dir.path(),
+        "overlap.yaml",
+        "study: overlap\nbase:\n  vehicle: {bogies: 2, bogie_spacing: 2 m}\nanalyses:\n  contact: {distance: 4 m}\n",
+    );
+    let o = study(&["check", bad.to_str().unwrap()], dir.path());
+    let msg = text(&o);
+    assert!(!o.status.success() && msg.contains("line 3") && msg.contains("vehicle.bogie_spacing"), "{msg}");
+    assert!(msg.contains("must exceed vehicle.wheelset_spacing"), "{msg}");
+}

@@ -110,6 +110,14 @@ impl Vehicle for Bogie {
     }
 }
 
+/// The vehicle of a case: the bogie alone, or `train.bogies` of them in a row.
+pub fn of_train(bogie: &Bogie, train: &crate::model::vehicle::Train) -> Box<dyn Vehicle> {
+    if train.bogies <= 1 {
+        return Box::new(bogie.clone());
+    }
+    Box::new(Bogies { bogies: vec![bogie.clone(); train.bogies], centres: train.centres() })
+}
+
 /// Several bogies in a row that share no spring, each carrying its own car-body load: the two
 /// bogies of a car, or the adjacent bogies of two coupled cars, with the car bodies' share as
 /// constant forces. `centres` are the bogie centres relative to the vehicle's reference point

@@ -12,7 +12,6 @@ use crate::dynamics::interaction::{History, LocalDeflection, RunSettings, TrackS
 use crate::dynamics::irregularity::{harmonic, interpolate, iso3095, iso3095_sources, wheel_flat};
 use crate::dynamics::modal_track::ModalTrack;
 use crate::dynamics::spectrum::{dft, lowpass};
-use crate::dynamics::vehicle::Vehicle;
 use crate::error::{Error, Result};
 use crate::model::analyses::{ContactMethod, ContactSettings};
 use crate::model::vehicle::IrregularityKind;
@@ -248,12 +247,13 @@ fn contact_analysis(
             0.0
         }
     };
-    let loads = bogie.static_wheel_loads();
+    let vehicle = crate::dynamics::vehicle::of_train(bogie, &config.train);
+    let loads = vehicle.static_wheel_loads();
     // The step control and `contact_static_load_n` use the largest static wheel load.
     let q = loads.iter().cloned().fold(0.0, f64::max);
     let (t0, t1) = (c.margin / bogie.speed, (c.distance - c.margin) / bogie.speed);
     let start = 0.5 * (length - c.distance);
-    let reach = 0.5 * bogie.wheelset_spacing + SLAB_REACH;
+    let reach = 0.5 * config.train.extent(bogie) + SLAB_REACH;
     let probe = c.slab_response.then(|| model.slab_probe(start - reach, start + c.distance + reach)).transpose()?;
     let simulate = |dt: f64| -> Result<Run> {
         let inner: Box<dyn TrackStep + '_> = match (c.method, basis) {
@@ -282,7 +282,8 @@ fn contact_analysis(
                 e.pressure.add(&pressure);
             }
         };
-        let history = run_with_wheels(track.as_mut(), bogie, &settings, &irregularity, &wheel, &mut observe)?;
+        let history =
+            run_with_wheels(track.as_mut(), vehicle.as_ref(), &settings, &irregularity, &wheel, &mut observe)?;
         Ok(Run { history, slab })
     };
     let (run, dt) = controlled(&simulate, c, q, (t0, t1), out)?;

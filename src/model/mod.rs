@@ -43,6 +43,7 @@ pub struct CaseConfig {
     pub solid: track3d::SolidSettings,
     pub modes: analyses::ModalSettings,
     pub vehicle: vehicle::Bogie,
+    pub train: vehicle::Train,
     pub irregularity: vehicle::Irregularity,
     pub analyses: Analyses,
 }

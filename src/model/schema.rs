@@ -277,6 +277,19 @@ pub static SHARED: &[ParamDef] = &[
         "distance between the wheelsets",
         vehicle.wheelset_spacing
     ),
+    ParamDef {
+        path: "vehicle.bogies",
+        kind: Kind::Int { range: Range { min: Bound::Inclusive(1.0), max: Bound::Inclusive(8.0) } },
+        doc: "bogies in a row, each of Table 3.2 (1: the thesis's; 2: a car, or the adjacent bogies of two cars)",
+        get: |c| Value::Int(c.train.bogies as i64),
+        set: |c, v| c.train.bogies = int(v),
+    },
+    real!(
+        "vehicle.bogie_spacing",
+        pos(Dimension::LENGTH),
+        "distance between successive bogie centres, with vehicle.bogies > 1",
+        train.bogie_spacing
+    ),
     real!(
         "vehicle.suspension_stiffness",
         pos(Dimension::STIFFNESS),
@@ -990,9 +1003,26 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
         }
     }
     if let Some(run) = &c.analyses.contact {
-        let room = c.track.length() - c.vehicle.wheelset_spacing - 1.0;
+        let room = c.track.length() - c.train.extent(&c.vehicle) - 1.0;
         if run.distance > room {
-            out.push(("analyses.contact.distance", format!("{} m does not fit: the bogie needs distance + wheelset spacing + 1 m <= track length, so at most {room} m", run.distance)));
+            let what = if c.train.bogies > 1 {
+                "the bogies need distance + their extent from first to last wheelset + 1 m"
+            } else {
+                "the bogie needs distance + wheelset spacing + 1 m"
+            };
+            out.push((
+                "analyses.contact.distance",
+                format!("{} m does not fit: {what} <= track length, so at most {room} m", run.distance),
+            ));
+        }
+        if c.train.bogies > 1 && c.train.bogie_spacing <= c.vehicle.wheelset_spacing {
+            out.push((
+                "vehicle.bogie_spacing",
+                format!(
+                    "{} m would put the bogies' wheelsets on or past each other: it must exceed vehicle.wheelset_spacing ({} m)",
+                    c.train.bogie_spacing, c.vehicle.wheelset_spacing
+                ),
+            ));
         }
         if 2.0 * run.margin >= run.distance {
             out.push((
@@ -1062,7 +1092,7 @@ pub fn cross_check(c: &CaseConfig) -> Vec<(&'static str, String)> {
             )),
             (Some(p), Some(run)) => {
                 let (first, last) = (p.x[0], p.x[p.x.len() - 1]);
-                let half = 0.5 * c.vehicle.wheelset_spacing;
+                let half = 0.5 * c.train.extent(&c.vehicle);
                 let start = 0.5 * (c.track.length() - run.distance);
                 let (need_from, need_to) = (start - half, start + run.distance + half);
                 if first > need_from || last < need_to {

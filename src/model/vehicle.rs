@@ -45,6 +45,37 @@ impl Bogie {
     }
 }
 
+/// How many bogies run in a row, each the bogie of Table 3.2 with its share of the car body
+/// as a constant force: one (the thesis's runs), the two of a car, or the adjacent bogies of
+/// two coupled cars. Bogie centres `bogie_spacing` apart; the first leads.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Train {
+    pub bogies: usize,
+    /// Distance between successive bogie centres [m] (17.5 m: the two bogies of a 25 m car).
+    pub bogie_spacing: f64,
+}
+
+impl Default for Train {
+    fn default() -> Self {
+        Train { bogies: 1, bogie_spacing: 17.5 }
+    }
+}
+
+impl Train {
+    pub fn wheelsets(&self) -> usize {
+        2 * self.bogies
+    }
+    /// From the leading wheelset to the last [m].
+    pub fn extent(&self, bogie: &Bogie) -> f64 {
+        (self.bogies.max(1) - 1) as f64 * self.bogie_spacing + bogie.wheelset_spacing
+    }
+    /// The bogie centres relative to the middle of the train [m], the leading one first.
+    pub fn centres(&self) -> Vec<f64> {
+        let middle = 0.5 * (self.bogies.max(1) - 1) as f64;
+        (0..self.bogies.max(1)).map(|k| (middle - k as f64) * self.bogie_spacing).collect()
+    }
+}
+
 /// Linearised Hertz stiffness dF/ddelta = (3/2) C_H^(2/3) F^(1/3) [N/m] at the load F.
 pub fn hertz_linear_stiffness(hertz_constant: f64, load: f64) -> f64 {
     1.5 * hertz_constant.powf(2.0 / 3.0) * load.max(0.0).powf(1.0 / 3.0)

@@ -45,8 +45,7 @@ pub fn numeric(config: &CaseConfig) -> Vec<String> {
     }
     if let Some(c) = &a.contact {
         add(&mut out, &["contact_step_difference_n", "contact_dt_s", "contact_static_load_n", "contact_lowpass_hz"]);
-        use crate::dynamics::vehicle::Vehicle;
-        for w in 1..=config.vehicle.wheelsets() {
+        for w in 1..=config.train.wheelsets() {
             for name in [
                 "contact_force_max_n",
                 "contact_force_min_n",
