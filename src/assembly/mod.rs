@@ -86,7 +86,7 @@ impl System {
 #[derive(Debug, Clone)]
 pub struct Pattern {
     symbolic: SymbolicSparseColMat<usize>,
-    /// The stored index of every scattered entry, in the order [`scatter`] emits them.
+    /// The stored index of every scattered entry, in the order [`scatter_dofs`] and [`scatter_block`] emits them.
     positions: Vec<usize>,
     /// For each stored entry below the diagonal, (its index, the index of its mirror above).
     mirror: Vec<(usize, usize)>,

@@ -151,6 +151,7 @@ impl Bogies {
 
 impl Vehicle for Bogies {
     fn wheelset_offsets(&self) -> Vec<f64> {
+        assert_eq!(self.bogies.len(), self.centres.len(), "one centre per bogie");
         let centres = self.bogies.iter().zip(&self.centres);
         centres.flat_map(|(b, &c)| b.wheelset_offsets().into_iter().map(move |o| c + o)).collect()
     }

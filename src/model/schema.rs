@@ -791,10 +791,9 @@ pub static TRACK3D: &[ParamDef] = &[
 ];
 
 /// The parameters only the 3D model's solid section reads: without one (`solid.length: 0`)
-/// they change nothing.
+/// they change nothing. (The concrete's modulus and Poisson's ratio are not among them: the
+/// panel's beams take their axial and torsional stiffness from them.)
 pub const SOLID_ONLY: &[&str] = &[
-    "slab.elastic_modulus",
-    "slab.poisson_ratio",
     "slab.density",
     "slab.seat_length",
     "slab.seat_width",

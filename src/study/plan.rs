@@ -515,26 +515,26 @@ mod tests {
         assert!(super::canonical_differences(a, a).is_empty());
     }
 
-    /// 3D cases without a solid section that differ only in the solid's mesh or concrete share
-    /// one model (and modal basis); with a solid section they do not.
+    /// 3D cases without a solid section that differ only in the solid's mesh or seats share one
+    /// model (and modal basis); with a solid section they do not, nor do they when the
+    /// concrete's modulus differs (the panel's beams are stretched by it: axial modes).
     #[test]
     fn a_3d_track_without_solid_ignores_the_solids_parameters() {
         use crate::model::track3d::MeshPreset;
         use crate::model::{CaseConfig, ModelKind};
         let base = CaseConfig { model: ModelKind::Track3d, ..Default::default() };
-        let variant = |length: f64, preset: MeshPreset, young: f64| {
+        let variant = |length: f64, preset: MeshPreset, young: f64, seat_height: f64| {
             let mut c = base.clone();
             c.solid.length = length;
             c.solid.preset = preset;
-            c.solid.lateral = Some(7);
+            c.solid.lateral = if preset == MeshPreset::High { None } else { Some(7) };
             c.panel3d.young = young;
-            if preset == MeshPreset::High {
-                c.solid.lateral = None;
-            }
+            c.panel3d.seat_height = seat_height;
             super::model_canonical(&c)
         };
-        assert_eq!(variant(0.0, MeshPreset::Low, 37.5e9), variant(0.0, MeshPreset::High, 30e9));
-        assert_ne!(variant(6.5, MeshPreset::Low, 37.5e9), variant(6.5, MeshPreset::High, 37.5e9));
-        assert_ne!(variant(0.0, MeshPreset::Low, 37.5e9), variant(6.5, MeshPreset::Low, 37.5e9));
+        assert_eq!(variant(0.0, MeshPreset::Low, 37.5e9, 0.04), variant(0.0, MeshPreset::High, 37.5e9, 0.05));
+        assert_ne!(variant(0.0, MeshPreset::Low, 37.5e9, 0.04), variant(0.0, MeshPreset::Low, 30e9, 0.04));
+        assert_ne!(variant(6.5, MeshPreset::Low, 37.5e9, 0.04), variant(6.5, MeshPreset::High, 37.5e9, 0.04));
+        assert_ne!(variant(0.0, MeshPreset::Low, 37.5e9, 0.04), variant(6.5, MeshPreset::Low, 37.5e9, 0.04));
     }
 }
