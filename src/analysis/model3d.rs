@@ -20,11 +20,55 @@ use crate::mesh::track3d::{SAME, Track3dMesh};
 use crate::model::track2d::Track2d;
 use crate::model::track3d::Track3d;
 use crate::solve;
+use std::sync::Arc;
 
 pub struct TrackModel3d {
     pub params: Track3d,
-    pub mesh: Track3dMesh,
+    /// The mesh, shared by the models of one geometry ([`Geometry3d`]).
+    pub mesh: Arc<Track3dMesh>,
     pub system: System,
+}
+
+/// What the 3D models of one geometry share (faer's split of symbolic and numeric work, one
+/// level up): the mesh with its DOF map and the sparsity pattern of K, C and M. Cases of a
+/// study that differ only in stiffnesses, masses, damping or the bed's values assemble their
+/// values on it; [`geometry_key`] says which cases those are.
+#[derive(Debug)]
+pub struct Geometry3d {
+    /// Its [`geometry_key`].
+    pub key: String,
+    pub mesh: Arc<Track3dMesh>,
+    pattern: assembly::Pattern,
+}
+
+/// The inputs of a 3D model's mesh and of its elements' structure, as text: the track's bays,
+/// seat spacing and beam elements per bay, the solid section (its shape, mesh densities and
+/// bays) and the bed's formulation (the exact inputs of the mesh and of the elements' DOFs).
+/// Models with the same key share a [`Geometry3d`].
+pub fn geometry_key(params: &Track3d) -> String {
+    let t = &params.track;
+    let solid = &params.solid;
+    let solid = (solid.bays > 0).then(|| (params.panel_shape(), solid.density, solid.bays));
+    format!(
+        "{:?}",
+        (t.geometry.bays, t.geometry.seat_spacing, t.mesh.elements_per_bay, solid, t.foundation.formulation)
+    )
+}
+
+impl Geometry3d {
+    /// The mesh of `params` and the pattern of its elements.
+    pub fn new(params: &Track3d) -> Result<Self> {
+        let t = &params.track;
+        let equations = 2 * 6 * (t.geometry.bays * t.mesh.elements_per_bay + 1);
+        if equations > super::model2d::MAX_EQUATIONS {
+            return Err(Error::TooLarge { equations, limit: super::model2d::MAX_EQUATIONS });
+        }
+        let mesh = Arc::new(mesh_of(params));
+        let elements = assembly::track3d::elements(params, &mesh);
+        let pattern = assembly::Pattern::new(&mesh.dofs, &elements.sets())?;
+        drop(elements);
+        Ok(Geometry3d { key: geometry_key(params), mesh, pattern })
+    }
 }
 
 /// The size of a 3D model, known from its mesh before anything is assembled.
@@ -114,16 +158,28 @@ fn mesh_of(params: &Track3d) -> Track3dMesh {
 
 impl TrackModel3d {
     pub fn new(params: &Track3d) -> Result<Self> {
-        let t = &params.track;
-        let equations = 2 * 6 * (t.geometry.bays * t.mesh.elements_per_bay + 1);
-        if equations > super::model2d::MAX_EQUATIONS {
-            return Err(Error::TooLarge { equations, limit: super::model2d::MAX_EQUATIONS });
+        let geometry = Geometry3d::new(params)?;
+        Ok(Self::assemble(params, &geometry)?)
+    }
+
+    fn assemble(params: &Track3d, geometry: &Geometry3d) -> assembly::Result<Self> {
+        let elements = assembly::track3d::elements(params, &geometry.mesh);
+        let system = geometry.pattern.assemble(&geometry.mesh.dofs, &elements.sets())?;
+        Ok(TrackModel3d { params: params.clone(), mesh: geometry.mesh.clone(), system })
+    }
+
+    /// The model of `params` on a shared geometry: its values assembled on the geometry's
+    /// pattern. A geometry of another key, or one whose pattern's fingerprint refuses the
+    /// elements (their DOFs would then depend on a value the key leaves out), is not used:
+    /// the model gets its own mesh and pattern instead.
+    pub fn on_geometry(params: &Track3d, geometry: &Geometry3d) -> Result<Self> {
+        if geometry.key != geometry_key(params) {
+            return Self::new(params);
         }
-        let mesh = mesh_of(params);
-        let elements = assembly::track3d::elements(params, &mesh);
-        let system = assembly::assemble(&mesh.dofs, &elements.sets())?;
-        drop(elements);
-        Ok(TrackModel3d { params: params.clone(), mesh, system })
+        match Self::assemble(params, geometry) {
+            Err(assembly::Error::OtherElements) => Self::new(params),
+            other => Ok(other?),
+        }
     }
 
     /// The operators of (w, psi) of node `node` (w positive downwards).

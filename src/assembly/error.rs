@@ -10,6 +10,11 @@ pub enum Error {
     /// The blocks scatter another number of entries than those the pattern was built from.
     #[error("matrix assembly failed: {entries} entries for a pattern of {pattern}")]
     EntryCount { entries: usize, pattern: usize },
+
+    /// The elements have other DOFs, or come in another order, than those the pattern was
+    /// built from (their fingerprints differ): the pattern is not theirs.
+    #[error("matrix assembly failed: the elements do not have the DOFs the sparsity pattern was built from")]
+    OtherElements,
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -90,6 +90,28 @@ pub struct Pattern {
     positions: Vec<usize>,
     /// For each stored entry below the diagonal, (its index, the index of its mirror above).
     mirror: Vec<(usize, usize)>,
+    /// A hash of every element's DOFs in order ([`Fingerprint`]): a pattern reused for other
+    /// element values checks that they are the same elements.
+    fingerprint: u64,
+}
+
+/// A running hash of the elements' DOFs, set by set and element by element, in order.
+#[derive(Default)]
+struct Fingerprint(std::collections::hash_map::DefaultHasher);
+
+impl Fingerprint {
+    fn element(&mut self, dofs: &[(NodeId, Dof)]) {
+        use std::hash::Hash;
+        dofs.hash(&mut self.0);
+    }
+    fn set(&mut self, count: usize) {
+        use std::hash::Hash;
+        (usize::MAX, count).hash(&mut self.0);
+    }
+    fn value(&self) -> u64 {
+        use std::hash::Hasher;
+        self.0.finish()
+    }
 }
 
 /// The stored entries (i, j), i > j, of a structurally symmetric pattern with their mirrors
@@ -149,9 +171,13 @@ impl Pattern {
         use rayon::prelude::*;
         let n = dofs.n_equations();
         let mut columns: Vec<Vec<usize>> = vec![Vec::new(); n];
+        let mut fingerprint = Fingerprint::default();
         for set in sets {
+            fingerprint.set(set.count());
             for e in 0..set.count() {
-                scatter_dofs(dofs, &set.dofs(e), |i, j| columns[j].push(i));
+                let element = set.dofs(e);
+                fingerprint.element(&element);
+                scatter_dofs(dofs, &element, |i, j| columns[j].push(i));
             }
         }
         columns.par_iter_mut().for_each(|rows| {
@@ -179,7 +205,7 @@ impl Pattern {
         }
         let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let mirror = mirror_entries(&symbolic).ok_or(Error::Unsymmetric { n })?;
-        Ok(Pattern { symbolic, positions, mirror })
+        Ok(Pattern { symbolic, positions, mirror, fingerprint: fingerprint.value() })
     }
 
     /// Assembles K, C, M for elements with the same structure as those the pattern was built
@@ -190,11 +216,14 @@ impl Pattern {
         let nnz = self.symbolic.row_idx().len();
         let (mut k, mut c, mut m) = (vec![0.0; nnz], vec![0.0; nnz], vec![0.0; nnz]);
         let mut entries = 0;
+        let mut fingerprint = Fingerprint::default();
         for set in sets {
+            fingerprint.set(set.count());
             for start in (0..set.count()).step_by(CHUNK) {
                 let chunk: Vec<Cow<'_, Block>> =
                     (start..(start + CHUNK).min(set.count())).into_par_iter().map(|e| set.block(e)).collect();
                 for b in &chunk {
+                    fingerprint.element(&b.dofs);
                     scatter_block(dofs, b, |_, _, kv, cv, mv| {
                         if let Some(&p) = self.positions.get(entries) {
                             k[p] += kv;
@@ -205,6 +234,9 @@ impl Pattern {
                     });
                 }
             }
+        }
+        if fingerprint.value() != self.fingerprint {
+            return Err(Error::OtherElements);
         }
         if entries != self.positions.len() {
             return Err(Error::EntryCount { entries, pattern: self.positions.len() });
@@ -232,6 +264,23 @@ pub fn assemble(dofs: &DofMap, sets: &[&dyn Elements]) -> Result<System> {
 mod tests {
     use super::*;
     use crate::mesh::{DofMapBuilder, dofmap::kinds};
+
+    /// A pattern refuses elements other than those it was built from (same entry count, other
+    /// DOFs), rather than adding their values at the wrong places.
+    #[test]
+    fn pattern_refuses_other_elements() {
+        let mut builder = DofMapBuilder::default();
+        let nodes: Vec<NodeId> = (0..3).map(|_| builder.add_node(&[Dof::Uz])).collect();
+        let map = builder.build().unwrap();
+        let spring = |a: NodeId, b: NodeId| {
+            Block::new(vec![(a, Dof::Uz), (b, Dof::Uz)]).with_stiffness(&crate::fem::spring(1.0))
+        };
+        let first = vec![spring(nodes[0], nodes[1]), spring(nodes[1], nodes[2])];
+        let other = vec![spring(nodes[0], nodes[2]), spring(nodes[1], nodes[2])];
+        let pattern = Pattern::new(&map, &[&first]).unwrap();
+        assert!(pattern.assemble(&map, &[&first]).is_ok());
+        assert!(matches!(pattern.assemble(&map, &[&other]), Err(Error::OtherElements)));
+    }
 
     /// Two springs in series with one end fixed and a tie: duplicates are summed, prescribed
     /// DOFs vanish, and a tie u_c = 2 u_b scatters as Tᵀ K T.

@@ -1,7 +1,7 @@
 //! One case: build the track, run the requested analyses, return summaries and long tables.
 
 use crate::analysis::modal::modal_basis;
-use crate::analysis::model3d::TrackModel3d;
+use crate::analysis::model3d::{Geometry3d, TrackModel3d};
 use crate::analysis::receptance::{self, ReceptanceCurve};
 use crate::analysis::resonance;
 use crate::analysis::slab::{Envelope, SlabProbe};
@@ -83,14 +83,69 @@ fn modes_table(b: &ModalBasis) -> Table {
         .with("im_rad_per_s", Column::F64(im))
 }
 
-type Shared = Arc<OnceLock<std::result::Result<Arc<ModalBasis>, crate::analysis::Error>>>;
-
-/// Modal bases shared by the cases of a study that have the same track: computed once per
-/// distinct track and modal settings, dropped when the last case that needs one is done.
-#[derive(Default)]
-pub struct ModalStore {
-    entries: Mutex<HashMap<String, (Shared, usize)>>,
+/// One result computed once for every case that asks for it by the same key, kept until the
+/// last case that needs it is done.
+struct Once<T> {
+    entries: Mutex<HashMap<String, (Slot<T>, usize)>>,
     computed: std::sync::atomic::AtomicUsize,
+}
+
+type Slot<T> = Arc<OnceLock<std::result::Result<Arc<T>, crate::analysis::Error>>>;
+
+impl<T> Default for Once<T> {
+    fn default() -> Self {
+        Once { entries: Default::default(), computed: Default::default() }
+    }
+}
+
+impl<T> Once<T> {
+    /// Expecting one request per key given (with repeats).
+    fn expecting(keys: impl IntoIterator<Item = String>) -> Self {
+        let mut entries = HashMap::new();
+        for key in keys {
+            entries.entry(key).or_insert_with(|| (Slot::default(), 0)).1 += 1;
+        }
+        Once { entries: Mutex::new(entries), computed: Default::default() }
+    }
+
+    fn get(
+        &self,
+        key: String,
+        compute: impl FnOnce() -> std::result::Result<T, crate::analysis::Error>,
+    ) -> std::result::Result<Arc<T>, crate::analysis::Error> {
+        let slot = {
+            let mut map = self.entries.lock().expect("shared work lock");
+            map.entry(key.clone()).or_insert_with(|| (Slot::default(), 1)).0.clone()
+        };
+        let result = slot
+            .get_or_init(|| {
+                self.computed.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                compute().map(Arc::new)
+            })
+            .clone();
+        let mut map = self.entries.lock().expect("shared work lock");
+        if let Some(entry) = map.get_mut(&key) {
+            entry.1 = entry.1.saturating_sub(1);
+            if entry.1 == 0 {
+                map.remove(&key);
+            }
+        }
+        result
+    }
+
+    fn computed(&self) -> usize {
+        self.computed.load(std::sync::atomic::Ordering::SeqCst)
+    }
+}
+
+/// Work shared by the cases of a study: the modal basis of each distinct track and modal
+/// settings, and the mesh and sparsity pattern of each distinct 3D geometry
+/// ([`crate::analysis::model3d::geometry_key`]), each computed once and dropped when the last
+/// case that needs it is done.
+#[derive(Default)]
+pub struct SharedWork {
+    bases: Once<ModalBasis>,
+    geometries: Once<Geometry3d>,
 }
 
 /// The key of a case's modal basis, if it needs one: the canonical text of the parameters the
@@ -99,42 +154,47 @@ pub fn modal_key(config: &CaseConfig) -> Option<String> {
     config.needs_modal_basis().then(|| crate::study::plan::model_canonical(config))
 }
 
-impl ModalStore {
-    /// A store expecting the given cases (it counts how many need each basis).
+/// The key of a 3D case's geometry.
+fn geometry_key(config: &CaseConfig) -> Option<String> {
+    (config.model == ModelKind::Track3d).then(|| crate::analysis::model3d::geometry_key(&config.track3d()))
+}
+
+impl SharedWork {
+    /// Work expected by the given cases (it counts how many need each basis and geometry).
     pub fn for_cases<'a>(configs: impl IntoIterator<Item = &'a CaseConfig>) -> Self {
-        let mut entries = HashMap::new();
-        for key in configs.into_iter().filter_map(modal_key) {
-            entries.entry(key).or_insert_with(|| (Shared::default(), 0)).1 += 1;
+        let configs: Vec<&CaseConfig> = configs.into_iter().collect();
+        SharedWork {
+            bases: Once::expecting(configs.iter().filter_map(|c| modal_key(c))),
+            geometries: Once::expecting(configs.iter().filter_map(|c| geometry_key(c))),
         }
-        ModalStore { entries: Mutex::new(entries), computed: Default::default() }
     }
 
-    /// How many bases were computed so far.
+    /// How many modal bases were computed so far.
     pub fn computed(&self) -> usize {
-        self.computed.load(std::sync::atomic::Ordering::SeqCst)
+        self.bases.computed()
     }
 
-    fn get(&self, config: &CaseConfig, model: &dyn TrackModel) -> Result<Arc<ModalBasis>> {
+    /// How many 3D geometries were built so far.
+    pub fn geometries_built(&self) -> usize {
+        self.geometries.computed()
+    }
+
+    fn basis(&self, config: &CaseConfig, model: &dyn TrackModel) -> Result<Arc<ModalBasis>> {
         let key = modal_key(config).expect("only cases that need a basis ask for one");
-        let shared = {
-            let mut map = self.entries.lock().expect("modal store lock");
-            let entry = map.entry(key.clone()).or_insert_with(|| (Shared::default(), 1));
-            entry.0.clone()
-        };
-        let result = shared
-            .get_or_init(|| {
-                self.computed.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                modal_basis(model, &config.modes).map(Arc::new)
-            })
-            .clone();
-        let mut map = self.entries.lock().expect("modal store lock");
-        if let Some(entry) = map.get_mut(&key) {
-            entry.1 = entry.1.saturating_sub(1);
-            if entry.1 == 0 {
-                map.remove(&key);
+        self.bases.get(key, || modal_basis(model, &config.modes)).map_err(Error::ModalBasis)
+    }
+
+    /// The case's track model, of the kind its study names; a 3D one on its shared geometry.
+    pub fn model(&self, config: &CaseConfig) -> Result<Box<dyn TrackModel>> {
+        Ok(match config.model {
+            ModelKind::Track2d => Box::new(TrackModel2d::new(&config.track)?),
+            ModelKind::Track3d => {
+                let params = config.track3d();
+                let key = geometry_key(config).expect("a 3D case");
+                let geometry = self.geometries.get(key, || Geometry3d::new(&params))?;
+                Box::new(TrackModel3d::on_geometry(&params, &geometry)?)
             }
-        }
-        result.map_err(Error::ModalBasis)
+        })
     }
 }
 
@@ -369,18 +429,15 @@ pub const TABLES: &[&str] = &[
 /// The case's drawing for ParaView (a 3D case), written as `vtk/<case id>.vtu`.
 pub const DRAWING: &str = "drawing.vtu";
 
-/// The case's track model, of the kind its study names.
+/// The case's track model, of the kind its study names (on its own geometry).
 pub fn build_model(config: &CaseConfig) -> Result<Box<dyn TrackModel>> {
-    Ok(match config.model {
-        ModelKind::Track2d => Box::new(TrackModel2d::new(&config.track)?),
-        ModelKind::Track3d => Box::new(TrackModel3d::new(&config.track3d())?),
-    })
+    SharedWork::default().model(config)
 }
 
 /// Runs one case. Pure: the same configuration gives the same output (the store only shares
 /// work between cases with the same track).
-pub fn run_case(config: &CaseConfig, store: &ModalStore) -> Result<CaseOutput> {
-    let model = build_model(config)?;
+pub fn run_case(config: &CaseConfig, store: &SharedWork) -> Result<CaseOutput> {
+    let model = store.model(config)?;
     let model = model.as_ref();
     let mut out = CaseOutput::default();
     out.summaries.push(("model_equations".into(), Scalar::I64(model.system().n() as i64)));
@@ -390,7 +447,7 @@ pub fn run_case(config: &CaseConfig, store: &ModalStore) -> Result<CaseOutput> {
     let (x, bed) = model.foundation();
     out.tables.push(("foundation".into(), Table::default().f64("x_m", x).f64("bed_modulus_n_per_m3", bed)));
     let basis = match modal_key(config) {
-        Some(_) => Some(store.get(config, model)?),
+        Some(_) => Some(store.basis(config, model)?),
         None => None,
     };
     if let Some(b) = &basis {
@@ -449,6 +506,45 @@ mod tests {
     use super::*;
     use crate::model::analyses::{ReceptanceMethod, ReceptanceSettings};
 
+    /// 3D cases that differ only in values (pad stiffness, bed modulus, the concrete's modulus)
+    /// share one mesh and pattern, and their matrices equal those of models built alone bit for
+    /// bit; a case with another solid length gets its own geometry; entries are dropped when
+    /// done. A geometry given to a model of another geometry is not used: the model builds its
+    /// own (the pattern's fingerprint of the elements differs), and equals one built alone.
+    #[test]
+    fn geometry_is_built_once_per_3d_mesh() {
+        use crate::model::track3d::MeshPreset;
+        let mut a = CaseConfig { model: ModelKind::Track3d, ..Default::default() };
+        a.track.geometry.bays = 20;
+        a.solid.length = 2.0 * a.track.geometry.seat_spacing;
+        a.solid.preset = MeshPreset::Low;
+        a.analyses.track_stiffness = None;
+        let mut b = a.clone();
+        b.track.pads.stiffness *= 2.0;
+        b.track.foundation.stiffness *= 0.5;
+        b.panel3d.young *= 1.1;
+        let mut c = a.clone();
+        c.solid.length = 4.0 * a.track.geometry.seat_spacing;
+        let store = SharedWork::for_cases([&a, &b, &c]);
+        let same = |x: &crate::assembly::System, y: &crate::assembly::System| {
+            x.stiffness.val() == y.stiffness.val()
+                && x.damping.val() == y.damping.val()
+                && x.mass.val() == y.mass.val()
+                && x.stiffness.symbolic().row_idx() == y.stiffness.symbolic().row_idx()
+        };
+        for config in [&a, &b, &c] {
+            let shared = store.model(config).unwrap();
+            let alone = TrackModel3d::new(&config.track3d()).unwrap();
+            assert!(same(shared.system(), &alone.system));
+        }
+        assert_eq!(store.geometries_built(), 2);
+        assert!(store.geometries.entries.lock().unwrap().is_empty());
+        let other = Geometry3d::new(&c.track3d()).unwrap();
+        let model = TrackModel3d::on_geometry(&a.track3d(), &other).unwrap();
+        assert!(same(&model.system, &TrackModel3d::new(&a.track3d()).unwrap().system));
+        assert_eq!(model.system.n(), TrackModel3d::new(&a.track3d()).unwrap().system.n());
+    }
+
     /// Cases that differ only outside the track (here the receptance seat) share one modal
     /// basis; a case on another track gets its own; the entries are dropped when done.
     #[test]
@@ -466,12 +562,12 @@ mod tests {
         b.analyses.receptance.as_mut().unwrap().seat = 9;
         let mut c = a.clone();
         c.track.pads.stiffness *= 2.0;
-        let store = ModalStore::for_cases([&a, &b, &c]);
+        let store = SharedWork::for_cases([&a, &b, &c]);
         for config in [&a, &b, &c] {
             run_case(config, &store).unwrap();
         }
         assert_eq!(store.computed(), 2);
-        assert!(store.entries.lock().unwrap().is_empty());
+        assert!(store.bases.entries.lock().unwrap().is_empty());
     }
 
     /// With every analysis on, a case writes only tables of [`TABLES`] (so a rerun that drops
@@ -493,7 +589,7 @@ mod tests {
             slab_response: true,
             ..Default::default()
         });
-        let out = run_case(&c, &ModalStore::for_cases([&c])).unwrap();
+        let out = run_case(&c, &SharedWork::for_cases([&c])).unwrap();
         let names: Vec<&str> = out.tables.iter().map(|(n, _)| n.as_str()).collect();
         assert_eq!(names.len(), TABLES.len(), "{names:?}");
         assert!(names.iter().all(|n| TABLES.contains(n)), "{names:?}");

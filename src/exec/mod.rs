@@ -5,5 +5,5 @@ pub mod case;
 pub mod export;
 pub mod runner;
 
-pub use case::{CaseOutput, ModalStore, run_case};
+pub use case::{CaseOutput, SharedWork, run_case};
 pub use runner::{Event, Reason, RunOptions, Shard, StudyReport, Warning, collect, explain, run_study};

@@ -12,7 +12,7 @@
 //! into the cache). Cached results are verified against their checksums before they are
 //! used; a damaged one is recomputed (by a run) or reported `not_run` (by [`collect`]).
 
-use super::case::{ModalStore, TABLES, run_case};
+use super::case::{SharedWork, TABLES, run_case};
 use crate::error::{Error, Result};
 use crate::model::schema::{self, Value};
 use crate::output::Column;
@@ -336,7 +336,7 @@ pub fn explain(plan: &Plan, opts: &RunOptions) -> Result<Vec<Reason>> {
     Ok(reasons(&cache, &cases, opts.force, opts.explain))
 }
 
-fn compute(case: &Case, store: &ModalStore) -> (std::result::Result<CaseOutput, String>, f64) {
+fn compute(case: &Case, store: &SharedWork) -> (std::result::Result<CaseOutput, String>, f64) {
     let start = Instant::now();
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_case(&case.config, store)))
         .unwrap_or_else(|p| {
@@ -404,7 +404,7 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
     let cached = selected.iter().filter(|(_, r)| *r == Reason::Cached).count();
     on_event(Event::Start { total: selected.len(), cached });
     let stop = AtomicBool::new(false);
-    let store = ModalStore::for_cases(selected.iter().filter(|(_, r)| *r != Reason::Cached).map(|(c, _)| &c.config));
+    let store = SharedWork::for_cases(selected.iter().filter(|(_, r)| *r != Reason::Cached).map(|(c, _)| &c.config));
     let run_one = |(case, reason): &(&Case, Reason)| -> Result<CaseResult> {
         let case: &Case = case;
         if *reason == Reason::Cached {

@@ -280,13 +280,13 @@ fn summary_of(out: &slabtrack::exec::CaseOutput, name: &str) -> (Option<f64>, St
 /// maximum near the 943 Hz span frequency, 945.6 Hz (old 407.7 Hz, a crest far below).
 #[test]
 fn bundled_study_cases_of_the_ripple_report() {
-    use slabtrack::exec::{ModalStore, run_case};
+    use slabtrack::exec::{SharedWork, run_case};
     let case = |study: &str, index: usize| {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies").join(study);
         let text = std::fs::read_to_string(&path).unwrap();
         let plan =
             slabtrack::study::load_str(&text, &path, &slabtrack::output::profile::read_profile_csv, None).unwrap();
-        run_case(&plan.cases[index].config, &ModalStore::default()).unwrap()
+        run_case(&plan.cases[index].config, &SharedWork::default()).unwrap()
     };
     let foundation12 = case("foundation.yaml", 12);
     assert_eq!(summary_of(&foundation12, "receptance_peak2"), (None, "none_in_window".to_string()));
@@ -299,7 +299,7 @@ fn bundled_study_cases_of_the_ripple_report() {
                 analyses:\n  receptance: {excitations: [seat, midspan], f_max: 1500 Hz, f_step: 1 Hz}\n";
     let path = std::path::Path::new("light_pads.yaml");
     let plan = slabtrack::study::load_str(text, path, &slabtrack::output::profile::read_profile_csv, None).unwrap();
-    let light_pads = run_case(&plan.cases[0].config, &ModalStore::default()).unwrap();
+    let light_pads = run_case(&plan.cases[0].config, &SharedWork::default()).unwrap();
     let (pp, status) = summary_of(&light_pads, "pinned_pinned");
     assert!(status == "found" && (pp.unwrap() - 945.63).abs() < 0.01, "{pp:?} {status}");
     println!("foundation 12: peak1 {f1:?}; pads 5 kN s/m: pinned-pinned {pp:?}");
