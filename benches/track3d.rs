@@ -5,7 +5,7 @@
 //! phases take seconds to minutes.
 
 use slabtrack::analysis::modal::modal_basis;
-use slabtrack::analysis::model3d::TrackModel3d;
+use slabtrack::analysis::model3d::{Geometry3d, TrackModel3d};
 use slabtrack::analysis::{TrackModel, receptance, stiffness};
 use slabtrack::dynamics::interaction::{RunSettings, run};
 use slabtrack::dynamics::modal_track::ModalTrack;
@@ -80,6 +80,13 @@ fn main() {
     let params = config.track3d();
     let model = time("assembly", runs, || TrackModel3d::new(&params).unwrap());
     println!("equations {}, solid nodes per bay {:?}", model.system().n(), model.solid_nodes_per_bay());
+    if want("geometry") {
+        // What a case of a study whose geometry another case built pays: its values alone.
+        let geometry = time("mesh and pattern (shared by one geometry's cases)", runs, || {
+            Geometry3d::new(&params).unwrap()
+        });
+        time("values on the shared pattern", runs, || TrackModel3d::on_geometry(&params, &geometry).unwrap());
+    }
     if want("stiffness") {
         time("stiffness window 55-67", runs, || {
             stiffness::track_stiffness(&model, &StiffnessWindow::default()).unwrap()
