@@ -82,9 +82,8 @@ fn main() {
     println!("equations {}, solid nodes per bay {:?}", model.system().n(), model.solid_nodes_per_bay());
     if want("geometry") {
         // What a case of a study whose geometry another case built pays: its values alone.
-        let geometry = time("mesh and pattern (shared by one geometry's cases)", runs, || {
-            Geometry3d::new(&params).unwrap()
-        });
+        let geometry =
+            time("mesh and pattern (shared by one geometry's cases)", runs, || Geometry3d::new(&params).unwrap());
         time("values on the shared pattern", runs, || TrackModel3d::on_geometry(&params, &geometry).unwrap());
     }
     if want("stiffness") {

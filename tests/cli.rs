@@ -2152,4 +2152,13 @@ fn two_bogies_in_a_row() {
     let msg = text(&o);
     assert!(!o.status.success() && msg.contains("line 3") && msg.contains("vehicle.bogie_spacing"), "{msg}");
     assert!(msg.contains("must exceed vehicle.wheelset_spacing"), "{msg}");
+    // With one bogie the spacing changes nothing, and a study that varies it is told so.
+    let idle = write_spec(
+        dir.path(),
+        "idle.yaml",
+        "study: idle\nanalyses:\n  contact: {distance: 4 m}\ngrid:\n  vehicle.bogie_spacing: [6 m, 17.5 m]\n",
+    );
+    let o = study(&["check", idle.to_str().unwrap()], dir.path());
+    let msg = text(&o);
+    assert!(msg.contains("`vehicle.bogie_spacing` is varied, but no requested analysis uses it"), "{msg}");
 }

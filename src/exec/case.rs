@@ -108,11 +108,28 @@ impl<T> Once<T> {
         Once { entries: Mutex::new(entries), computed: Default::default() }
     }
 
+    /// One more request for `key` than expected (a cached case whose files turned out damaged
+    /// is computed after all).
+    fn expect_one(&self, key: String) {
+        self.entries.lock().expect("shared work lock").entry(key).or_insert_with(|| (Slot::default(), 0)).1 += 1;
+    }
+
+    /// The result for `key`, computed by `compute` on `side` (a pool apart from the cases').
+    ///
+    /// Why apart: the cases run on a rayon pool, and `compute` uses rayon itself. A worker that
+    /// waits for its own parallel jobs steals other jobs meanwhile, which can be another case
+    /// asking for the same key; its wait in the cell it is filling, or two workers each in the
+    /// other's cell, never ends (rayon issues 592 and 1251). On a plain thread in a pool with no
+    /// case jobs, the waiting worker only blocks.
     fn get(
         &self,
         key: String,
-        compute: impl FnOnce() -> std::result::Result<T, crate::analysis::Error>,
-    ) -> std::result::Result<Arc<T>, crate::analysis::Error> {
+        side: &rayon::ThreadPool,
+        compute: impl FnOnce() -> std::result::Result<T, crate::analysis::Error> + Send,
+    ) -> std::result::Result<Arc<T>, crate::analysis::Error>
+    where
+        T: Send + Sync,
+    {
         let slot = {
             let mut map = self.entries.lock().expect("shared work lock");
             map.entry(key.clone()).or_insert_with(|| (Slot::default(), 1)).0.clone()
@@ -120,7 +137,11 @@ impl<T> Once<T> {
         let result = slot
             .get_or_init(|| {
                 self.computed.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                compute().map(Arc::new)
+                std::thread::scope(|s| {
+                    s.spawn(|| side.install(|| compute().map(Arc::new)))
+                        .join()
+                        .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+                })
             })
             .clone();
         let mut map = self.entries.lock().expect("shared work lock");
@@ -146,6 +167,9 @@ impl<T> Once<T> {
 pub struct SharedWork {
     bases: Once<ModalBasis>,
     geometries: Once<Geometry3d>,
+    /// The pool the shared work is computed on, as many threads as the cases' pool
+    /// ([`Once::get`]); made when first needed.
+    side: OnceLock<rayon::ThreadPool>,
 }
 
 /// The key of a case's modal basis, if it needs one: the canonical text of the parameters the
@@ -159,6 +183,13 @@ fn geometry_key(config: &CaseConfig) -> Option<String> {
     (config.model == ModelKind::Track3d).then(|| crate::analysis::model3d::geometry_key(&config.track3d()))
 }
 
+/// What a case shares with others (its 3D geometry and its modal basis), to run the cases
+/// that share them one after another: each shared result then lives a short while, not the
+/// whole study.
+pub fn sharing_key(config: &CaseConfig) -> (Option<String>, Option<String>) {
+    (geometry_key(config), modal_key(config))
+}
+
 impl SharedWork {
     /// Work expected by the given cases (it counts how many need each basis and geometry).
     pub fn for_cases<'a>(configs: impl IntoIterator<Item = &'a CaseConfig>) -> Self {
@@ -166,7 +197,30 @@ impl SharedWork {
         SharedWork {
             bases: Once::expecting(configs.iter().filter_map(|c| modal_key(c))),
             geometries: Once::expecting(configs.iter().filter_map(|c| geometry_key(c))),
+            side: OnceLock::new(),
         }
+    }
+
+    /// Registers a case not counted in [`Self::for_cases`] that is about to run.
+    pub fn expect(&self, config: &CaseConfig) {
+        if let Some(key) = modal_key(config) {
+            self.bases.expect_one(key);
+        }
+        if let Some(key) = geometry_key(config) {
+            self.geometries.expect_one(key);
+        }
+    }
+
+    fn side(&self) -> Result<&rayon::ThreadPool> {
+        if let Some(pool) = self.side.get() {
+            return Ok(pool);
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(rayon::current_num_threads())
+            .thread_name(|i| format!("shared-work-{i}"))
+            .build()
+            .map_err(Error::ThreadPool)?;
+        Ok(self.side.get_or_init(|| pool))
     }
 
     /// How many modal bases were computed so far.
@@ -181,7 +235,7 @@ impl SharedWork {
 
     fn basis(&self, config: &CaseConfig, model: &dyn TrackModel) -> Result<Arc<ModalBasis>> {
         let key = modal_key(config).expect("only cases that need a basis ask for one");
-        self.bases.get(key, || modal_basis(model, &config.modes)).map_err(Error::ModalBasis)
+        self.bases.get(key, self.side()?, || modal_basis(model, &config.modes)).map_err(Error::ModalBasis)
     }
 
     /// The case's track model, of the kind its study names; a 3D one on its shared geometry.
@@ -191,7 +245,7 @@ impl SharedWork {
             ModelKind::Track3d => {
                 let params = config.track3d();
                 let key = geometry_key(config).expect("a 3D case");
-                let geometry = self.geometries.get(key, || Geometry3d::new(&params))?;
+                let geometry = self.geometries.get(key, self.side()?, || Geometry3d::new(&params))?;
                 Box::new(TrackModel3d::on_geometry(&params, &geometry)?)
             }
         })
@@ -505,6 +559,40 @@ pub fn run_case(config: &CaseConfig, store: &SharedWork) -> Result<CaseOutput> {
 mod tests {
     use super::*;
     use crate::model::analyses::{ReceptanceMethod, ReceptanceSettings};
+
+    /// Many cases asking for a few shared results on a pool of more threads than cores (as on
+    /// a wide node, or `--threads` above the cores), each result computed with rayon as the
+    /// pattern and the modal basis are, and each case doing parallel work of its own: 200
+    /// rounds of 64 cases over 4 keys on 8 threads, under a watchdog of 120 s. Computed on the
+    /// cases' own pool, this hangs within a few rounds (a worker waiting for its jobs steals a
+    /// case that then waits in the cell the worker is filling); on the side pool it finishes.
+    #[test]
+    fn shared_work_does_not_deadlock_on_a_wide_pool() {
+        use rayon::prelude::*;
+        let (done, finished) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(8).build().unwrap();
+            let side = rayon::ThreadPoolBuilder::new().num_threads(8).build().unwrap();
+            for _ in 0..200 {
+                let keys: Vec<String> = (0..64).map(|i| format!("g{}", i % 4)).collect();
+                let store: Once<u64> = Once::expecting(keys.iter().cloned());
+                let total: u64 = pool.install(|| {
+                    keys.par_iter()
+                        .map(|k| {
+                            let shared = store
+                                .get(k.clone(), &side, || Ok((0..200_000u64).into_par_iter().map(|x| x % 7).sum()));
+                            *shared.unwrap() + (0..20_000u64).into_par_iter().map(|x| x % 3).sum::<u64>()
+                        })
+                        .sum()
+                });
+                assert_eq!(store.computed(), 4);
+                assert!(store.entries.lock().unwrap().is_empty());
+                assert!(total > 0);
+            }
+            done.send(()).unwrap();
+        });
+        finished.recv_timeout(std::time::Duration::from_secs(120)).expect("every round finished");
+    }
 
     /// 3D cases that differ only in values (pad stiffness, bed modulus, the concrete's modulus)
     /// share one mesh and pattern, and their matrices equal those of models built alone bit for

@@ -425,6 +425,8 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
                     on_event(damaged(case, Damage { file: ".".into(), problem: "vanished".into() }, "recomputing it"))
                 }
             }
+            // Computed after all: the shared work counts it too.
+            store.expect(&case.config);
         }
         let (outcome, elapsed_s) = if stop.load(Ordering::SeqCst) {
             (Outcome::NotRun("not run: --fail-fast stopped the study after a failure".to_string()), 0.0)
@@ -457,7 +459,10 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
     let alone = |(case, reason): &(&Case, Reason)| {
         *reason != Reason::Cached && limit.is_some_and(|l| case.memory_bytes * threads > l)
     };
-    let (heavy, light): (Vec<usize>, Vec<usize>) = (0..selected.len()).partition(|&i| alone(&selected[i]));
+    let (heavy, mut light): (Vec<usize>, Vec<usize>) = (0..selected.len()).partition(|&i| alone(&selected[i]));
+    // Cases that share a geometry or a modal basis side by side in the order they are handed
+    // out, so that each shared result is dropped soon (the results keep the plan's order).
+    light.sort_by_cached_key(|&i| super::case::sharing_key(&selected[i].0.config));
     let mut slots: Vec<Option<CaseResult>> = (0..selected.len()).map(|_| None).collect();
     for &i in &heavy {
         slots[i] = Some(pool.install(|| run_one(&selected[i]))?);

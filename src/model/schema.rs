@@ -906,7 +906,8 @@ pub fn used_by_analyses(c: &CaseConfig, path: &str) -> bool {
     let modal = a.modes
         || a.receptance.as_ref().is_some_and(|r| r.method == super::analyses::ReceptanceMethod::Modal)
         || a.contact.as_ref().is_some_and(|r| r.method == ContactMethod::Modal);
-    if !applies(path, c.model) || (SOLID_ONLY.contains(&path) && c.solid.length == 0.0) {
+    let one_bogie = path == "vehicle.bogie_spacing" && c.train.bogies <= 1;
+    if !applies(path, c.model) || (SOLID_ONLY.contains(&path) && c.solid.length == 0.0) || one_bogie {
         false
     } else if path.starts_with("vehicle.") || path.starts_with("irregularity.") || path.starts_with("analyses.contact.")
     {
