@@ -25,14 +25,14 @@ pub struct SlabProbe {
     /// x of the foundation stations (nodes) and of the moment stations (nodes of a beam line,
     /// cross-sections of a solid) [m], ascending.
     pub node_x: Vec<f64>,
-    pub element_x: Vec<f64>,
+    pub moment_x: Vec<f64>,
     /// Operators of the displacements the fields are made of.
     operators: Vec<PointOperator>,
     fields: Fields,
 }
 
 /// How the fields follow from the displacements at the operators: operators that give each
-/// moment directly (the first `element_x.len()`), then the downward displacements of bed
+/// moment directly (the first `moment_x.len()`), then the downward displacements of bed
 /// points; each foundation station integrates its points, q = Σ_p a_p (k_p w_p + c w_p')
 /// [N/m], and its pressure is the largest k_p w_p + c w_p'.
 #[derive(Debug, Clone)]
@@ -98,7 +98,7 @@ impl SlabProbe {
         }
         moments.sort_by(|a, b| a.0.total_cmp(&b.0));
         beds.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let element_x = moments.iter().map(|m| m.0).collect();
+        let moment_x = moments.iter().map(|m| m.0).collect();
         let node_x = beds.iter().map(|b| b.0).collect();
         let mut operators: Vec<PointOperator> = moments.into_iter().map(|m| m.1).collect();
         let mut list = Vec::new();
@@ -110,7 +110,7 @@ impl SlabProbe {
             }
             list.push(station);
         }
-        SlabProbe { node_x, element_x, operators, fields: Fields { stations: list, damping } }
+        SlabProbe { node_x, moment_x, operators, fields: Fields { stations: list, damping } }
     }
 
     /// The operators whose displacement and velocity [`Self::fields`] needs.
@@ -123,7 +123,7 @@ impl SlabProbe {
     /// displacements `u` and velocities `v` of [`Self::operators`].
     pub fn fields(&self, u: &[f64], v: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let Fields { stations, damping } = &self.fields;
-        let moment = u[..self.element_x.len()].to_vec();
+        let moment = u[..self.moment_x.len()].to_vec();
         let at = |p: &BedPoint| p.modulus * u[p.operator] + damping * v[p.operator];
         let force = stations.iter().map(|s| s.iter().map(|p| p.weight * at(p)).sum()).collect();
         let pressure = stations.iter().map(|s| s.iter().map(at).fold(f64::MIN, f64::max)).collect();

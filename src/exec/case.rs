@@ -279,7 +279,7 @@ fn slab_tables(p: &SlabProbe, e: &SlabEnvelopes, out: &mut CaseOutput) {
     out.tables.push((
         "slab_moment".into(),
         Table::default()
-            .f64("x_m", p.element_x.clone())
+            .f64("x_m", p.moment_x.clone())
             .f64("moment_max_nm", e.moment.max.clone())
             .f64("moment_min_nm", e.moment.min.clone()),
     ));

@@ -75,7 +75,7 @@ fn static_slab_fields_satisfy_equilibrium() {
     let peak = moment.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let mut checked = 0;
     let mut worst = 0.0f64;
-    for (e, &x) in probe.element_x.iter().enumerate() {
+    for (e, &x) in probe.moment_x.iter().enumerate() {
         if (x - 39.0).abs() > 4.0 {
             continue;
         }
@@ -112,14 +112,14 @@ fn slab_moment_peak_converges_at_the_seats() {
         let values: Vec<f64> = probe.operators().iter().map(|op| apply(op, |eq| u[eq])).collect();
         let (moment, _, _) = probe.fields(&values, &vec![0.0; values.len()]);
         let i = (0..moment.len()).max_by(|&a, &b| moment[a].abs().total_cmp(&moment[b].abs())).unwrap();
-        let at_seat = (1..=t.seats()).any(|s| (t.seat_x(s) - probe.element_x[i]).abs() < 1e-9);
-        assert!(at_seat, "{elements} elements per bay: peak at x = {}", probe.element_x[i]);
+        let at_seat = (1..=t.seats()).any(|s| (t.seat_x(s) - probe.moment_x[i]).abs() < 1e-9);
+        assert!(at_seat, "{elements} elements per bay: peak at x = {}", probe.moment_x[i]);
         // -EI dpsi/dx at the midpoints of the elements beside the peak's node.
         let psi = |x: f64| {
             let node = model.mesh.x.iter().position(|&xn| (xn - x).abs() < 1e-9).unwrap();
             model.mesh.dofs.value(&u, model.mesh.slab_nodes[node], Dof::Ry)
         };
-        let (x, l) = (probe.element_x[i], model.mesh.element_length);
+        let (x, l) = (probe.moment_x[i], model.mesh.element_length);
         let ei = t.slab.bending_stiffness;
         let midpoint = [(x - l, x), (x, x + l)].map(|(a, b)| -ei * (psi(b) - psi(a)) / l);
         (moment[i], midpoint[0].abs().max(midpoint[1].abs()))

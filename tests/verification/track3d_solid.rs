@@ -84,7 +84,7 @@ fn track3d_slab_fields_with_solid_section_against_statics_and_2d() {
     for (name, p, mo, q, pads) in [("2D", &p2, &mo2, &q2, &pads2), ("3D", &p3, &mo3, &q3, &pads3)] {
         let peak = mo.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
         let mut worst = 0.0f64;
-        for (&s, &m) in p.element_x.iter().zip(mo.iter()) {
+        for (&s, &m) in p.moment_x.iter().zip(mo.iter()) {
             // The free body beyond s: bed forces (up, q > 0 pressing the ground) and the load.
             let arm: Vec<f64> =
                 p.node_x.iter().zip(q.iter()).map(|(&x, &f)| if x >= s { f * (x - s) } else { 0.0 }).collect();
@@ -104,14 +104,14 @@ fn track3d_slab_fields_with_solid_section_against_statics_and_2d() {
         println!("{name}: section moments against statics within {:.3} % of the peak {peak:.4e} N m", 100.0 * worst);
         assert!(worst < 0.02, "{name}: {worst}");
     }
-    let peak_at = p3.element_x[(0..mo3.len()).max_by(|&i, &j| mo3[i].abs().total_cmp(&mo3[j].abs())).unwrap()];
+    let peak_at = p3.moment_x[(0..mo3.len()).max_by(|&i, &j| mo3[i].abs().total_cmp(&mo3[j].abs())).unwrap()];
     assert!((peak_at - mid).abs() < 1e-9, "the 3D peak moment at x = {peak_at}, the load at {mid}");
     let at = |x: &[f64], v: &[f64], xq: f64| {
         let i = x.iter().position(|&xi| xi >= xq - 1e-9).unwrap().max(1);
         v[i - 1] + (v[i] - v[i - 1]) * (xq - x[i - 1]) / (x[i] - x[i - 1])
     };
     for d in [-0.325, 0.0, 0.325] {
-        let (a, b) = (at(&p2.element_x, &mo2, mid + d), at(&p3.element_x, &mo3, mid + d));
+        let (a, b) = (at(&p2.moment_x, &mo2, mid + d), at(&p3.moment_x, &mo3, mid + d));
         println!("at {d:+} m from the load: moment 2D {a:.5e}, 3D {b:.5e} N m ({:+.2} %)", 100.0 * (b / a - 1.0));
         assert!(b > a && rel(b, a) < 0.15, "{b} vs {a}");
     }
