@@ -367,15 +367,17 @@ pub fn run_with_wheels(
     let (mut zv, mut za) = (vec![0.0; nd], vec![0.0; nd]);
     let nm = Newmark::average_acceleration(s.dt);
     let keff = Mat::<f64>::from_fn(nd, nd, |i, j| kv[(i, j)] + nm.a0 * mv[(i, j)] + nm.a1 * cv[(i, j)]);
-    // Wheel flexibility of the vehicle's effective system: H_ij = (K_eff⁻¹)_ij for the wheel DOFs.
-    let columns: Vec<Vec<f64>> = (0..nw)
+    // K_eff⁻¹, formed once (the step's two solves become products), and the wheel flexibility
+    // of the vehicle's effective system H_ij = (K_eff⁻¹)_ij over the wheel DOFs.
+    let columns: Vec<Vec<f64>> = (0..nd)
         .map(|j| {
             let mut e = vec![0.0; nd];
             e[j] = 1.0;
             solve_dense(&keff, &e)
         })
         .collect();
-    let h = Mat::<f64>::from_fn(nw, nw, |i, j| columns[j][i]);
+    let keff_inv = Mat::<f64>::from_fn(nd, nd, |i, j| columns[j][i]);
+    let h = Mat::<f64>::from_fn(nw, nw, |i, j| keff_inv[(i, j)]);
     let steps = (s.distance / (s.speed * s.dt)).round() as usize;
     let per_wheel = || vec![Vec::with_capacity(steps + 1); nw];
     let mut out = History {
@@ -448,7 +450,7 @@ pub fn run_with_wheels(
         let (hm, hc) = nm.history(&z, &zv, &za);
         let (mh, ch) = (mul(&mv, &hm), mul(&cv, &hc));
         let rhs: Vec<f64> = (0..nd).map(|i| fext[i] + mh[i] + ch[i]).collect();
-        let z0 = solve_dense(&keff, &rhs);
+        let z0 = mul(&keff_inv, &rhs);
         let (w0, g) = track.predict(&x)?;
         let r: Vec<f64> = (0..nw).map(|i| irregularity(i, x[i], t)).collect();
         f = contact_forces(s.hertz_constant, &z0[..nw], &h, &w0, &g, &r, &f).map_err(|u| {
@@ -459,10 +461,8 @@ pub fn run_with_wheels(
                 forces_n: u.forces_n,
             }
         })?;
-        let mut wheel_forces = vec![0.0; nd];
-        wheel_forces[..nw].copy_from_slice(&f);
-        let corr0 = solve_dense(&keff, &wheel_forces);
-        let z_new: Vec<f64> = (0..nd).map(|i| z0[i] - corr0[i]).collect();
+        // z = z0 - K_eff⁻¹ [F; 0]: the wheel columns of the inverse times the forces.
+        let z_new: Vec<f64> = (0..nd).map(|i| z0[i] - (0..nw).map(|j| keff_inv[(i, j)] * f[j]).sum::<f64>()).collect();
         nm.update(&z_new, &mut z, &mut zv, &mut za);
         let w = track.commit(&f);
         let finite = |v: &[f64]| v.iter().all(|v| v.is_finite());

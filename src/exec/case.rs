@@ -119,8 +119,9 @@ impl<T> Once<T> {
     /// Why apart: the cases run on a rayon pool, and `compute` uses rayon itself. A worker that
     /// waits for its own parallel jobs steals other jobs meanwhile, which can be another case
     /// asking for the same key; its wait in the cell it is filling, or two workers each in the
-    /// other's cell, never ends (rayon-rs/rayon issues #592 and #1251). On a plain thread in a
-    /// pool with no case jobs, the waiting worker only blocks.
+    /// other's cell, never ends (rayon's documented work stealing while a worker waits in
+    /// `join` or `scope`). On a plain thread in a pool with no case jobs, the waiting worker only
+    /// blocks.
     fn get(
         &self,
         key: String,
