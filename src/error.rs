@@ -97,7 +97,13 @@ impl Error {
             | Error::Panic { .. } => ErrorKind::Computation,
             Error::Output(output::Error::Io { .. } | output::Error::Table { .. } | output::Error::Figure { .. })
             | Error::ThreadPool(_) => ErrorKind::Storage,
-            Error::Output(output::Error::Locked { .. } | output::Error::ForeignStudy { .. }) => ErrorKind::Conflict,
+            Error::Output(
+                output::Error::Locked { .. } | output::Error::ForeignStudy { .. } | output::Error::UnknownOwner { .. },
+            ) => ErrorKind::Conflict,
+            Error::Output(output::Error::NotResults { .. } | output::Error::WouldLoseResults { .. }) => {
+                ErrorKind::Storage
+            }
+            Error::Output(output::Error::Environment { .. }) => ErrorKind::Input,
         }
     }
 }

@@ -293,7 +293,7 @@ impl ExportFormat {
 
 fn load(spec: &Path) -> Result<(Plan, String)> {
     let (text, hash) = slabtrack::output::files::read_spec(spec)?;
-    let memory = slabtrack::output::files::memory_limit();
+    let memory = slabtrack::output::files::memory_limit()?;
     let plan = slabtrack::study::load_str(&text, spec, &slabtrack::output::profile::read_profile_csv, memory)?;
     for warning in &plan.warnings {
         eprintln!("warning: {}: {warning}", spec.display());
@@ -390,14 +390,27 @@ fn print_comparison(
     } else {
         String::new()
     };
+    if let Some((a, b)) = &c.studies {
+        writeln!(o, "warning: the runs are of different studies: `{a}` (old) and `{b}` (new); compared all the same")?;
+    }
+    if let Some((a, b)) = &c.models {
+        writeln!(o, "warning: the runs are of different model kinds: {a} (old) and {b} (new)")?;
+    }
+    let on = if c.keys.is_empty() { "the single case of each run".to_string() } else { c.keys.join(", ") };
     writeln!(
         o,
         "{} case(s) matched on {}; {} only in the old run, {} only in the new",
         c.matched,
-        if c.by_design { "their design points (and the varied parameters)" } else { "the varied parameters" },
+        if c.by_design { format!("their design points (and {on})") } else { on },
         c.only_old.len(),
         c.only_new.len()
     )?;
+    for k in &c.ambiguous_old {
+        writeln!(o, "  not matched, several cases of the old run share: {k}")?;
+    }
+    for k in &c.ambiguous_new {
+        writeln!(o, "  not matched, several cases of the new run share: {k}")?;
+    }
     for k in &c.only_old {
         writeln!(o, "  only old: {k}")?;
     }
@@ -814,8 +827,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 "png" => Format::Png,
                 other => return Err(Failure::Usage(format!("--format `{other}`: allowed are svg and png"))),
             };
-            let _lock =
-                slabtrack::output::folder::lock(&results, slabtrack::output::folder::Access::Shared, "`study plot`")?;
+            let _lock = slabtrack::output::folder::lock_for_reading(&results)?;
             let selected = figures::cases(&results, &cases)?;
             if selected.list.is_empty() {
                 return Err(Failure::Usage(format!(
@@ -835,8 +847,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         }
         Command::Report { results, compare, cases, out } => {
             use slabtrack::output::{chart, figures, report};
-            let _lock =
-                slabtrack::output::folder::lock(&results, slabtrack::output::folder::Access::Shared, "`study report`")?;
+            let _lock = slabtrack::output::folder::lock_for_reading(&results)?;
             let selected = figures::cases(&results, &cases)?;
             let all = figures::figures(&results, &selected)?;
             let drawn = figures::draw_all(&all, chart::Format::Svg)?;
@@ -907,7 +918,8 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 shard.map(|s| Shard::parse(&s, |k| std::env::var(k).ok())).transpose().map_err(Failure::Usage)?;
             opts.explain = explain;
             let progress = Progress::new(quiet, explain);
-            let rerun: Vec<String> = std::env::args().map(|a| shell_word(&a)).collect();
+            // Resuming recomputes only what is missing: without --force, which would redo all.
+            let rerun: Vec<String> = std::env::args().filter(|a| a != "--force").map(|a| shell_word(&a)).collect();
             progress.exit_on_interrupt(opts.out_dir.clone(), rerun.join(" "));
             let report = run_study(&plan, &opts, &|e| progress.event(e));
             progress.finish();

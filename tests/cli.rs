@@ -5,6 +5,10 @@ use polars::prelude::*;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+/// Hostile inputs and partial failures of the newer commands.
+#[path = "cli/trust.rs"]
+mod trust;
+
 fn study(args: &[&str], dir: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_study")).args(args).current_dir(dir).output().expect("binary runs")
 }
@@ -500,6 +504,10 @@ fn empty_grid_duplicate_cases_and_bad_ranges_are_rejected() {
     let msg = bad("study: t\nanalyses: {track_stiffness: {}}\ngrid: {}\n");
     assert!(msg.contains("the grid is empty"), "{msg}");
     let msg = bad("study: t\nanalyses: {track_stiffness: {}}\ngrid:\n  pads.stiffness: [40 MN/m, 40000 kN/m]\n");
+    assert!(msg.contains("`40000000` is listed twice (first as item 0)"), "{msg}");
+    let msg = bad(
+        "study: t\nanalyses: {track_stiffness: {}}\ncases:\n  - {pads.stiffness: 40 MN/m}\n  - {pads: {stiffness: 40000 kN/m}}\n",
+    );
     assert!(msg.contains("duplicate of case 0"), "{msg}");
     let msg = bad(
         "study: t\nanalyses: {track_stiffness: {}}\ngrid:\n  pads.stiffness: {from: 0, to: 1e8, num: 3, scale: log}\n",
@@ -1396,7 +1404,7 @@ fn os_errors_say_what_failed_once() {
     assert_eq!(msg.trim(), "error: cannot create results folder file/out: Not a directory (os error 20)");
     let o = study(&["summary", "nowhere"], dir.path());
     let msg = stderr(&o);
-    assert_eq!(msg.trim(), "error: cannot read nowhere/cases.parquet: No such file or directory (os error 2)");
+    assert_eq!(msg.trim(), "error: nowhere is not a complete results folder: there is no such folder");
     let o = study(&["check", "missing.yaml"], dir.path());
     let msg = stderr(&o);
     assert_eq!(msg.matches("os error").count(), 1, "{msg}");
@@ -1483,8 +1491,13 @@ fn interrupted_run_says_what_is_kept_and_resumes() {
     );
     for signal in ["INT", "TERM"] {
         let out = format!("out-{signal}");
+        // The second run is forced: its hint must resume, not force everything again.
+        let mut args = vec!["run", spec.to_str().unwrap(), "--out", &out, "-j", "1"];
+        if signal == "TERM" {
+            args.push("--force");
+        }
         let child = Command::new(env!("CARGO_BIN_EXE_study"))
-            .args(["run", spec.to_str().unwrap(), "--out", &out, "-j", "1"])
+            .args(&args)
             .current_dir(dir.path())
             .stderr(std::process::Stdio::piped())
             .stdout(std::process::Stdio::piped())
@@ -1502,6 +1515,7 @@ fn interrupted_run_says_what_is_kept_and_resumes() {
         let msg = stderr(&o);
         assert!(msg.contains("interrupted:") && msg.contains("of 8 case(s) are done and kept"), "{msg}");
         assert!(msg.contains("to resume") && msg.contains(&format!("--out {out}")), "{msg}");
+        assert!(!msg.contains("--force"), "the hint resumes instead of recomputing: {msg}");
         assert!(!dir.path().join(&out).join("cases.parquet").exists(), "no tables are written");
         let o = study(&["run", spec.to_str().unwrap(), "--out", &out], dir.path());
         assert!(o.status.success(), "{}", text(&o));

@@ -38,7 +38,11 @@
 //! times the largest prominence R of the other local maxima in the window (the ripple: above
 //! the cut-on frequencies the track's waves reach its clamped ends and return, and their
 //! interference puts crests c_g / 2L apart on the curve, about 25 Hz near 950 Hz). Otherwise
-//! the resonance is reported missing ([`Missing`]), never another peak.
+//! the resonance is reported missing ([`Missing`]), never another peak. A track without any
+//! damping (pads and bed both 0) has a receptance that is a comb of the finite track's mode
+//! lines, each infinite, whose largest sampled value is wherever the sampling happens to fall:
+//! its resonances are reported missing (`undamped`), as no resonance of the track can be read
+//! from it.
 //!
 //! **Refinement.** The sweep's sample only brackets the extremum between its neighbours; it is
 //! refined by sub-sweeps of the same receptance (same method and points) on eight frequencies
@@ -162,6 +166,9 @@ pub enum Missing {
     /// The most prominent extremum in the window is below 1 dB or does not stand out against
     /// the ripple.
     NotProminent,
+    /// The track has no damping (pads and bed): its receptance is a comb of the finite
+    /// track's mode lines, infinite at each, and no resonance of the track can be read from it.
+    Undamped,
 }
 
 impl Missing {
@@ -171,6 +178,7 @@ impl Missing {
             Missing::OutsideSweep => "outside_sweep",
             Missing::NoneInWindow => "none_in_window",
             Missing::NotProminent => "not_prominent",
+            Missing::Undamped => "undamped",
         }
     }
 }
@@ -334,9 +342,14 @@ pub fn summarize(receptance: &Receptance, curves: &[ReceptanceCurve]) -> Result<
     let midspan = direct(Excitation::Midspan);
     let main = seat.or(midspan);
     let x = main.map_or_else(|| receptance.model.seat_x(receptance.settings.seat), |(i, _)| receptance.x[i]);
-    let estimates = Estimates::new(receptance.model.track(), x);
+    let track = receptance.model.track();
+    let estimates = Estimates::new(track, x);
+    let undamped = track.pads.damping == 0.0 && track.foundation.damping == 0.0;
     let find = |source: Option<(usize, &ReceptanceCurve)>, window: Window, sign: f64| -> Result<Identified> {
         let Some((index, curve)) = source else { return Ok(Err(Missing::NotComputed)) };
+        if undamped {
+            return Ok(Err(Missing::Undamped));
+        }
         let y: Vec<f64> = curve.log_magnitude().into_iter().map(|v| sign * v).collect();
         let mut c = match best_extremum(&curve.frequency, &y, window) {
             Ok(c) => c,
@@ -354,6 +367,7 @@ pub fn summarize(receptance: &Receptance, curves: &[ReceptanceCurve]) -> Result<
         if !stands_out(&c) {
             return Ok(Err(Missing::NotProminent));
         }
+
         Ok(Ok(Peak { frequency, magnitude: (sign * value).exp(), prominence: c.prominence, ripple: c.ripple }))
     };
     Ok(ReceptanceSummary {

@@ -120,6 +120,7 @@ pub fn export_case(
         written.push(path);
     }
     written.push(write_case_json(dir, &info, &mesh, &operators, inp.as_ref())?);
+    crate::output::export::remove_stale_exports(dir, &written)?;
     Ok(written)
 }
 

@@ -365,6 +365,9 @@ fn open_folder(
             return Err(output::Error::ForeignStudy { dir: dir.clone(), found, study: plan.name.clone() }.into());
         }
         Owner::Unreadable { path, reason } => on_event(Event::Warning(Warning::UnreadableManifest { path, reason })),
+        Owner::Unknown { why } if !opts.overwrite => {
+            return Err(output::Error::UnknownOwner { dir: dir.clone(), why }.into());
+        }
         _ => {}
     }
     Ok(lock)
@@ -455,7 +458,7 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
     // estimated memory would exceed what the machine or the job allows. They run one at a time
     // first (each still with the whole pool inside), then the others side by side.
     let threads = pool.current_num_threads() as f64;
-    let limit = crate::output::files::memory_limit().map(|b| b as f64);
+    let limit = crate::output::files::memory_limit()?.map(|b| b as f64);
     let alone = |(case, reason): &(&Case, Reason)| {
         *reason != Reason::Cached && limit.is_some_and(|l| case.memory_bytes * threads > l)
     };
@@ -508,11 +511,45 @@ pub fn collect(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Sync)
             CaseResult { index: case.index, id: case.id.clone(), elapsed_s, cached: true, outcome }
         })
         .collect();
+    keep_results(plan, &results, opts)?;
     let unknown = write_tables(plan, &mut results, opts)?;
     let cached = results.iter().filter(|r| matches!(r.outcome, Outcome::Done(_))).count();
     let mut report = report(&results, cached, 0, opts, true);
     report.unknown_outputs = unknown;
     Ok(report)
+}
+
+/// Refuses to collect when the folder's tables hold cases of the plan as `ok` that the cache
+/// no longer has: their results cannot be rebuilt, and `not_run` would replace them.
+fn keep_results(plan: &Plan, results: &[CaseResult], opts: &RunOptions) -> Result<()> {
+    let path = opts.out_dir.join("cases.parquet");
+    if !path.exists() || folder::owner(&opts.out_dir) != Owner::Study(plan.name.clone()) {
+        return Ok(());
+    }
+    let Ok(old) = output::parquet::read(&path) else { return Ok(()) };
+    let column = |name: &str| old.columns.iter().find(|(n, _)| n == name).map(|(_, c)| c);
+    let (Some(Column::Str(ids)), Some(Column::Str(status))) = (column("case_id"), column("status")) else {
+        return Ok(());
+    };
+    let was_ok: std::collections::HashSet<&str> = ids
+        .iter()
+        .zip(status)
+        .filter(|(_, s)| s.as_deref() == Some("ok"))
+        .filter_map(|(id, _)| id.as_deref())
+        .collect();
+    let lost: Vec<&str> = results
+        .iter()
+        .filter(|r| matches!(r.outcome, Outcome::NotRun(_)) && was_ok.contains(r.id.as_str()))
+        .map(|r| r.id.as_str())
+        .collect();
+    if lost.is_empty() {
+        return Ok(());
+    }
+    let mut ids = lost.iter().take(4).map(|id| id.to_string()).collect::<Vec<_>>().join(", ");
+    if lost.len() > 4 {
+        ids += &format!(" and {} more", lost.len() - 4);
+    }
+    Err(output::Error::WouldLoseResults { dir: opts.out_dir.clone(), count: lost.len(), ids }.into())
 }
 
 fn report(results: &[CaseResult], cached: usize, modal_bases: usize, opts: &RunOptions, tables: bool) -> StudyReport {
@@ -600,19 +637,22 @@ fn design_rows(d: &Design, case_ids: &[String], case_indices: &[usize]) -> Table
                 .with("x0", Column::F64(x0));
         }
         crate::study::design::Method::Morris => {
-            let (mut tr, mut st, mut factor, mut delta) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+            let (mut tr, mut st, mut factor, mut delta, mut taken) =
+                (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
             for r in roles {
-                let Role::Morris { trajectory, step, factor: f, delta: dl } = r else { continue };
+                let Role::Morris { trajectory, step, factor: f, delta: dl, taken: tk } = r else { continue };
                 tr.push(Some(trajectory as i64));
                 st.push(Some(step as i64));
                 factor.push(name(f));
                 delta.push(f.map(|_| dl));
+                taken.push(f.map(|_| tk));
             }
             t = t
                 .with("trajectory", Column::I64(tr))
                 .with("step", Column::I64(st))
                 .with("factor", Column::Str(factor))
                 .with("delta", Column::F64(delta))
+                .with("delta_taken", Column::F64(taken))
                 .with("levels", Column::I64(vec![d.levels.map(|l| l as i64); n]));
         }
         crate::study::design::Method::Sobol => {
@@ -687,6 +727,9 @@ fn write_tables(plan: &Plan, results: &mut [CaseResult], opts: &RunOptions) -> R
     ];
     meta.extend(opts.provenance.iter().cloned());
     let dir: &Path = &opts.out_dir;
+    // Until the manifest is written, the folder says that its tables are being replaced.
+    let spec_hash = meta.iter().find(|(k, _)| k == "spec_sha256").map_or("", |(_, v)| v.as_str());
+    folder::begin_writing(dir, &plan.name, spec_hash)?;
     let records: Vec<_> = plan.cases.iter().zip(results.iter()).map(|(c, r)| case_record(c, r)).collect();
     let cases_table = Table::from_records(&records);
     output::parquet::write(&dir.join("cases.parquet"), &cases_table, &meta)?;
@@ -761,6 +804,7 @@ fn write_tables(plan: &Plan, results: &mut [CaseResult], opts: &RunOptions) -> R
         })),
     });
     output::files::write_json(&dir.join("manifest.json"), &manifest)?;
+    folder::end_writing(dir)?;
     Ok(unknown)
 }
 

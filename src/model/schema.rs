@@ -1141,7 +1141,19 @@ fn tidy(x: f64) -> f64 {
 fn cross_check_3d(c: &CaseConfig) -> Vec<(&'static str, String)> {
     let mut out = Vec::new();
     let (g, s, p) = (&c.track.geometry, &c.solid, &c.panel3d);
+    let track_length = g.bays as f64 * g.seat_spacing;
     match s.bays(g.seat_spacing) {
+        _ if s.length > track_length => out.push((
+            "solid.length",
+            format!(
+                "{} m is longer than the track ({} bays of {} m, {} m); with a bay of beams at each end at most {} m",
+                s.length,
+                g.bays,
+                g.seat_spacing,
+                tidy(track_length),
+                tidy(g.bays.saturating_sub(2) as f64 * g.seat_spacing)
+            ),
+        )),
         None => out.push((
             "solid.length",
             format!(

@@ -1,7 +1,11 @@
 //! `study compare OLD NEW`: what changed between two runs of a study (last night's sweep and
 //! tonight's, or before and after a change of the code or of the base parameters). Cases are
-//! matched on the parameters the new run varies; every other parameter that differs between
-//! the runs is reported, then every numeric summary whose relative change exceeds a tolerance.
+//! matched on the parameters either run varies (cases of a sensitivity design by their place in
+//! it), one to one: cases that share a key within a run are listed as ambiguous and not
+//! compared, never merged. Every other parameter that differs between the runs is reported,
+//! then every numeric summary whose relative change exceeds a tolerance. Runs of different
+//! studies or model kinds are compared all the same (a 2D study against its 3D counterpart is
+//! a comparison of models), with a warning first; they never count as identical.
 
 use super::error::Result;
 use super::parquet;
@@ -106,6 +110,17 @@ pub struct TextChange {
 
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Comparison {
+    /// The studies of the two runs (old, new), when they differ: the comparison is made all
+    /// the same (a 2D study against a 3D one is a comparison of models), and said first.
+    pub studies: Option<(String, String)>,
+    /// The model kinds of the two runs (old, new), when they differ.
+    pub models: Option<(String, String)>,
+    /// The parameters the cases are matched on: those either run varies.
+    pub keys: Vec<String>,
+    /// Cases that share their key with another case of the same run (old run, new run): they
+    /// cannot be matched one to one and are not compared.
+    pub ambiguous_old: Vec<String>,
+    pub ambiguous_new: Vec<String>,
     pub matched: usize,
     /// Whether the cases were matched by their place in a sensitivity design.
     pub by_design: bool,
@@ -126,7 +141,11 @@ pub struct Comparison {
 
 impl Comparison {
     pub fn identical(&self) -> bool {
-        self.only_old.is_empty()
+        self.studies.is_none()
+            && self.models.is_none()
+            && self.ambiguous_old.is_empty()
+            && self.ambiguous_new.is_empty()
+            && self.only_old.is_empty()
             && self.only_new.is_empty()
             && self.parameters.is_empty()
             && self.status.is_empty()
@@ -191,8 +210,22 @@ fn is_summary(name: &str) -> bool {
 }
 
 pub fn compare(old_dir: &Path, new_dir: &Path, tolerances: &Tolerances) -> Result<Comparison> {
+    super::folder::check_results(old_dir)?;
+    super::folder::check_results(new_dir)?;
     let (old, new) = (parquet::read(&old_dir.join("cases.parquet"))?, parquet::read(&new_dir.join("cases.parquet"))?);
-    let keys = super::summary::varied_paths(new_dir)?;
+    // Matched on what either run varies: a parameter only the old run varied tells its cases
+    // apart, and the new run's value of it (its base) picks the one that matches.
+    let mut keys = super::summary::varied_paths(new_dir)?;
+    for k in super::summary::varied_paths(old_dir)? {
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    let study_of = |dir: &Path| -> Result<String> {
+        let kv = parquet::key_values(&dir.join("cases.parquet"))?;
+        Ok(kv.into_iter().find(|(k, _)| k == "study").map(|(_, v)| v).unwrap_or_default())
+    };
+    let (old_study, new_study) = (study_of(old_dir)?, study_of(new_dir)?);
     let column = |t: &Table, name: &str| t.columns.iter().find(|(n, _)| n == name).map(|(_, c)| c.clone());
     // Cases of a sensitivity design match by their place in the design (a moved base moves
     // every factor's levels), the others by their varied parameters.
@@ -207,11 +240,31 @@ pub fn compare(old_dir: &Path, new_dir: &Path, tolerances: &Tolerances) -> Resul
             keys.iter().map(|k| format!("{k}={}", column(t, k).map_or("absent".into(), |c| cell(&c, row)))).collect();
         if parts.is_empty() { "the case".into() } else { parts.join(", ") }
     };
-    let index = |t: &Table, points: &HashMap<String, String>| -> BTreeMap<String, usize> {
-        (0..t.rows()).map(|r| (key_of(t, r, points), r)).collect()
+    // Cases by key; a key that several cases of one run share is not matched at all.
+    let index = |t: &Table, points: &HashMap<String, String>| -> (BTreeMap<String, usize>, Vec<String>) {
+        let mut rows: BTreeMap<String, Vec<usize>> = BTreeMap::new();
+        for r in 0..t.rows() {
+            rows.entry(key_of(t, r, points)).or_default().push(r);
+        }
+        let ambiguous =
+            rows.iter().filter(|(_, r)| r.len() > 1).map(|(k, r)| format!("{k} ({} cases)", r.len())).collect();
+        (rows.into_iter().filter(|(_, r)| r.len() == 1).map(|(k, r)| (k, r[0])).collect(), ambiguous)
     };
-    let (old_rows, new_rows) = (index(&old, &old_points), index(&new, &new_points));
+    let ((old_rows, ambiguous_old), (new_rows, ambiguous_new)) = (index(&old, &old_points), index(&new, &new_points));
+    let model = |t: &Table| -> Vec<String> {
+        let mut m: Vec<String> =
+            column(t, "model").map_or(Vec::new(), |c| (0..t.rows()).map(|r| cell(&c, r)).collect());
+        m.sort();
+        m.dedup();
+        m
+    };
+    let (old_models, new_models) = (model(&old).join("+"), model(&new).join("+"));
     let mut out = Comparison {
+        studies: (old_study != new_study).then(|| (old_study.clone(), new_study.clone())),
+        models: (old_models != new_models).then(|| (old_models.clone(), new_models.clone())),
+        keys: keys.clone(),
+        ambiguous_old,
+        ambiguous_new,
         only_old: old_rows.keys().filter(|k| !new_rows.contains_key(*k)).cloned().collect(),
         only_new: new_rows.keys().filter(|k| !old_rows.contains_key(*k)).cloned().collect(),
         ..Default::default()
@@ -288,6 +341,7 @@ pub fn compare(old_dir: &Path, new_dir: &Path, tolerances: &Tolerances) -> Resul
 /// The tolerances a study's run recorded (`compare:` in its study file, kept in
 /// `manifest.json`), or the defaults.
 pub fn recorded_tolerances(dir: &Path) -> Result<Tolerances> {
+    super::folder::check_results(dir)?;
     let path = dir.join("manifest.json");
     let text = std::fs::read_to_string(&path).map_err(super::files::io("read", &path))?;
     let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| super::error::Error::Table {
@@ -318,6 +372,11 @@ pub fn to_json(c: &Comparison) -> serde_json::Value {
     let num = |v: Option<f64>| v.map_or(serde_json::Value::Null, |x| serde_json::json!(x));
     serde_json::json!({
         "identical": c.identical(),
+        "studies": c.studies.as_ref().map(|(a, b)| serde_json::json!({"old": a, "new": b})),
+        "models": c.models.as_ref().map(|(a, b)| serde_json::json!({"old": a, "new": b})),
+        "matched_on": c.keys,
+        "ambiguous_old": c.ambiguous_old,
+        "ambiguous_new": c.ambiguous_new,
         "matched": c.matched,
         "matched_by_design": c.by_design,
         "only_old": c.only_old,

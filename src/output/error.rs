@@ -43,10 +43,35 @@ pub enum Error {
 
     /// The results folder holds the tables of another study.
     #[error(
-        "results folder {} holds the tables of study `{found}` (its manifest.json), not of `{study}`: choose another --out, or pass --overwrite to replace them",
+        "results folder {} holds the tables of study `{found}`, not of `{study}`: choose another --out, or pass --overwrite to replace them",
         dir.display()
     )]
     ForeignStudy { dir: PathBuf, found: String, study: String },
+
+    /// The results folder holds tables whose study cannot be told (a `cases.parquet` that is
+    /// not the tool's, or that cannot be read, and no readable manifest).
+    #[error(
+        "results folder {} holds tables of unknown origin ({why}): choose another --out, or pass --overwrite to replace them",
+        dir.display()
+    )]
+    UnknownOwner { dir: PathBuf, why: String },
+
+    /// A folder a reading command was pointed at is not a complete results folder of the tool:
+    /// no folder, another tool's tables, a write that did not finish, or tables and manifest
+    /// of different runs.
+    #[error("{} is not a complete results folder: {why}", dir.display())]
+    NotResults { dir: PathBuf, why: String },
+
+    /// `study collect` would replace results the tables hold with `not_run`.
+    #[error(
+        "`study collect` would mark {count} case(s) `not_run` that the tables of {} hold as `ok` (their cache entries are gone: {ids}); the tables are kept as they are. Run `study run` to recompute those cases (it rewrites the tables), or remove the tables to collect only what the cache holds",
+        dir.display()
+    )]
+    WouldLoseResults { dir: PathBuf, count: usize, ids: String },
+
+    /// An environment variable the tool reads has a value it cannot use.
+    #[error("environment variable {variable} = `{value}`: {expected}")]
+    Environment { variable: &'static str, value: String, expected: &'static str },
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -99,6 +99,30 @@ fn operator_csv(ops: &[NamedOperator]) -> String {
     out
 }
 
+/// Every file an export writes: the matrix files, `mesh.vtu`, `model.inp` and `case.json`.
+pub fn export_files() -> impl Iterator<Item = &'static str> {
+    MATRIX_FILES.iter().copied().chain(["mesh.vtu", "model.inp", "case.json"])
+}
+
+/// Removes the files of an earlier export in `dir` that this one did not write (`written`):
+/// an export folder reused for another case or fewer formats would otherwise mix two cases.
+/// Only [`export_files`] are removed. Returns their names.
+pub fn remove_stale_exports(dir: &Path, written: &[PathBuf]) -> Result<Vec<String>> {
+    let mut removed = Vec::new();
+    for name in export_files() {
+        let path = dir.join(name);
+        if written.contains(&path) {
+            continue;
+        }
+        match std::fs::remove_file(&path) {
+            Ok(()) => removed.push(name.to_string()),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(super::files::io("remove the earlier export's", &path)(e)),
+        }
+    }
+    Ok(removed)
+}
+
 /// Writes the matrix files of [`MATRIX_FILES`] into `dir` (which must exist).
 pub fn write_matrices(dir: &Path, e: &MatrixExport) -> Result<Vec<PathBuf>> {
     let s = e.system;

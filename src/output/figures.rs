@@ -148,6 +148,7 @@ fn texts(df: &pl::DataFrame, column: &str) -> Vec<String> {
 
 /// The cases of the folder (all, or those whose index or id is in `select`).
 pub fn cases(dir: &Path, select: &[String]) -> Result<Cases> {
+    super::folder::check_results(dir)?;
     let df = read_frame(dir, "cases")?.ok_or_else(|| Error::Io {
         action: "read",
         path: dir.join("cases.parquet"),

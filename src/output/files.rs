@@ -42,12 +42,19 @@ pub fn host_name() -> &'static str {
 /// The memory this process may use [bytes]: `SLABTRACK_MEMORY_GIB` if set (to plan on a login
 /// node for bigger compute nodes), else the machine's (MemTotal of /proc/meminfo), less if a
 /// cgroup limit (cgroup v2 `memory.max`, as Slurm's task/cgroup plugin sets it) or a Slurm
-/// allocation (`SLURM_MEM_PER_NODE`, MB) says so. None where none of these can be read.
-pub fn memory_limit() -> Option<u64> {
-    if let Some(gib) = std::env::var("SLABTRACK_MEMORY_GIB").ok().and_then(|v| v.trim().parse::<f64>().ok())
-        && gib > 0.0
-    {
-        return Some((gib * (1u64 << 30) as f64) as u64);
+/// allocation (`SLURM_MEM_PER_NODE`, MB) says so. None where none of these can be read. A
+/// `SLABTRACK_MEMORY_GIB` that is not a positive number of GiB is an error (a silent default
+/// would plan for the wrong machine).
+pub fn memory_limit() -> Result<Option<u64>> {
+    if let Ok(v) = std::env::var("SLABTRACK_MEMORY_GIB") {
+        return match v.trim().parse::<f64>() {
+            Ok(gib) if gib > 0.0 && gib.is_finite() => Ok(Some((gib * (1u64 << 30) as f64) as u64)),
+            _ => Err(Error::Environment {
+                variable: "SLABTRACK_MEMORY_GIB",
+                value: v,
+                expected: "expected a positive number of GiB without a unit, e.g. 64 or 1.5",
+            }),
+        };
     }
     let total = std::fs::read_to_string("/proc/meminfo").ok().and_then(|t| {
         t.lines()
@@ -57,7 +64,7 @@ pub fn memory_limit() -> Option<u64> {
     });
     let cgroup = std::fs::read_to_string("/sys/fs/cgroup/memory.max").ok().and_then(|t| t.trim().parse::<u64>().ok());
     let slurm = std::env::var("SLURM_MEM_PER_NODE").ok().and_then(|v| v.parse::<u64>().ok()).map(|mb| mb << 20);
-    [total, cgroup, slurm].into_iter().flatten().min()
+    Ok([total, cgroup, slurm].into_iter().flatten().min())
 }
 
 pub fn unique_suffix() -> String {

@@ -58,6 +58,25 @@ pub fn write(path: &Path, table: &Table, metadata: &[(String, String)]) -> Resul
     super::files::write_atomic(path, &encode(path, table, metadata)?)
 }
 
+/// The key–value metadata of the Parquet file at `path`, read from its footer alone.
+pub fn key_values(path: &Path) -> Result<Vec<(String, String)>> {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    let file = std::fs::File::open(path).map_err(super::files::io("read", path))?;
+    let reader = SerializedFileReader::new(file).map_err(|e| Error::Table {
+        action: "read",
+        path: path.to_path_buf(),
+        cause: e.into(),
+    })?;
+    Ok(reader
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .into_iter()
+        .flatten()
+        .map(|kv| (kv.key.clone(), kv.value.clone().unwrap_or_default()))
+        .collect())
+}
+
 /// Reads a table written by [`write`] (Float64, Int64 and Utf8 columns).
 pub fn read(path: &Path) -> Result<Table> {
     decode(path, std::fs::read(path).map_err(super::files::io("read", path))?)

@@ -288,7 +288,7 @@ pub fn indices(design: &Table, cases: &Table, outputs: Option<&[String]>, seed: 
         // Only the design columns the method reads travel through the joins (integer keys).
         let keep: &[&str] = match method.as_str() {
             "oat" => &["case_index", "factor", "x", "x0"],
-            "morris" => &["point", "case_index", "trajectory", "step", "factor", "delta"],
+            "morris" => &["point", "case_index", "trajectory", "step", "factor", "delta_taken"],
             _ => &["case_index", "matrix", "sample", "factor"],
         };
         let design_lf = design_lf.select(keep.iter().map(|c| col(*c)).collect::<Vec<_>>());
@@ -396,7 +396,7 @@ fn morris(design: pl::LazyFrame, cases: pl::LazyFrame, names: &Names, rows: &mut
     let ee = |j: usize| format!("__ee{j}");
     // The case to blame for a missing effect: the step's end if its value is missing, else its start.
     let blame = |j: usize| format!("__blame{j}");
-    let mut columns = vec![col("point"), col("case_index"), col("step"), col("factor"), col("delta")];
+    let mut columns = vec![col("point"), col("case_index"), col("step"), col("factor"), col("delta_taken")];
     columns.extend(names.outputs.iter().enumerate().map(|(j, name)| summary(name).alias(y(j))));
     let points = design
         .join(cases, [col("case_index")], [col("case_index")], pl::JoinArgs::new(pl::JoinType::Inner))
@@ -407,14 +407,34 @@ fn morris(design: pl::LazyFrame, cases: pl::LazyFrame, names: &Names, rows: &mut
         .clone()
         .select((0..names.outputs.len()).map(|j| (col(y(j)).max() - col(y(j)).min()).alias(y(j))).collect::<Vec<_>>())
         .collect()?;
-    let mut effects =
-        vec![col("case_index"), col("step"), col("factor"), col("case_index").shift(lit(1)).alias("previous")];
-    effects
-        .extend((0..names.outputs.len()).map(|j| ((col(y(j)) - col(y(j)).shift(lit(1))) / col("delta")).alias(ee(j))));
+    let mut effects = vec![
+        col("case_index"),
+        col("step"),
+        col("factor"),
+        col("delta_taken"),
+        col("case_index").shift(lit(1)).alias("previous"),
+    ];
+    // Divided by the step the factor's value took (integer levels round), not the grid's.
+    effects.extend(
+        (0..names.outputs.len()).map(|j| ((col(y(j)) - col(y(j)).shift(lit(1))) / col("delta_taken")).alias(ee(j))),
+    );
     effects.extend((0..names.outputs.len()).map(|j| {
         pl::when(col(y(j)).is_null()).then(col("case_index")).otherwise(col("case_index").shift(lit(1))).alias(blame(j))
     }));
-    let steps = points.select(effects).filter(col("step").gt(lit(0))).collect()?;
+    let all_steps = points.select(effects).filter(col("step").gt(lit(0)));
+    // Steps between two levels that round to one value move nothing: they are not effects.
+    let still = all_steps
+        .clone()
+        .filter(col("delta_taken").eq(lit(0.0)))
+        .group_by([col("factor")])
+        .agg([col("step").len().alias("still")])
+        .collect()?;
+    let still: std::collections::HashMap<i64, u32> = {
+        let f = still.column("factor")?.cast(&pl::DataType::Int64)?;
+        let n = still.column("still")?.cast(&pl::DataType::UInt32)?;
+        f.i64()?.iter().zip(n.u32()?.iter()).filter_map(|(f, n)| Some((f?, n?))).collect()
+    };
+    let steps = all_steps.filter(col("delta_taken").neq(lit(0.0))).collect()?;
     let mut aggs = Vec::new();
     for j in 0..names.outputs.len() {
         let e = || col(ee(j));
@@ -450,6 +470,25 @@ fn morris(design: pl::LazyFrame, cases: pl::LazyFrame, names: &Names, rows: &mut
     };
     let factor_ids: Vec<Option<i64>> = df.column("factor")?.cast(&pl::DataType::Int64)?.i64()?.iter().collect();
     let all_used: Vec<u32> = factor_ids.iter().map(|&f| used(f, &|_| true)).collect();
+    // Factors every step of which moved nothing have no row in `df`.
+    for (&f, &n) in &still {
+        if !factor_ids.contains(&Some(f)) {
+            let name = names.factors.get(f as usize).map_or("", String::as_str);
+            for o in names.outputs {
+                let note = format!(
+                    "no effect: all {n} steps of this factor move nothing (its levels round to one value on Morris's grid); give it fewer levels or a wider range"
+                );
+                rows.push(o, name, Vec::new(), 0, Some(note));
+            }
+        }
+    }
+    let still_note = |f: Option<i64>, total: u32| -> Option<String> {
+        let n = *still.get(&f?)?;
+        Some(format!(
+            "{n} of {} steps of this factor move nothing (its levels round to one value on Morris's grid) and are left out: mu, mu* and sigma are over the other {total}",
+            n + total
+        ))
+    };
     for (j, o) in names.outputs.iter().enumerate() {
         let (mu, mu_star, sigma) =
             (f64s(&df, &format!("mu{j}"))?, f64s(&df, &format!("mu_star{j}"))?, f64s(&df, &format!("sigma{j}"))?);
@@ -495,7 +534,7 @@ fn morris(design: pl::LazyFrame, cases: pl::LazyFrame, names: &Names, rows: &mut
                     ("sigma_normalised", norm(sigma[i])),
                 ],
                 all_used[i],
-                None,
+                still_note(factor_ids[i], total[i]),
             );
         }
     }

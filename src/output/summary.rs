@@ -8,6 +8,7 @@ use std::path::Path;
 /// The `cases` table of a results folder: id, index, the varied parameters, status and the
 /// summaries (every parameter that did not vary is left out).
 pub fn cases(dir: &Path) -> Result<pl::DataFrame> {
+    super::folder::check_results(dir)?;
     let path = dir.join("cases.parquet");
     let fail = |cause: TableCause| Error::Table { action: "read", path: path.clone(), cause };
     let file = std::fs::File::open(&path).map_err(super::files::io("read", &path))?;

@@ -47,6 +47,41 @@ impl Mapping {
         }
     }
 
+    /// The step from unit coordinate `a` to `b` actually taken, as a fraction of the range:
+    /// b - a for a continuous factor; (round(b) - round(a)) / (to - from) for an integer one
+    /// (levels 1, 2, 2, 3 of `{from: 1, to: 3}` on four levels take steps 1/2, 0, 1/2, not the
+    /// nominal 1/3 of the grid); the difference of the bins over (n - 1) for n given values.
+    /// A Morris elementary effect divides by this step (Morris 1991 defines it on the values
+    /// the model sees), and a step of 0 is not an effect.
+    pub fn taken(&self, a: f64, b: f64) -> f64 {
+        match self {
+            Mapping::Linear { .. } | Mapping::Log { .. } => b - a,
+            Mapping::Integer { from, to } => match (self.value(a), self.value(b)) {
+                (Value::Int(x), Value::Int(y)) => (y - x) as f64 / (to - from) as f64,
+                _ => unreachable!("an integer mapping gives integers"),
+            },
+            Mapping::Values(v) => {
+                let n = v.len();
+                let bin = |u: f64| ((u * n as f64).floor() as usize).min(n - 1) as f64;
+                (bin(b) - bin(a)) / (n - 1) as f64
+            }
+        }
+    }
+
+    /// The distinct values the `levels` grid points i / (levels - 1) of Morris's grid map to,
+    /// in grid order (fewer than `levels` when an integer range or a list of values is too
+    /// short for the grid: some steps then move nothing).
+    pub fn grid_values(&self, levels: usize) -> Vec<Value> {
+        let mut out: Vec<Value> = Vec::new();
+        for i in 0..levels {
+            let v = self.value(i as f64 / (levels as f64 - 1.0));
+            if out.last() != Some(&v) {
+                out.push(v);
+            }
+        }
+        out
+    }
+
     /// The value as a number, for the design table (`None` for a choice or a list of texts).
     pub fn number(&self, u: f64) -> Option<f64> {
         match self.value(u) {
@@ -79,8 +114,10 @@ pub enum Role {
     /// in the order given (for a step: 0 down, 1 up).
     Oat { factor: Option<usize>, level: usize },
     /// Step `step` (0..=k) of trajectory `trajectory`; from step 1 on, `factor` is the one
-    /// changed from the previous point by `delta` (unit coordinates).
-    Morris { trajectory: usize, step: usize, factor: Option<usize>, delta: f64 },
+    /// changed from the previous point by `delta` (unit coordinates), which moved its value by
+    /// `taken` of its range ([`Mapping::taken`]: `delta` itself for a continuous factor, the
+    /// rounded step for an integer one, 0 where two levels round to one value).
+    Morris { trajectory: usize, step: usize, factor: Option<usize>, delta: f64, taken: f64 },
     /// Row `sample` of A, of B, or of AB_i.
     Sobol { matrix: Matrix, sample: usize },
 }
@@ -150,16 +187,18 @@ pub fn morris(factors: &[Factor], trajectories: usize, levels: usize, seed: u64)
         order.shuffle(&mut rng);
         // Row 0: x* where the factor moves up, x* + Delta where it moves down.
         let mut x: Vec<f64> = (0..k).map(|i| if up[i] { base[i] } else { base[i] + delta }).collect();
-        let point = |x: &[f64], step, factor, delta| Point {
-            role: Role::Morris { trajectory, step, factor, delta },
+        let point = |x: &[f64], step, factor, delta, taken| Point {
+            role: Role::Morris { trajectory, step, factor, delta, taken },
             unit: x.to_vec(),
             values: factors.iter().zip(x).map(|(f, &u)| f.mapping.value(u)).collect(),
         };
-        points.push(point(&x, 0, None, 0.0));
+        points.push(point(&x, 0, None, 0.0, 0.0));
         for (step, &i) in order.iter().enumerate() {
             let d = if up[i] { delta } else { -delta };
+            let before = x[i];
             x[i] = if up[i] { base[i] + delta } else { base[i] };
-            points.push(point(&x, step + 1, Some(i), d));
+            let taken = factors[i].mapping.taken(before, x[i]);
+            points.push(point(&x, step + 1, Some(i), d, taken));
         }
     }
     Design {
@@ -273,6 +312,33 @@ mod tests {
         for d_ in 0..k {
             let mean: f64 = d.points.iter().step_by(k + 2).map(|p| p.unit[d_]).sum::<f64>() / n as f64;
             assert!((mean - 0.5).abs() < 0.01, "{mean}");
+        }
+    }
+
+    /// The step taken (Morris 1991: the effect is the change of the output over the change of
+    /// the factor's value): continuous factors take the grid's step; the integer range 1..3 on
+    /// four levels takes 1, 2, 2, 3, so steps of 1/2, 0 and 1/2 of the range, not 1/3.
+    #[test]
+    fn integer_levels_take_their_rounded_step() {
+        let lin = Mapping::Linear { from: 0.0, to: 10.0 };
+        assert_eq!(lin.taken(0.0, 2.0 / 3.0), 2.0 / 3.0);
+        let int = Mapping::Integer { from: 1, to: 3 };
+        let grid: Vec<f64> = (0..4).map(|i| i as f64 / 3.0).collect();
+        assert_eq!(int.taken(grid[0], grid[1]), 0.5);
+        assert_eq!(int.taken(grid[1], grid[2]), 0.0);
+        assert_eq!(int.taken(grid[2], grid[3]), 0.5);
+        assert_eq!(int.taken(grid[3], grid[1]), -0.5);
+        assert_eq!(int.grid_values(4), vec![Value::Int(1), Value::Int(2), Value::Int(3)]);
+        assert_eq!(Mapping::Integer { from: 1, to: 4 }.grid_values(4).len(), 4);
+        let v = Mapping::Values(vec![Value::Text("a".into()), Value::Text("b".into()), Value::Text("c".into())]);
+        assert_eq!(v.taken(0.0, 1.0), 1.0);
+        assert_eq!(v.taken(0.0, 0.5), 0.5);
+        // Every step of a design over integer levels records its rounded step.
+        let f = [Factor { name: "n".into(), mapping: int }];
+        for p in &morris(&f, 20, 4, 3).points {
+            if let Role::Morris { factor: Some(_), delta, taken, .. } = p.role {
+                assert!(taken.abs() <= delta.abs() && (taken == 0.0 || taken.abs() == 0.5), "{delta} {taken}");
+            }
         }
     }
 

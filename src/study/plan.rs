@@ -2,7 +2,7 @@
 //! settings, checks every case and gives each a stable id.
 
 use super::design::{self, Design, Method};
-use super::error::SpecIssue;
+use super::error::{Span, SpecIssue};
 use super::spec::{Axis, FactorLevels, OatLevels, SensitivitySpec, Setting, StudySpec};
 use crate::analysis::model2d::MAX_EQUATIONS;
 use crate::analysis::model3d::{self, Size};
@@ -278,9 +278,124 @@ fn too_large(config: &CaseConfig, size: &Size, memory_bytes: Option<u64>) -> Opt
 
 const GIB: f64 = 1024.0 * 1024.0 * 1024.0;
 
+/// The number of points of a sensitivity design, from its block alone: one at a time
+/// 1 + the levels of every factor; Morris r (k + 1); Sobol' N (k + 2).
+fn design_size(sens: &SensitivitySpec) -> u128 {
+    let k = sens.factors.len() as u128;
+    match sens.method {
+        Method::Oat => {
+            1 + sens
+                .factors
+                .iter()
+                .map(|f| match &f.levels {
+                    FactorLevels::Oat(OatLevels::Given(v)) => v.len() as u128,
+                    _ => 2,
+                })
+                .sum::<u128>()
+        }
+        Method::Morris => sens.trajectories as u128 * (k + 1),
+        Method::Sobol => sens.samples as u128 * (k + 2),
+    }
+}
+
+/// The number of cases the study expands to, counted before anything is built, and a problem
+/// if it is over the study's limit ([`super::spec::DEFAULT_MAX_CASES`] or `max_cases:`).
+/// Points of a design that coincide count once each here: the count is an upper bound.
+fn check_case_count(spec: &StudySpec) -> Result<usize, SpecIssue> {
+    let (limit, limit_given) = match spec.max_cases {
+        Some((n, _)) => (n, true),
+        None => (super::spec::DEFAULT_MAX_CASES, false),
+    };
+    let describe = |a: &Axis| {
+        let first = a.alternatives.iter().flatten().next();
+        (first.map_or("cases".to_string(), |s| s.path.to_string()), first.map_or(spec.span, |s| s.span))
+    };
+    let (count, parts, span, path): (u128, Vec<String>, Span, String) = match &spec.sensitivity {
+        Some(sens) => {
+            let points = design_size(sens);
+            let extra: u128 = spec.axes.iter().map(|a| a.alternatives.len() as u128).sum();
+            let mut parts = vec![format!("{points} design points ({})", sens.method.name())];
+            if extra > 0 {
+                parts.push(format!("{extra} more under `cases:`"));
+            }
+            let path = match sens.method {
+                Method::Oat => "sensitivity.factors",
+                Method::Morris => "sensitivity.trajectories",
+                Method::Sobol => "sensitivity.samples",
+            };
+            (points + extra, parts, sens.span, path.to_string())
+        }
+        None => {
+            let mut count: u128 = 1;
+            for a in &spec.axes {
+                count = count.saturating_mul(a.alternatives.len() as u128);
+            }
+            let parts =
+                spec.axes.iter().map(|a| format!("{} ({} values)", describe(a).0, a.alternatives.len())).collect();
+            // The first of the largest axes.
+            let largest = spec.axes.iter().rev().max_by_key(|a| a.alternatives.len());
+            let (path, span) = largest.map_or(("grid".to_string(), spec.span), describe);
+            (count, parts, span, path)
+        }
+    };
+    if count <= limit as u128 {
+        return Ok(count as usize);
+    }
+    let product = if spec.sensitivity.is_some() { parts.join(" + ") } else { parts.join(" x ") };
+    let raise = if limit_given {
+        format!("the limit `max_cases: {limit}` set in the file")
+    } else {
+        format!("the limit of {limit} cases")
+    };
+    Err(SpecIssue {
+        span,
+        path,
+        message: format!(
+            "the study expands to {count} cases ({product}), more than {raise}; check the sizes (`num:`, `samples:`, `trajectories:`), or raise the limit with `max_cases: N` at the top of the study file (allowed 1 to {})",
+            super::spec::MAX_MAX_CASES
+        ),
+    })
+}
+
+/// Warnings about a design that do not stop it: a Sobol' sample count that is not a power of
+/// two (the sequence is balanced over 2^m points only), Morris levels of an integer or listed
+/// factor that round to fewer values than the grid has (their steps move nothing).
+fn design_warnings(sens: &SensitivitySpec) -> Vec<String> {
+    let mut out = Vec::new();
+    if sens.method == Method::Sobol && !sens.samples.is_power_of_two() {
+        let (lo, hi) = (sens.samples.next_power_of_two() / 2, sens.samples.next_power_of_two());
+        out.push(format!(
+            "sensitivity.samples: {} is not a power of two; the Sobol' sequence's points are balanced over 2^m of them only (the net property, Sobol' 1967), so the indices converge more slowly: use {lo} or {hi}",
+            sens.samples
+        ));
+    }
+    if sens.method == Method::Morris {
+        for f in &sens.factors {
+            let FactorLevels::Range(m) = &f.levels else { continue };
+            if matches!(m, design::Mapping::Integer { .. } | design::Mapping::Values(_)) {
+                let values = m.grid_values(sens.levels);
+                if values.len() < sens.levels {
+                    let shown: Vec<String> =
+                        (0..sens.levels).map(|i| m.value(i as f64 / (sens.levels as f64 - 1.0)).to_string()).collect();
+                    out.push(format!(
+                        "sensitivity.factors.{}: Morris's {} levels round to {} distinct values ({}); steps between equal values move nothing and are left out of its effects (the notes in sensitivity.parquet count them): use `levels: {}` or fewer, or a wider range",
+                        f.path,
+                        sens.levels,
+                        values.len(),
+                        shown.join(", "),
+                        values.len() - values.len() % 2
+                    ));
+                }
+            }
+        }
+    }
+    out
+}
+
 /// Expands and checks the study; measured profiles are read by `files`. `Err` holds every
 /// problem found.
 pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> Result<Plan, Vec<SpecIssue>> {
+    check_case_count(spec).map_err(|issue| vec![issue])?;
     let mut issues = Vec::new();
     let mut sizes: HashMap<String, Size> = HashMap::new();
     let mut base = CaseConfig::default();
@@ -331,12 +446,17 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
         let given = |path: &str| settings.iter().any(|s| s.path == path) || spec.base.iter().any(|s| s.path == path);
         schema::centre_on_track(&mut config, &given);
         schema::panel_follows_solid(&mut config, &given);
+        // Where the study file set `path`; else where it set the nearest parameter of the same
+        // group (`analyses.contact.*` for a default of the contact analysis it asked for), else
+        // the model kind, else the top of the file.
         let span_of = |path: &str| {
-            settings
+            let written: Vec<&Setting> = settings.iter().rev().copied().chain(spec.base.iter().rev()).collect();
+            let groups: Vec<&str> = path.rmatch_indices('.').map(|(i, _)| &path[..=i]).collect();
+            written
                 .iter()
-                .rev()
-                .chain(spec.base.iter().rev().collect::<Vec<_>>().iter())
                 .find(|s| s.path == path)
+                .or_else(|| groups.iter().find_map(|g| written.iter().find(|s| s.path.starts_with(g))))
+                .or_else(|| written.iter().find(|s| s.path == "model"))
                 .map_or(spec.span, |s| s.span)
         };
         let mut per_case: Vec<SpecIssue> = Vec::new();
@@ -362,8 +482,19 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
                 });
             }
         }
-        for (path, message) in schema::cross_check(&config) {
-            per_case.push(SpecIssue { span: span_of(path), path: path.to_string(), message });
+        for (path, mut message) in schema::cross_check(&config) {
+            let mut span = span_of(path);
+            // A design's continuous range puts a factor at values nobody wrote: say so.
+            if let Some(sens) = &spec.sensitivity
+                && let Some(f) = sens.factors.iter().find(|f| f.path == path)
+                && matches!(f.levels, FactorLevels::Range(design::Mapping::Linear { .. } | design::Mapping::Log { .. }))
+            {
+                message = format!(
+                    "{message}: the design places this factor anywhere in its continuous range, at values the study file does not list; give the allowed values instead, as `values: [...]`"
+                );
+                span = f.span;
+            }
+            per_case.push(SpecIssue { span, path: path.to_string(), message });
         }
         let mut case_memory = 0.0;
         if config.model == ModelKind::Track3d && per_case.is_empty() {
@@ -409,7 +540,12 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
         if index < points {
             point_case.push(cases.len());
         }
-        if let Some(other) = same {
+        // A case with problems of its own may match another only through what was refused
+        // (a 3D parameter in a 2D case): its problems are reported, not a duplicate.
+        let troubled = repeated.iter().any(|(_, which)| which.contains(&index));
+        if let Some(other) = same
+            && !troubled
+        {
             let span = settings.last().map_or(spec.span, |s| s.span);
             issues.push(SpecIssue {
                 span,
@@ -444,7 +580,7 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
         issues.push(issue);
     }
     issues.sort_by_key(|i| (i.span.line, i.span.column));
-    let mut warnings = Vec::new();
+    let mut warnings = spec.sensitivity.as_ref().map(design_warnings).unwrap_or_default();
     for &path in &varied_paths {
         if !cases.iter().any(|c| schema::used_by_analyses(&c.config, path)) {
             warnings.push(format!(

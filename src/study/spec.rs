@@ -66,8 +66,24 @@ pub struct StudySpec {
     pub compare: Option<CompareSpec>,
     /// Formats every case's model is exported in by a run (`export: {formats: [...]}`).
     pub export: Option<Vec<&'static str>>,
+    /// The most cases the study may expand to (`max_cases:`; [`DEFAULT_MAX_CASES`] if not
+    /// given), with where it was written.
+    pub max_cases: Option<(usize, Span)>,
     pub span: Span,
 }
+
+/// The most cases a study expands to unless its file raises the limit with `max_cases: N`:
+/// the cases are counted from the axes and the design's size before anything is built, so
+/// that a mistyped `num: 10000` is refused in milliseconds instead of exhausting the memory
+/// (a case's configuration takes about 1 kB, its row of the tables more).
+pub const DEFAULT_MAX_CASES: usize = 100_000;
+
+/// The largest `max_cases:` accepted (10^8 cases: about 100 GB of configurations).
+pub const MAX_MAX_CASES: i64 = 100_000_000;
+
+/// The most samples of a Sobol' design: the generator (Burley's Owen-scrambled Sobol'
+/// sequence, the `sobol_burley` crate) has 2^16 points per seed, and repeats them after.
+pub const MAX_SOBOL_SAMPLES: i64 = 1 << 16;
 
 /// The formats of `export: {formats: [...]}` (and of `study export --format`).
 pub const EXPORT_FORMATS: &[&str] = &["mtx", "vtu", "inp"];
@@ -123,8 +139,20 @@ pub struct SensitivitySpec {
     pub span: Span,
 }
 
-const TOP_KEYS: &[&str] =
-    &["study", "description", "model", "base", "analyses", "grid", "zip", "cases", "sensitivity", "compare", "export"];
+const TOP_KEYS: &[&str] = &[
+    "study",
+    "description",
+    "model",
+    "base",
+    "analyses",
+    "grid",
+    "zip",
+    "cases",
+    "sensitivity",
+    "compare",
+    "export",
+    "max_cases",
+];
 
 const SENSITIVITY_KEYS: &[&str] =
     &["method", "factors", "trajectories", "levels", "samples", "step", "seed", "outputs"];
@@ -146,13 +174,38 @@ pub(crate) fn suggestion<'a>(word: &str, candidates: impl IntoIterator<Item = &'
     }
 }
 
+/// For an unknown path whose last key is a known parameter's last key (`analyses.modes.f_max`,
+/// `analyses.contact.speed`): the paths it may have meant (`modes.f_max`, `vehicle.speed`).
+fn leaf_hint(path: &str) -> String {
+    let leaf = path.rsplit('.').next().unwrap_or(path);
+    let found: Vec<String> = schema::all_params()
+        .filter(|p| p.path != path && p.path.rsplit('.').next() == Some(leaf))
+        .map(|p| format!("`{}`", p.path))
+        .collect();
+    match found.as_slice() {
+        [] => String::new(),
+        [one] => format!("; did you mean {one}? (set it under `base:`, or vary it by that path)"),
+        many => format!("; did you mean one of {}?", many.join(", ")),
+    }
+}
+
+/// [`suggestion`] among `candidates`, else [`leaf_hint`] of `path`.
+fn hint_for(word: &str, path: &str, candidates: impl IntoIterator<Item = &'static str>) -> String {
+    let near = suggestion(word, candidates);
+    if near.is_empty() { leaf_hint(path) } else { near }
+}
+
 fn join(prefix: &str, key: &str) -> String {
     if prefix.is_empty() { key.to_string() } else { format!("{prefix}.{key}") }
 }
 
 impl Reader {
+    /// Records a problem once (a block's `step` is read for each of its factors).
     fn issue(&mut self, span: Span, path: impl Into<String>, message: impl Into<String>) {
-        self.issues.push(SpecIssue { span, path: path.into(), message: message.into() });
+        let issue = SpecIssue { span, path: path.into(), message: message.into() };
+        if !self.issues.contains(&issue) {
+            self.issues.push(issue);
+        }
     }
 
     fn map<'n>(&mut self, node: &'n Node, path: &str) -> Option<&'n [(Key, Node)]> {
@@ -206,7 +259,11 @@ impl Reader {
                     .filter_map(|p| p.path.strip_prefix(prefix).map(|r| r.trim_start_matches('.')))
                     .filter_map(|r| r.split('.').next())
                     .collect();
-                let hint = suggestion(&key.name, siblings.iter().copied().chain(schema::all_params().map(|p| p.path)));
+                let mut hint =
+                    suggestion(&key.name, siblings.iter().copied().chain(schema::all_params().map(|p| p.path)));
+                if hint.is_empty() {
+                    hint = leaf_hint(&path);
+                }
                 self.issue(key.span, shown, format!("unknown parameter{hint} (`study params` lists them all)"));
             }
         }
@@ -242,7 +299,7 @@ impl Reader {
     fn dotted(&mut self, key: &Key, shown: &str) -> Option<&'static ParamDef> {
         let found = schema::find(&key.name);
         if found.is_none() {
-            let hint = suggestion(&key.name, schema::all_params().map(|p| p.path));
+            let hint = hint_for(&key.name, &key.name, schema::all_params().map(|p| p.path));
             self.issue(key.span, shown, format!("unknown parameter path{hint} (`study params` lists them all)"));
         }
         found
@@ -264,6 +321,16 @@ impl Reader {
                 }
                 if ok.len() != list.len() {
                     return None;
+                }
+                for (i, (v, span)) in ok.iter().enumerate() {
+                    if let Some(first) = ok[..i].iter().position(|(w, _)| w == v) {
+                        self.issue(
+                            *span,
+                            format!("{shown}[{i}]"),
+                            format!("`{v}` is listed twice (first as item {first}): each value once"),
+                        );
+                        return None;
+                    }
                 }
                 ok
             }
@@ -642,7 +709,7 @@ impl Reader {
             return None;
         };
         let unit = match def.kind {
-            Kind::Real { dim, .. } => format!(" {dim}"),
+            Kind::Real { dim, .. } if dim != Dimension::NONE => format!(" {dim}"),
             _ => String::new(),
         };
         if x >= y {
@@ -650,7 +717,13 @@ impl Reader {
             return None;
         }
         if log && x <= 0.0 {
-            self.issue(node.span, shown, format!("a log scale needs positive ends: from {x}{unit} reaches zero"));
+            self.issue(
+                node.span,
+                shown,
+                format!(
+                    "a log scale needs positive ends; `from` is {x}{unit}: use `scale: linear` or a positive `from`"
+                ),
+            );
             return None;
         }
         Some(match (a, b, log) {
@@ -737,9 +810,13 @@ impl Reader {
             None => Some(4),
         };
         let samples = match find("samples") {
-            Some((_, n)) => {
-                self.count(n, "sensitivity.samples", 8, 1 << 20, " (Sobol' indices need at least 8 samples)")
-            }
+            Some((_, n)) => self.count(
+                n,
+                "sensitivity.samples",
+                8,
+                MAX_SOBOL_SAMPLES,
+                " (Sobol' indices need at least 8 samples; the Sobol' sequence used has 2^16 points)",
+            ),
             None if method == Some(Method::Sobol) => {
                 self.issue(
                     node.span,
@@ -778,6 +855,14 @@ impl Reader {
                         .filter_map(|(i, item)| self.text(item, &format!("sensitivity.outputs[{i}]")))
                         .collect();
                     (names.len() == items.len()).then_some(Some(names))
+                }
+                NodeKind::List(_) => {
+                    self.issue(
+                        n.span,
+                        "sensitivity.outputs",
+                        "the list is empty: name at least one summary, or leave `outputs` out to analyse every numeric summary",
+                    );
+                    None
                 }
                 other => {
                     self.issue(
@@ -1056,6 +1141,7 @@ pub fn read_partial(doc: &Node) -> (StudySpec, Vec<SpecIssue>) {
         sensitivity: None,
         compare: None,
         export: None,
+        max_cases: None,
         span: doc.span,
     };
     let mut crossed: Vec<(&str, Span)> = Vec::new();
@@ -1108,6 +1194,11 @@ pub fn read_partial(doc: &Node) -> (StudySpec, Vec<SpecIssue>) {
             "compare" => spec.compare = r.compare(child),
             "export" => spec.export = r.export(child),
             "cases" => spec.axes.extend(r.cases(child)),
+            "max_cases" => {
+                spec.max_cases = r
+                    .count(child, "max_cases", 1, MAX_MAX_CASES, " (the most cases the study may expand to)")
+                    .map(|n| (n, child.span))
+            }
             other => {
                 let hint = suggestion(other, TOP_KEYS.iter().copied());
                 r.issue(key.span, other, format!("unknown key{hint}; a study has {}", TOP_KEYS.join(", ")));

@@ -142,6 +142,44 @@ fn morris_effects_of_a_linear_function_are_its_slopes() {
     }
 }
 
+/// Morris (1991) defines an elementary effect on the values the model sees: for y = n, an
+/// integer factor on {from: 1, to: 3} whose four grid levels round to 1, 2, 2, 3, every effect
+/// is the range, 2, exactly (relative 1e-12), sigma 0; the grid's nominal step of 2/3 would
+/// give 1.5. A step that moves nothing is left out, and the note counts it.
+#[test]
+fn morris_effects_of_an_integer_factor_use_the_step_taken() {
+    let factors = vec![
+        Factor { name: "n".into(), mapping: Mapping::Integer { from: 1, to: 3 } },
+        Factor { name: "x".into(), mapping: Mapping::Linear { from: 0.0, to: 1.0 } },
+    ];
+    let f = |v: &[Value]| match v[0] {
+        Value::Int(n) => vec![n as f64],
+        ref other => panic!("{other:?}"),
+    };
+    let mut d = design::morris(&factors, 10, 4, 5);
+    let (_, _, idx) = evaluate_design(&d, &["y"], f, 0).unwrap();
+    let r = row(&idx.table, "y", "n");
+    let mu = f64_at(&idx.table, "mu", r).unwrap().abs();
+    assert!((mu - 2.0).abs() <= 1e-12, "{mu}");
+    assert!(f64_at(&idx.table, "sigma", r).unwrap() <= 1e-12);
+    assert_eq!(str_at(&idx.table, "note", r), None);
+    // One step of n made to move nothing (as equal rounded levels would): left out, counted.
+    let step = d
+        .points
+        .iter()
+        .position(|p| matches!(p.role, design::Role::Morris { factor: Some(0), .. }))
+        .expect("a step of n");
+    if let design::Role::Morris { ref mut taken, .. } = d.points[step].role {
+        *taken = 0.0;
+    }
+    d.points[step].values[0] = d.points[step - 1].values[0].clone();
+    let (_, _, idx) = evaluate_design(&d, &["y"], f, 0).unwrap();
+    let r = row(&idx.table, "y", "n");
+    assert!((f64_at(&idx.table, "mu", r).unwrap().abs() - 2.0).abs() <= 1e-12);
+    let note = str_at(&idx.table, "note", r).unwrap_or_default();
+    assert!(note.contains("1 of 10 steps of this factor move nothing"), "{note}");
+}
+
 /// Central differences of y = 3 + 2 x1 - 5 x2 around (4, 1) with steps of 10 % and given
 /// levels: dy/dx exact, elasticity dy/dx x0 / y0 exact (1e-12).
 #[test]
