@@ -42,7 +42,10 @@
 //! damping (pads and bed both 0) has a receptance that is a comb of the finite track's mode
 //! lines, each infinite, whose largest sampled value is wherever the sampling happens to fall:
 //! its resonances are reported missing (`undamped`), as no resonance of the track can be read
-//! from it.
+//! from it. So are those whose damping is too light to form on the finite track
+//! (`lightly_damped`): the in-phase and out-of-phase peaks when the chain's modal damping
+//! ratio ([`chain_damping`]) is below [`MIN_DAMPING_RATIO`], the pinned–pinned peak and dip when
+//! the pads' loss factor at f_pp is below [`MIN_PAD_LOSS_FACTOR`].
 //!
 //! **Refinement.** The sweep's sample only brackets the extremum between its neighbours; it is
 //! refined by sub-sweeps of the same receptance (same method and points) on eight frequencies
@@ -88,6 +91,35 @@ pub fn two_degree_of_freedom(rail_mass: f64, slab_mass: f64, pad: f64, bed: f64)
     (lower.sqrt() / (2.0 * PI), upper.sqrt() / (2.0 * PI))
 }
 
+/// Modal damping ratios (in phase, out of phase) of the two-degree-of-freedom chain per metre
+/// ([`two_degree_of_freedom`]) with pad damping `pad_c` and bed damping `bed_c` [N s/m^2]:
+/// zeta_i = phi_i^T C phi_i / (2 w_i phi_i^T M phi_i) on its undamped modes phi_i (the modal
+/// approximation; exact when C is proportional).
+pub fn chain_damping(rail_mass: f64, slab_mass: f64, pad: f64, bed: f64, pad_c: f64, bed_c: f64) -> (f64, f64) {
+    let (f1, f2) = two_degree_of_freedom(rail_mass, slab_mass, pad, bed);
+    let ratio = |f: f64| {
+        let w2 = (2.0 * PI * f).powi(2);
+        // (K - w^2 M) phi = 0 with phi = (1, s): rail row (k_p - w^2 m_r) - k_p s = 0.
+        let s = (pad - w2 * rail_mass) / pad;
+        let m = rail_mass + s * s * slab_mass;
+        let c = pad_c * (1.0 - s).powi(2) + bed_c * s * s;
+        c / (2.0 * w2.sqrt() * m)
+    };
+    (ratio(f1), ratio(f2))
+}
+
+/// Below this damping ratio a resonance of the finite track is not formed: its receptance is
+/// a comb of mode lines whose largest sampled value is where the sampling falls (a bed damping
+/// of 1 N s/m^3 with pads of 1 kN s/m put the sampled in-phase maximum on a mode line at 91 Hz,
+/// against the chain's 68 Hz). 0.5 %: Table 3.1's track with the damping the bundled studies
+/// grid over (bed 41 to 164 kN s/m^3, pads 5 to 20 kN s/m) has about 7 % and more.
+pub const MIN_DAMPING_RATIO: f64 = 0.005;
+
+/// Below this loss factor of the pads at the pinned–pinned frequency, eta = c_p w_pp / k_p,
+/// the pinned–pinned peak and dip are mode lines of the finite track, not the periodic rail's
+/// resonance: 1 % (Table 3.1's pads: 2.2; 1 kN s/m pads: 0.15).
+pub const MIN_PAD_LOSS_FACTOR: f64 = 0.01;
+
 /// Where the resonances are expected, from the case's own parameters (module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Estimates {
@@ -99,6 +131,11 @@ pub struct Estimates {
     pub pinned_pinned_hz: f64,
     /// The bed modulus used for f_1 and f_2 [N/m^3].
     pub bed_modulus: f64,
+    /// Damping ratios of the chain's two modes ([`chain_damping`]).
+    pub in_phase_damping: f64,
+    pub out_of_phase_damping: f64,
+    /// The pads' loss factor at f_pp, c_p w_pp / k_p.
+    pub pad_loss_factor: f64,
 }
 
 /// A band of frequencies [Hz].
@@ -130,7 +167,23 @@ impl Estimates {
             rail.rotary_inertia,
             track.geometry.seat_spacing,
         );
-        Estimates { in_phase_hz: f1, out_of_phase_hz: f2, pinned_pinned_hz: pp, bed_modulus }
+        let (z1, z2) = chain_damping(
+            rail.mass_per_length,
+            slab.mass_per_length,
+            pad,
+            bed_modulus * slab.width,
+            pads.damping / track.geometry.seat_spacing,
+            f.damping * slab.width,
+        );
+        Estimates {
+            in_phase_hz: f1,
+            out_of_phase_hz: f2,
+            pinned_pinned_hz: pp,
+            bed_modulus,
+            in_phase_damping: z1,
+            out_of_phase_damping: z2,
+            pad_loss_factor: pads.damping * 2.0 * PI * pp / pads.stiffness,
+        }
     }
 
     fn split(&self) -> f64 {
@@ -169,6 +222,10 @@ pub enum Missing {
     /// The track has no damping (pads and bed): its receptance is a comb of the finite
     /// track's mode lines, infinite at each, and no resonance of the track can be read from it.
     Undamped,
+    /// The resonance's damping is too light for it to form on the finite track (the chain's
+    /// damping ratio below [`MIN_DAMPING_RATIO`], or for the pinned–pinned peak and dip the
+    /// pads' loss factor below [`MIN_PAD_LOSS_FACTOR`]): a comb of mode lines, as undamped.
+    LightlyDamped,
 }
 
 impl Missing {
@@ -179,6 +236,7 @@ impl Missing {
             Missing::NoneInWindow => "none_in_window",
             Missing::NotProminent => "not_prominent",
             Missing::Undamped => "undamped",
+            Missing::LightlyDamped => "lightly_damped",
         }
     }
 }
@@ -345,10 +403,17 @@ pub fn summarize(receptance: &Receptance, curves: &[ReceptanceCurve]) -> Result<
     let track = receptance.model.track();
     let estimates = Estimates::new(track, x);
     let undamped = track.pads.damping == 0.0 && track.foundation.damping == 0.0;
-    let find = |source: Option<(usize, &ReceptanceCurve)>, window: Window, sign: f64| -> Result<Identified> {
+    let find = |source: Option<(usize, &ReceptanceCurve)>,
+                window: Window,
+                sign: f64,
+                damping_ok: bool|
+     -> Result<Identified> {
         let Some((index, curve)) = source else { return Ok(Err(Missing::NotComputed)) };
         if undamped {
             return Ok(Err(Missing::Undamped));
+        }
+        if !damping_ok {
+            return Ok(Err(Missing::LightlyDamped));
         }
         let y: Vec<f64> = curve.log_magnitude().into_iter().map(|v| sign * v).collect();
         let mut c = match best_extremum(&curve.frequency, &y, window) {
@@ -370,12 +435,14 @@ pub fn summarize(receptance: &Receptance, curves: &[ReceptanceCurve]) -> Result<
 
         Ok(Ok(Peak { frequency, magnitude: (sign * value).exp(), prominence: c.prominence, ripple: c.ripple }))
     };
+    let e = estimates;
+    let pads_ok = e.pad_loss_factor >= MIN_PAD_LOSS_FACTOR;
     Ok(ReceptanceSummary {
         estimates,
-        in_phase: find(main, estimates.in_phase_window(), 1.0)?,
-        out_of_phase: find(main, estimates.out_of_phase_window(), 1.0)?,
-        pinned_pinned_peak: find(midspan, estimates.pinned_pinned_window(), 1.0)?,
-        pinned_pinned_dip: find(seat, estimates.pinned_pinned_dip_window(), -1.0)?,
+        in_phase: find(main, estimates.in_phase_window(), 1.0, e.in_phase_damping >= MIN_DAMPING_RATIO)?,
+        out_of_phase: find(main, estimates.out_of_phase_window(), 1.0, e.out_of_phase_damping >= MIN_DAMPING_RATIO)?,
+        pinned_pinned_peak: find(midspan, estimates.pinned_pinned_window(), 1.0, pads_ok)?,
+        pinned_pinned_dip: find(seat, estimates.pinned_pinned_dip_window(), -1.0, pads_ok)?,
     })
 }
 
@@ -395,6 +462,23 @@ mod tests {
             assert!(p.abs() < 1e-9 * kp * kf, "{f} Hz: {p}");
         }
         assert_eq!((f1.round(), f2.round()), (68.0, 171.0), "{f1} {f2}");
+    }
+
+    /// The chain's modal damping ratios: for proportional damping C = b K they are exact,
+    /// zeta_i = b w_i / 2; for the bed's damping alone the in-phase mode (mostly the bed
+    /// moving) takes nearly all of it.
+    #[test]
+    fn chain_damping_ratios() {
+        let (mr, ms, kp, kf) = (60.0, 580.0, 40e6 / 0.65, 100e6 * 1.2);
+        let (f1, f2) = two_degree_of_freedom(mr, ms, kp, kf);
+        let b = 1e-4;
+        let (z1, z2) = chain_damping(mr, ms, kp, kf, b * kp, b * kf);
+        for (z, f) in [(z1, f1), (z2, f2)] {
+            let want = b * 2.0 * PI * f / 2.0;
+            assert!((z - want).abs() < 1e-12 * want, "{z} {want}");
+        }
+        let (z1, z2) = chain_damping(mr, ms, kp, kf, 0.0, 1e5);
+        assert!(z1 > 10.0 * z2 && z1 > 0.1, "{z1} {z2}");
     }
 
     /// scipy.signal.peak_prominences (scipy 1.17) of [0, 2, 1, 3, 0.5, 1.5, 0] at its peaks

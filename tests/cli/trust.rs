@@ -312,6 +312,21 @@ fn an_undamped_track_reports_no_resonances() {
         assert_eq!(status.as_deref(), Some("undamped"), "{name}");
         assert_eq!(cases.column(&format!("{name}_hz")).unwrap().f64().unwrap().get(0), None, "{name}");
     }
+    // Nearly undamped: the sampled maxima would be mode lines (91 Hz for the in-phase peak,
+    // 818 Hz for the pinned-pinned one); with the bundled studies' damping all four are found.
+    let spec = "study: light\nmodel: track2d\nbase:\n  foundation: {damping: 1 N s/m^3}\nanalyses:\n  receptance: {excitations: [seat, midspan], f_max: 1500 Hz, f_step: 1 Hz}\ncases:\n  - {pads.damping: 0.1 N s/m}\n  - {pads.damping: 1 kN s/m}\n  - {foundation.damping: 41 kN s/m^3, pads.damping: 5 kN s/m}\n";
+    run_in(d, "l.yaml", spec, "light", 0);
+    let cases = read(&d.join("light/cases.parquet"));
+    let status = |name: &str, row: usize| {
+        cases.column(&format!("{name}_status")).unwrap().str().unwrap().get(row).unwrap_or("").to_string()
+    };
+    for row in 0..2 {
+        assert_eq!(status("receptance_peak1", row), "lightly_damped", "case {row}");
+    }
+    assert_eq!(status("pinned_pinned", 0), "lightly_damped");
+    for name in ["receptance_peak1", "receptance_peak2", "pinned_pinned", "pinned_pinned_dip"] {
+        assert_eq!(status(name, 2), "found", "{name}");
+    }
 }
 
 /// The reading commands on what is not a results folder: a file, another tool's folder; a
