@@ -114,7 +114,7 @@ mod tests {
 
     /// At walking speed on a smooth rail the contact forces stay at the static wheel load and the
     /// rail deflection under each wheel equals the static deflection under both wheel loads at
-    /// that position, from the static analysis of the first issue (Cholesky of K, independent
+    /// that position, from the static analysis (thesis section 4.1.2) (Cholesky of K, independent
     /// of the integrator).
     #[test]
     fn low_speed_limit_is_the_static_solution() {

@@ -1,6 +1,6 @@
 //! The modal engine (thesis section 2.3.2) against independent answers: faer's dense
 //! generalized eigen solution, Sturm counts from the dense spectrum, the complex modes of the
-//! full state-space system, and the direct receptance of the first issue.
+//! full state-space system, and the direct receptance (thesis section 4.1.1).
 
 use super::common::rel;
 use faer::linalg::solvers::Solve;
@@ -102,7 +102,7 @@ fn reduced_complex_modes_converge_to_full_system() {
 /// Modal receptance against the direct solution, default track, rail and slab, over the seat and
 /// at midspan, 0–1000 Hz (the check of the modal basis). The static correction extends
 /// the basis by the static responses to the load and observation points (modal truncation
-/// augmentation); the issue asks for a median error below 1 % with a 1500 Hz cut-off and 0.3 %
+/// augmentation); the bound is a median error below 1 % with a 1500 Hz cut-off and 0.3 %
 /// with 2500 Hz. Measured: 0.06 % and 0.02 %; uncorrected 7.8 %. (An additive residual
 /// flexibility + inertia correction reached only 1.1 % and 0.5 %: it misses the pad dashpots'
 /// coupling of the rail's local deformation to the kept modes.) At 0 Hz the corrected basis is
