@@ -1,14 +1,13 @@
 //! Index computation of a large sensitivity study: 10^5 design points x 30 outputs (test
 //! functions of the unit coordinates), Morris (9091 trajectories of 10 factors) and Sobol'
 //! (N = 8333, 10 factors), each timed `SLABTRACK_RUNS` times (default 5), medians printed.
-//! What is timed is `output::sensitivity::indices`: polars joins, sorts, windows and group-bys
+//! What is timed is `sensitivity::indices`: polars joins, sorts, windows and group-bys
 //! over 3 x 10^6 (point, output) rows, and the bootstrap of the intervals.
 
-use slabtrack::exec::runner::evaluate_design;
 use slabtrack::model::schema::Value;
-use slabtrack::output::sensitivity::indices;
-use slabtrack::study::design::{self, Factor, Mapping};
-use std::path::Path;
+use slabtrack::sensitivity::design::{self, Factor, Mapping};
+use slabtrack::sensitivity::evaluate_design;
+use slabtrack::sensitivity::indices;
 use std::time::Instant;
 
 fn main() {
@@ -25,13 +24,11 @@ fn main() {
         (0..30).map(|j| x.iter().enumerate().map(|(i, xi)| ((i + j) % 7) as f64 * xi * xi + xi).sum()).collect()
     };
     for (name, d) in [("morris", design::morris(&factors, 9091, 4, 1)), ("sobol", design::sobol(&factors, 8333, 1))] {
-        let (dt, cases, _) = evaluate_design(&d, &refs[..1], |v| f(v)[..1].to_vec(), 1).expect("design");
         let (_, cases30, _) = evaluate_design(&d, &refs, f, 1).expect("design");
-        let _ = cases;
         let mut times = Vec::new();
         for _ in 0..runs {
             let t = Instant::now();
-            let idx = indices(&dt, &cases30, None, 1, Path::new("sensitivity.parquet")).expect("indices");
+            let idx = indices(&d, &(0..d.points.len()).collect::<Vec<_>>(), &cases30, None, 1).expect("indices");
             times.push(t.elapsed().as_secs_f64());
             assert_eq!(idx.table.rows(), 300);
         }

@@ -7,10 +7,10 @@
 //!
 //! Usage: `sensitivity_functions OUT_DIR`
 
-use slabtrack::exec::runner::evaluate_design;
 use slabtrack::model::schema::Value;
 use slabtrack::output::parquet::write;
-use slabtrack::study::design::{self, Factor, Mapping};
+use slabtrack::sensitivity::design::{self, Factor, Mapping};
+use slabtrack::sensitivity::evaluate_design;
 use std::f64::consts::PI;
 use std::path::PathBuf;
 

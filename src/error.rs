@@ -25,15 +25,13 @@ pub enum Error {
     #[error(transparent)]
     Output(#[from] output::Error),
 
+    #[error(transparent)]
+    Sensitivity(#[from] crate::sensitivity::Error),
+
     /// The modal basis of a case's track could not be computed (it is shared by every case on
     /// the same track, so each of them reports it).
     #[error("eigen solver: {0}")]
     ModalBasis(analysis::Error),
-
-    #[error(
-        "time-step control: the contact force still changes by {estimate_n:.1} N RMS (tolerance {tolerance_n:.1} N) between dt = {dt_s:e} s and dt / 2 after {halvings} halvings; lower analyses.contact.dt or raise step_tolerance"
-    )]
-    StepControl { estimate_n: f64, tolerance_n: f64, dt_s: f64, halvings: usize },
 
     #[error("cannot start the worker threads: {0}")]
     ThreadPool(#[source] rayon::ThreadPoolBuildError),
@@ -62,6 +60,25 @@ pub enum ErrorKind {
     Storage,
     /// The results folder is locked by another process, or belongs to another study.
     Conflict,
+}
+
+impl ErrorKind {
+    /// The name a failed case's `error_kind` holds.
+    pub fn name(self) -> &'static str {
+        match self {
+            ErrorKind::Input => "input",
+            ErrorKind::Computation => "computation",
+            ErrorKind::Storage => "storage",
+            ErrorKind::Conflict => "conflict",
+        }
+    }
+
+    /// The kind of a name written by [`Self::name`]; `None` for any other text.
+    pub fn from_name(name: &str) -> Option<ErrorKind> {
+        [ErrorKind::Input, ErrorKind::Computation, ErrorKind::Storage, ErrorKind::Conflict]
+            .into_iter()
+            .find(|k| k.name() == name)
+    }
 }
 
 fn solve_kind(e: &solve::Error) -> ErrorKind {
@@ -93,7 +110,7 @@ impl Error {
             Error::Assembly(_)
             | Error::Dynamics(_)
             | Error::ModalBasis(_)
-            | Error::StepControl { .. }
+            | Error::Sensitivity(_)
             | Error::Panic { .. } => ErrorKind::Computation,
             Error::Output(output::Error::Io { .. } | output::Error::Table { .. } | output::Error::Figure { .. })
             | Error::ThreadPool(_) => ErrorKind::Storage,

@@ -2,14 +2,18 @@
 //!
 //! Layers, each importing only from those above it in this list:
 //!
-//! 1. [`model`]: parameters, defaults, units, validation.
+//! 1. [`model`]: parameters, defaults, units, validation; [`results`]: the data analyses return
+//!    (tables, typed summaries with their units), used by every layer below.
 //! 2. [`mesh`] (geometry, DOF map) and [`fem`] (element matrices).
 //! 3. [`assembly`] (sparse K, C, M on one pattern) and [`solve`] (static, harmonic, LDLᵀ with
 //!    inertia, Lanczos, complex modes; no railway notions).
 //! 4. [`analysis`] (track analyses), [`dynamics`] (vehicle–track interaction, which uses the
-//!    track model of `analysis`), [`study`] (study files, planner), [`output`] (files; it
+//!    track model of `analysis`), [`sensitivity`] (designs and indices over the typed
+//!    design and the cases table), [`study`] (study files, planner), [`output`] (files; it
 //!    reads study files, so it reports their failures as [`study::Error`]).
-//! 5. [`exec`] (one case as a function, the parallel runner).
+//! 5. [`exec`] (one case as a function, dispatching to the analyses; the parallel runner).
+//!
+//! The `study` binary's command line lives in `src/cli/` (not part of the library).
 //!
 //! Each layer has its own typed `Error` carrying the values that explain a failure
 //! (`solve::Error`, `assembly::Error`, `analysis::Error`, `dynamics::Error`, `study::Error`,
@@ -30,6 +34,8 @@ pub mod fem;
 pub mod mesh;
 pub mod model;
 pub mod output;
+pub mod results;
+pub mod sensitivity;
 pub mod solve;
 pub mod study;
 

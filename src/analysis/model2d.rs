@@ -90,8 +90,8 @@ impl TrackModel2d {
 }
 
 impl super::track_model::TrackModel for TrackModel2d {
-    fn kind(&self) -> &'static str {
-        "track2d"
+    fn kind(&self) -> crate::model::ModelKind {
+        crate::model::ModelKind::Track2d
     }
     fn track(&self) -> &Track2d {
         &self.track

@@ -48,7 +48,7 @@ pub struct Geometry3d {
 pub fn geometry_key(params: &Track3d) -> String {
     let t = &params.track;
     let solid = &params.solid;
-    let solid = (solid.bays > 0).then(|| (params.panel_shape(), solid.density, solid.bays));
+    let solid = (solid.bays > 0).then(|| (crate::mesh::track3d::PanelShape::of(params), solid.density, solid.bays));
     format!(
         "{:?}",
         (t.geometry.bays, t.geometry.seat_spacing, t.mesh.elements_per_bay, solid, t.foundation.formulation)
@@ -85,7 +85,7 @@ pub struct Size {
 /// Nodes one module adds to a long solid section (a module less its shared end face), as the
 /// thesis counts its meshes (section 4.2.3).
 fn nodes_per_bay(params: &Track3d) -> usize {
-    let (shape, d) = (params.panel_shape(), &params.solid.density);
+    let (shape, d) = (crate::mesh::track3d::PanelShape::of(params), &params.solid.density);
     let (px, ny, nz) = (shape.bay_x_lines(d).len() - 1, shape.y_lines(d).0.len() - 1, d.vertical);
     let seat = 4 * d.rail_seat + 1;
     2 * px * (2 * ny + 1) * (2 * nz + 1) + 2 * seat * seat
@@ -106,7 +106,7 @@ pub fn size(params: &Track3d) -> Size {
     if n == 0 {
         return Size { equations: rail + 3 * (n_el + 1) - 6, solid_nodes_per_bay: 0, solid_nodes: 0 };
     }
-    let (shape, d) = (params.panel_shape(), &params.solid.density);
+    let (shape, d) = (crate::mesh::track3d::PanelShape::of(params), &params.solid.density);
     let (px, ny, nz) = (shape.bay_x_lines(d).len() - 1, shape.y_lines(d).0.len() - 1, d.vertical);
     let (cx, cy, cz) = (2 * n * px + 1, 2 * ny + 1, 2 * nz + 1);
     let seat = 4 * d.rail_seat + 1;
@@ -152,7 +152,7 @@ impl Size {
 fn mesh_of(params: &Track3d) -> Track3dMesh {
     let t = &params.track;
     let solid = &params.solid;
-    let solid = (solid.bays > 0).then(|| (params.panel_shape(), solid.density, solid.bays));
+    let solid = (solid.bays > 0).then(|| (crate::mesh::track3d::PanelShape::of(params), solid.density, solid.bays));
     Track3dMesh::new(t.geometry.bays, t.geometry.seat_spacing, t.mesh.elements_per_bay, solid)
 }
 
@@ -430,8 +430,8 @@ impl TrackModel3d {
 }
 
 impl TrackModel for TrackModel3d {
-    fn kind(&self) -> &'static str {
-        "track3d"
+    fn kind(&self) -> crate::model::ModelKind {
+        crate::model::ModelKind::Track3d
     }
     fn track(&self) -> &Track2d {
         &self.params.track

@@ -228,3 +228,23 @@ impl ReceptanceCurve {
         self.value.iter().map(|z| z.norm().ln()).collect()
     }
 }
+
+/// The table `receptance`: every curve, one row per frequency.
+pub fn table(curves: &[ReceptanceCurve]) -> crate::results::Table {
+    use crate::results::Table;
+    let mut t = Table::default();
+    for c in curves {
+        let n = c.frequency.len();
+        t.append(
+            Table::default()
+                .str("response", vec![c.response.name().to_string(); n])
+                .str("excitation", vec![c.excitation.name().to_string(); n])
+                .f64("freq_hz", c.frequency.clone())
+                .f64("re_m_per_n", c.value.iter().map(|z| z.re).collect())
+                .f64("im_m_per_n", c.value.iter().map(|z| z.im).collect())
+                .f64("abs_m_per_n", c.value.iter().map(|z| z.norm()).collect())
+                .f64("phase_rad", c.value.iter().map(|z| z.im.atan2(z.re)).collect()),
+        );
+    }
+    t
+}

@@ -389,6 +389,41 @@ pub struct ReceptanceSummary {
     pub pinned_pinned_dip: Identified,
 }
 
+/// The columns of a resonance: frequency, magnitude and status.
+fn resonance_quantities(name: &str, meaning: &str, out: &mut Vec<crate::results::Quantity>) {
+    use crate::results::{Quantity, Unit};
+    out.push(Quantity::new(format!("{name}_hz"), Unit::Hertz, format!("frequency of the {meaning}")));
+    out.push(Quantity::new(format!("{name}_m_per_n"), Unit::MetrePerNewton, format!("receptance at the {meaning}")));
+    out.push(Quantity::new(format!("{name}_status"), Unit::Text, format!("`found`, or why the {meaning} is missing")));
+}
+
+/// The columns of each resonance, by the names the tables give them.
+const RESONANCES: [(&str, &str); 4] = [
+    ("receptance_peak1", "first resonance, rail and slab in phase"),
+    ("receptance_peak2", "second resonance, rail against slab on the pads"),
+    ("pinned_pinned", "pinned-pinned peak of the midspan receptance"),
+    ("pinned_pinned_dip", "pinned-pinned dip of the over-seat receptance"),
+];
+
+impl crate::results::Summary for ReceptanceSummary {
+    fn quantities(out: &mut Vec<crate::results::Quantity>) {
+        for (name, meaning) in RESONANCES {
+            resonance_quantities(name, meaning, out);
+        }
+    }
+
+    fn record(&self, out: &mut crate::results::Record) {
+        use crate::results::Scalar;
+        let found = [&self.in_phase, &self.out_of_phase, &self.pinned_pinned_peak, &self.pinned_pinned_dip];
+        for ((name, _), found) in RESONANCES.iter().zip(found) {
+            let peak = found.as_ref().ok();
+            out.push((format!("{name}_hz"), peak.map_or(Scalar::Null, |p| Scalar::F64(p.frequency))));
+            out.push((format!("{name}_m_per_n"), peak.map_or(Scalar::Null, |p| Scalar::F64(p.magnitude))));
+            out.push((format!("{name}_status"), Scalar::Str(status(found).to_string())));
+        }
+    }
+}
+
 /// The summaries of `curves`, computed by `receptance` (which also refines them).
 pub fn summarize(receptance: &Receptance, curves: &[ReceptanceCurve]) -> Result<ReceptanceSummary> {
     let direct = |e: Excitation| {

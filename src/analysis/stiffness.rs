@@ -34,14 +34,16 @@ pub fn track_stiffness(model: &dyn TrackModel, window: &StiffnessWindow) -> Resu
     Ok(TrackStiffness { x, stiffness })
 }
 
-/// min, max, mean and where min and max occur.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StiffnessSummary {
-    pub min: f64,
-    pub x_min: f64,
-    pub max: f64,
-    pub x_max: f64,
-    pub mean: f64,
+crate::summary! {
+    /// The lowest, highest and mean track stiffness over the window, and where the extremes are.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct StiffnessSummary {
+        pub stiffness_min_n_per_m: f64 => NewtonPerMetre, "lowest track stiffness over the window",
+        pub stiffness_min_x_m: f64 => Metre, "position of the lowest track stiffness",
+        pub stiffness_max_n_per_m: f64 => NewtonPerMetre, "highest track stiffness over the window",
+        pub stiffness_max_x_m: f64 => Metre, "position of the highest track stiffness",
+        pub stiffness_mean_n_per_m: f64 => NewtonPerMetre, "mean track stiffness over the window",
+    }
 }
 
 impl TrackStiffness {
@@ -57,11 +59,16 @@ impl TrackStiffness {
         }
         let mean = self.stiffness.iter().sum::<f64>() / self.stiffness.len() as f64;
         StiffnessSummary {
-            min: self.stiffness[imin],
-            x_min: self.x[imin],
-            max: self.stiffness[imax],
-            x_max: self.x[imax],
-            mean,
+            stiffness_min_n_per_m: self.stiffness[imin],
+            stiffness_min_x_m: self.x[imin],
+            stiffness_max_n_per_m: self.stiffness[imax],
+            stiffness_max_x_m: self.x[imax],
+            stiffness_mean_n_per_m: mean,
         }
+    }
+
+    /// The table `track_stiffness`: the stiffness at each load position.
+    pub fn table(&self) -> crate::results::Table {
+        crate::results::Table::default().f64("x_m", self.x.clone()).f64("stiffness_n_per_m", self.stiffness.clone())
     }
 }

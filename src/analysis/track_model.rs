@@ -30,8 +30,8 @@ impl Line {
 }
 
 pub trait TrackModel: Sync {
-    /// The model kind as a study names it (`track2d`, `track3d`).
-    fn kind(&self) -> &'static str;
+    /// The model kind (its name as a study gives it: [`crate::model::ModelKind::name`]).
+    fn kind(&self) -> crate::model::ModelKind;
     /// The track parameters every model kind shares: geometry (bays, seat spacing), rail,
     /// pads, slab section and foundation (thesis Table 3.1).
     fn track(&self) -> &Track2d;
@@ -86,6 +86,39 @@ pub trait TrackModel: Sync {
     fn seat_x(&self, seat: usize) -> f64 {
         self.track().seat_x(seat)
     }
+}
+
+crate::summary! {
+    /// The size of a case's model.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct ModelSummary {
+        pub model_equations: i64 => Count, "equations of the model after the constraints",
+        /// Present for a model with a solid section.
+        pub solid: Option<SolidSize>,
+    }
+}
+
+crate::summary! {
+    /// The mesh density of a solid section.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct SolidSize {
+        pub solid_nodes_per_bay: i64 => Count, "nodes of one module (bay) of the solid section",
+    }
+}
+
+impl ModelSummary {
+    pub fn of(model: &dyn TrackModel) -> Self {
+        ModelSummary {
+            model_equations: model.system().n() as i64,
+            solid: model.solid_nodes_per_bay().map(|n| SolidSize { solid_nodes_per_bay: n as i64 }),
+        }
+    }
+}
+
+/// The table `foundation`: the bed modulus at the slab's nodes.
+pub fn foundation_table(model: &dyn TrackModel) -> crate::results::Table {
+    let (x, bed) = model.foundation();
+    crate::results::Table::default().f64("x_m", x).f64("bed_modulus_n_per_m3", bed)
 }
 
 /// Names the node and DOF of a solver error that reports an equation (a non-positive or zero

@@ -59,6 +59,27 @@ fn at_points(v: &Visual, u: impl Fn(usize) -> f64) -> Vec<[f64; 3]> {
     v.displacement.iter().map(|ops| ops.clone().map(|op| op.iter().map(|&(eq, c)| c * u(eq)).sum())).collect()
 }
 
+crate::summary! {
+    /// The size of a case's drawing and its static deflection.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct DrawingSummary {
+        pub vtk_points: i64 => Count, "points of the ParaView drawing",
+        pub vtk_cells: i64 => Count, "cells of the ParaView drawing",
+        pub vtk_static_max_m_per_n: f64 => MetrePerNewton,
+            "largest static displacement of the drawing under a unit force on the rail",
+    }
+}
+
+impl Snapshot {
+    pub fn summary(&self) -> DrawingSummary {
+        DrawingSummary {
+            vtk_points: self.points.len() as i64,
+            vtk_cells: self.cells.len() as i64,
+            vtk_static_max_m_per_n: self.static_max_m_per_n,
+        }
+    }
+}
+
 /// The drawing of `model` with the static deflection under a unit rail force over the middle
 /// seat (`static_displacement_m_per_n`) and, with a basis, its first [`MODE_SHAPES`] real
 /// modes (`mode_<k>_<f>hz`); None for a model without a drawing.

@@ -39,6 +39,13 @@ pub enum Error {
     )]
     Diverged { t_s: f64, created_j: f64, tolerance_j: f64, static_j: f64, throughput_j: f64, max_force_n: f64 },
 
+    /// Step doubling did not bring the contact force within its tolerance
+    /// ([`super::analysis::MAX_STEP_HALVINGS`] halvings).
+    #[error(
+        "time-step control: the contact force still changes by {estimate_n:.1} N RMS (tolerance {tolerance_n:.1} N) between dt = {dt_s:e} s and dt / 2 after {halvings} halvings; lower analyses.contact.dt or raise step_tolerance"
+    )]
+    StepControl { estimate_n: f64, tolerance_n: f64, dt_s: f64, halvings: usize },
+
     #[error(transparent)]
     Analysis(#[from] crate::analysis::Error),
 

@@ -81,11 +81,11 @@ pub fn export_case(
         study: &plan.name,
         index: case.index,
         id: &case.id,
-        model: model.kind(),
+        model: model.kind().name(),
         equations: model.system().n(),
         seat: (settings.seat, model.seat_x(settings.seat)),
     };
-    let title = format!("study {} case {} ({}), {}", plan.name, case.index, case.id, model.kind());
+    let title = format!("study {} case {} ({}), {}", plan.name, case.index, case.id, model.kind().name());
     let mut written = Vec::new();
     if formats.contains(&Format::Mtx) {
         let dofs = dof_table(model, &mesh);

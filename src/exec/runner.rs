@@ -13,13 +13,12 @@
 //! used; a damaged one is recomputed (by a run) or reported `not_run` (by [`collect`]).
 
 use super::case::{SharedWork, TABLES, run_case};
-use crate::error::{Error, Result};
+use crate::error::{Error, ErrorKind, Result};
 use crate::model::schema::{self, Value};
 use crate::output::Column;
 use crate::output::cache::{Cache, Cleanup, Damage, Entry};
 use crate::output::folder::{self, Access, FolderLock, Owner};
 use crate::output::{self, CaseOutput, Scalar, Table};
-use crate::study::design::{Design, Matrix, Role};
 use crate::study::plan::{canonical, canonical_differences};
 use crate::study::{Case, Plan, PlannedDesign};
 use rayon::prelude::*;
@@ -228,7 +227,8 @@ pub enum Event<'a> {
 #[derive(Debug)]
 pub enum Outcome {
     Done(CaseOutput),
-    Failed(String),
+    /// Its error, and the error's kind (`None` for a failure recorded by an older build).
+    Failed(String, Option<ErrorKind>),
     /// Not run: --fail-fast stopped the study, or (collecting) no shard finished it.
     NotRun(String),
 }
@@ -237,7 +237,7 @@ impl Outcome {
     fn status(&self) -> &'static str {
         match self {
             Outcome::Done(_) => "ok",
-            Outcome::Failed(_) => "failed",
+            Outcome::Failed(..) => "failed",
             Outcome::NotRun(_) => "not_run",
         }
     }
@@ -245,7 +245,14 @@ impl Outcome {
     fn error(&self) -> Option<&str> {
         match self {
             Outcome::Done(_) => None,
-            Outcome::Failed(e) | Outcome::NotRun(e) => Some(e),
+            Outcome::Failed(e, _) | Outcome::NotRun(e) => Some(e),
+        }
+    }
+
+    fn error_kind(&self) -> Option<ErrorKind> {
+        match self {
+            Outcome::Failed(_, kind) => *kind,
+            _ => None,
         }
     }
 }
@@ -336,14 +343,14 @@ pub fn explain(plan: &Plan, opts: &RunOptions) -> Result<Vec<Reason>> {
     Ok(reasons(&cache, &cases, opts.force, opts.explain))
 }
 
-fn compute(case: &Case, store: &SharedWork) -> (std::result::Result<CaseOutput, String>, f64) {
+fn compute(case: &Case, store: &SharedWork) -> (std::result::Result<CaseOutput, Error>, f64) {
     let start = Instant::now();
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_case(&case.config, store)))
         .unwrap_or_else(|p| {
             let msg = p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()));
             Err(Error::Panic { message: msg.unwrap_or_default() })
         });
-    (outcome.map_err(|e| e.to_string()), start.elapsed().as_secs_f64())
+    (outcome, start.elapsed().as_secs_f64())
 }
 
 /// Creates the results folder, takes its lock and checks that it is this study's (or free).
@@ -442,11 +449,12 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
                     Outcome::Done(out)
                 }
                 Err(e) => {
-                    cache.store_failure(&case.id, &e, elapsed)?;
+                    let (kind, message) = (e.kind(), e.to_string());
+                    cache.store_failure(&case.id, kind.name(), &message, elapsed)?;
                     if opts.fail_fast {
                         stop.store(true, Ordering::SeqCst);
                     }
-                    Outcome::Failed(e)
+                    Outcome::Failed(message, Some(kind))
                 }
             };
             on_event(Event::Finished { case, elapsed_s: elapsed, error: outcome.error() });
@@ -504,7 +512,10 @@ pub fn collect(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Sync)
                     (Outcome::NotRun(error), 0.0)
                 }
                 Entry::Missing => match cache.failure(&case.id) {
-                    Some((error, elapsed)) => (Outcome::Failed(error), elapsed),
+                    Some(f) => {
+                        let kind = f.kind.as_deref().and_then(ErrorKind::from_name);
+                        (Outcome::Failed(f.error, kind), f.elapsed_s)
+                    }
                     None => (Outcome::NotRun("not run: no shard has finished this case".to_string()), 0.0),
                 },
             };
@@ -589,6 +600,8 @@ fn case_record(case: &Case, result: &CaseResult) -> Vec<(String, Scalar)> {
     }
     rec.push(("status".into(), Scalar::Str(result.outcome.status().into())));
     rec.push(("error".into(), result.outcome.error().map_or(Scalar::Null, |e| Scalar::Str(e.to_string()))));
+    let kind = result.outcome.error_kind().map_or(Scalar::Null, |k| Scalar::Str(k.name().to_string()));
+    rec.push(("error_kind".into(), kind));
     rec.push(("elapsed_s".into(), Scalar::F64(result.elapsed_s)));
     if let Outcome::Done(out) = &result.outcome {
         rec.extend(out.summaries.iter().cloned());
@@ -596,126 +609,11 @@ fn case_record(case: &Case, result: &CaseResult) -> Vec<(String, Scalar)> {
     rec
 }
 
-/// The design of a sensitivity study as a table: one row per design point with its case, its
-/// role in the design, its unit coordinates (`x_unit.<factor>`, Morris and Sobol') and values
-/// (`x.<factor>`, SI; empty for a choice).
+/// The design of a sensitivity study as a table ([`crate::sensitivity::design_table`]), with
+/// the case of each point.
 pub fn design_table(plan: &Plan, planned: &PlannedDesign) -> Table {
     let ids: Vec<String> = planned.cases.iter().map(|&c| plan.cases[c].id.clone()).collect();
-    design_rows(&planned.design, &ids, &planned.cases)
-}
-
-/// The design table of `d` with the case id and index of each point.
-fn design_rows(d: &Design, case_ids: &[String], case_indices: &[usize]) -> Table {
-    let n = d.points.len();
-    let number = |v: &Value| match v {
-        Value::Real(x) => Some(*x),
-        Value::Int(i) => Some(*i as f64),
-        _ => None,
-    };
-    let name = |i: Option<usize>| i.map(|i| d.factors[i].clone());
-    let mut t = Table::default()
-        .i64("point", (0..n as i64).collect())
-        .str("case_id", case_ids.to_vec())
-        .i64("case_index", case_indices.iter().map(|&c| c as i64).collect())
-        .str("method", vec![d.method.name().to_string(); n]);
-    let roles = d.points.iter().map(|p| p.role);
-    match d.method {
-        crate::study::design::Method::Oat => {
-            let (mut factor, mut level, mut x, mut x0) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-            let centre = &d.points[0].values;
-            for p in &d.points {
-                let Role::Oat { factor: f, level: l } = p.role else { continue };
-                factor.push(name(f));
-                level.push(Some(l as i64));
-                x.push(f.and_then(|f| number(&p.values[f])));
-                x0.push(f.and_then(|f| number(&centre[f])));
-            }
-            t = t
-                .with("factor", Column::Str(factor))
-                .with("level", Column::I64(level))
-                .with("x", Column::F64(x))
-                .with("x0", Column::F64(x0));
-        }
-        crate::study::design::Method::Morris => {
-            let (mut tr, mut st, mut factor, mut delta, mut taken) =
-                (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
-            for r in roles {
-                let Role::Morris { trajectory, step, factor: f, delta: dl, taken: tk } = r else { continue };
-                tr.push(Some(trajectory as i64));
-                st.push(Some(step as i64));
-                factor.push(name(f));
-                delta.push(f.map(|_| dl));
-                taken.push(f.map(|_| tk));
-            }
-            t = t
-                .with("trajectory", Column::I64(tr))
-                .with("step", Column::I64(st))
-                .with("factor", Column::Str(factor))
-                .with("delta", Column::F64(delta))
-                .with("delta_taken", Column::F64(taken))
-                .with("levels", Column::I64(vec![d.levels.map(|l| l as i64); n]));
-        }
-        crate::study::design::Method::Sobol => {
-            let (mut matrix, mut sample, mut factor) = (Vec::new(), Vec::new(), Vec::new());
-            for r in roles {
-                let Role::Sobol { matrix: m, sample: j } = r else { continue };
-                let (label, f) = match m {
-                    Matrix::A => ("A", None),
-                    Matrix::B => ("B", None),
-                    Matrix::Ab(i) => ("AB", Some(i)),
-                };
-                matrix.push(Some(label.to_string()));
-                sample.push(Some(j as i64));
-                factor.push(name(f));
-            }
-            t = t
-                .with("matrix", Column::Str(matrix))
-                .with("sample", Column::I64(sample))
-                .with("factor", Column::Str(factor));
-        }
-    }
-    if d.method != crate::study::design::Method::Oat {
-        for (i, f) in d.factors.iter().enumerate() {
-            t = t.f64(&format!("x_unit.{f}"), d.points.iter().map(|p| p.unit[i]).collect());
-        }
-    }
-    for (i, f) in d.factors.iter().enumerate() {
-        t = t.with(&format!("x.{f}"), Column::F64(d.points.iter().map(|p| number(&p.values[i])).collect()));
-    }
-    t
-}
-
-/// A design evaluated outside a study (a test function, another program's model): `f` gives
-/// the outputs `names` at each point's values; returns the design table, a cases table (one
-/// case per point, ids `p<point>`) and the indices, as a study would write them.
-pub fn evaluate_design(
-    d: &Design,
-    names: &[&str],
-    f: impl Fn(&[Value]) -> Vec<f64>,
-    seed: u64,
-) -> Result<(Table, Table, output::sensitivity::Indices)> {
-    let ids: Vec<String> = (0..d.points.len()).map(|i| format!("p{i}")).collect();
-    let indices: Vec<usize> = (0..d.points.len()).collect();
-    let design = design_rows(d, &ids, &indices);
-    let records: Vec<Vec<(String, Scalar)>> = d
-        .points
-        .iter()
-        .zip(&ids)
-        .enumerate()
-        .map(|(i, (p, id))| {
-            let mut rec = vec![
-                ("case_id".to_string(), Scalar::Str(id.clone())),
-                ("case_index".to_string(), Scalar::I64(i as i64)),
-                ("status".into(), Scalar::Str("ok".into())),
-            ];
-            rec.push(("error".into(), Scalar::Null));
-            rec.extend(names.iter().zip(f(&p.values)).map(|(n, y)| (n.to_string(), Scalar::F64(y))));
-            rec
-        })
-        .collect();
-    let cases = Table::from_records(&records);
-    let idx = output::sensitivity::indices(&design, &cases, None, seed, Path::new("sensitivity.parquet"))?;
-    Ok((design, cases, idx))
+    crate::sensitivity::design_table(&planned.design, &ids, &planned.cases)
 }
 
 /// Writes the tables; returns the requested sensitivity outputs that are not summaries.
@@ -738,10 +636,14 @@ fn write_tables(plan: &Plan, results: &mut [CaseResult], opts: &RunOptions) -> R
     if let Some(planned) = &plan.design {
         let design = design_table(plan, planned);
         output::parquet::write(&dir.join("design.parquet"), &design, &meta)?;
-        let path = dir.join("sensitivity.parquet");
-        let indices =
-            output::sensitivity::indices(&design, &cases_table, planned.outputs.as_deref(), planned.seed, &path)?;
-        output::parquet::write(&path, &indices.table, &meta)?;
+        let indices = crate::sensitivity::indices(
+            &planned.design,
+            &planned.cases,
+            &cases_table,
+            planned.outputs.as_deref(),
+            planned.seed,
+        )?;
+        output::parquet::write(&dir.join("sensitivity.parquet"), &indices.table, &meta)?;
         unknown = indices.unknown_outputs;
         written.extend(["design".to_string(), "sensitivity".to_string()]);
     }
@@ -782,7 +684,7 @@ fn write_tables(plan: &Plan, results: &mut [CaseResult], opts: &RunOptions) -> R
             serde_json::json!({
                 "case_id": c.id, "case_index": c.index,
                 "status": r.outcome.status(),
-                "error": r.outcome.error(), "cached": r.cached, "elapsed_s": r.elapsed_s,
+                "error": r.outcome.error(), "error_kind": r.outcome.error_kind().map(|k| k.name()), "cached": r.cached, "elapsed_s": r.elapsed_s,
                 "parameters": params,
             })
         })

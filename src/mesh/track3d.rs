@@ -18,6 +18,7 @@
 use super::dofmap::kinds;
 use super::solid::SolidMesh;
 use super::{Dof, DofMap, DofMapBuilder, NodeId};
+pub use crate::model::track3d::PanelDensity;
 
 /// The 3D half track's nodes and DOFs: the rail (3D beam, six DOFs per node) over the whole
 /// track; the panel as a 3D beam on the symmetry plane y = 0 outside the solid section, node to
@@ -157,34 +158,26 @@ pub struct PanelShape {
     pub seat_height: f64,
 }
 
-/// Elements along the four edges of a module (thesis Fig. 3.10).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct PanelDensity {
-    /// Per half rail seat, along x and across y.
-    pub rail_seat: usize,
-    /// Across the panel body (both sides of the seat together).
-    pub lateral: usize,
-    /// Along the panel body on each side of a seat (half the body between two seats).
-    pub longitudinal: usize,
-    /// Through the panel's height.
-    pub vertical: usize,
-}
-
-impl PanelDensity {
-    /// The presets, close to the thesis's low, medium and high meshes of 532, 1374 and 2284
-    /// nodes per bay (section 4.2.3); on the default panel ours have 518, 1362 and 2262
-    /// (a test counts them).
-    pub const LOW: PanelDensity = PanelDensity { rail_seat: 1, lateral: 4, longitudinal: 2, vertical: 1 };
-    pub const MEDIUM: PanelDensity = PanelDensity { rail_seat: 2, lateral: 3, longitudinal: 2, vertical: 2 };
-    pub const HIGH: PanelDensity = PanelDensity { rail_seat: 2, lateral: 3, longitudinal: 3, vertical: 3 };
-}
-
 /// `n` equal intervals from a to b, without b.
 fn split(a: f64, b: f64, n: usize) -> impl Iterator<Item = f64> {
     (0..n).map(move |i| a + (b - a) * i as f64 / n as f64)
 }
 
 impl PanelShape {
+    /// The shape of a 3D track's panel solid section.
+    pub fn of(params: &crate::model::track3d::Track3d) -> Self {
+        let (t, p) = (&params.track, &params.panel);
+        PanelShape {
+            seat_spacing: t.geometry.seat_spacing,
+            half_width: t.slab.width,
+            height: t.slab.height,
+            rail_y: p.rail_y,
+            seat_length: p.seat_length,
+            seat_width: p.seat_width,
+            seat_height: p.seat_height,
+        }
+    }
+
     /// x-lines of one bay relative to its first seat centre, from 0 to the seat spacing.
     pub fn bay_x_lines(&self, d: &PanelDensity) -> Vec<f64> {
         let (s, h) = (self.seat_spacing, 0.5 * self.seat_length);

@@ -28,6 +28,11 @@ impl ModelKind {
     pub fn name(self) -> &'static str {
         Self::NAMES[self as usize]
     }
+
+    /// Whether its cases write a drawing for ParaView (the 3D model's solid section).
+    pub fn has_drawing(self) -> bool {
+        self == ModelKind::Track3d
+    }
 }
 
 /// Everything one case needs: the track and the analyses to run on it.

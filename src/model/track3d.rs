@@ -3,7 +3,6 @@
 //! the concrete panel's material and seats.
 
 use super::track2d::Track2d;
-use crate::mesh::track3d::PanelDensity;
 
 /// The rail's axial, lateral and torsional section (60E1, EN 13674-1: A = 76.70 cm²,
 /// I_z = 512.3 cm⁴ about the vertical axis; steel E = 210 GPa, G = 81 GPa, rho = 7850 kg/m³;
@@ -125,20 +124,26 @@ pub struct Track3d {
     pub solid: SolidSection,
 }
 
-impl Track3d {
-    /// The shape of the panel's solid section.
-    pub fn panel_shape(&self) -> crate::mesh::track3d::PanelShape {
-        let (t, p) = (&self.track, &self.panel);
-        crate::mesh::track3d::PanelShape {
-            seat_spacing: t.geometry.seat_spacing,
-            half_width: t.slab.width,
-            height: t.slab.height,
-            rail_y: p.rail_y,
-            seat_length: p.seat_length,
-            seat_width: p.seat_width,
-            seat_height: p.seat_height,
-        }
-    }
+/// Elements along the four edges of a module (thesis Fig. 3.10).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PanelDensity {
+    /// Per half rail seat, along x and across y.
+    pub rail_seat: usize,
+    /// Across the panel body (both sides of the seat together).
+    pub lateral: usize,
+    /// Along the panel body on each side of a seat (half the body between two seats).
+    pub longitudinal: usize,
+    /// Through the panel's height.
+    pub vertical: usize,
+}
+
+impl PanelDensity {
+    /// The presets, close to the thesis's low, medium and high meshes of 532, 1374 and 2284
+    /// nodes per bay (section 4.2.3); on the default panel ours have 518, 1362 and 2262
+    /// (a test counts them).
+    pub const LOW: PanelDensity = PanelDensity { rail_seat: 1, lateral: 4, longitudinal: 2, vertical: 1 };
+    pub const MEDIUM: PanelDensity = PanelDensity { rail_seat: 2, lateral: 3, longitudinal: 2, vertical: 2 };
+    pub const HIGH: PanelDensity = PanelDensity { rail_seat: 2, lateral: 3, longitudinal: 3, vertical: 3 };
 }
 
 /// The thesis's three meshes of the solid section (section 4.2.3), as named in studies.

@@ -15,7 +15,7 @@
 use super::error::Result;
 use super::files::{self, io, unique_suffix};
 use super::parquet;
-use super::table::{Scalar, Table};
+use crate::results::table::{Scalar, Table};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -27,6 +27,31 @@ pub struct CaseOutput {
     /// Other files of the case, by name and contents (a 3D case's `.vtu` drawing).
     pub files: Vec<(String, Vec<u8>)>,
 }
+
+impl CaseOutput {
+    /// A case's typed results as they are cached and written: the summary as the row of
+    /// `cases`, the tables, and the drawing encoded as ParaView's `.vtu`
+    /// ([`super::vtk::encode_vtu`]) under [`DRAWING`].
+    pub fn from_results(results: crate::study::summaries::CaseResults) -> Self {
+        use crate::results::Summary;
+        CaseOutput {
+            summaries: results.summary.to_record(),
+            tables: results.tables.into_iter().map(|(name, t)| (name.to_string(), t)).collect(),
+            files: results.drawing.iter().map(|d| (DRAWING.to_string(), super::vtk::encode_vtu(d))).collect(),
+        }
+    }
+}
+
+/// A case's recorded failure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    pub error: String,
+    pub kind: Option<String>,
+    pub elapsed_s: f64,
+}
+
+/// The name of a case's drawing for ParaView among its files, written as `vtk/<case id>.vtu`.
+pub const DRAWING: &str = "drawing.vtu";
 
 pub struct Cache {
     dir: PathBuf,
@@ -234,18 +259,23 @@ impl Cache {
         self.dir.join(format!("{id}.failed.json"))
     }
 
-    /// Records that a case failed, with its error and the time it took.
-    pub fn store_failure(&self, id: &str, error: &str, elapsed_s: f64) -> Result<()> {
-        files::write_json(&self.failure_path(id), &serde_json::json!({ "error": error, "elapsed_s": elapsed_s }))
+    /// Records that a case failed, with its error, the error's kind (as the crate names it) and
+    /// the time it took.
+    pub fn store_failure(&self, id: &str, kind: &str, error: &str, elapsed_s: f64) -> Result<()> {
+        let record = serde_json::json!({ "error": error, "kind": kind, "elapsed_s": elapsed_s });
+        files::write_json(&self.failure_path(id), &record)
     }
 
     /// The recorded failure of a case, if its last run failed (an unreadable record counts as
-    /// none: the case is then `not_run`, and the next run retries it anyway).
-    pub fn failure(&self, id: &str) -> Option<(String, f64)> {
+    /// none: the case is then `not_run`, and the next run retries it anyway). The kind is `None` in a record written before kinds were recorded.
+    pub fn failure(&self, id: &str) -> Option<Failure> {
         let text = std::fs::read_to_string(self.failure_path(id)).ok()?;
         let json: serde_json::Value = serde_json::from_str(&text).ok()?;
-        let error = json["error"].as_str().unwrap_or("unknown error").to_string();
-        Some((error, json["elapsed_s"].as_f64().unwrap_or(0.0)))
+        Some(Failure {
+            error: json["error"].as_str().unwrap_or("unknown error").to_string(),
+            kind: json["kind"].as_str().map(str::to_string),
+            elapsed_s: json["elapsed_s"].as_f64().unwrap_or(0.0),
+        })
     }
 
     fn clear_failure(&self, id: &str) -> Result<()> {
@@ -438,8 +468,11 @@ mod tests {
         assert_eq!(leftovers(dir.path()).len(), 2, "a shard leaves others' writes alone");
         Cache::open(dir.path(), Cleanup::Leftovers).unwrap();
         assert!(leftovers(dir.path()).is_empty());
-        cache.store_failure("bad", "it broke", 0.5).unwrap();
-        assert_eq!(cache.failure("bad"), Some(("it broke".to_string(), 0.5)));
+        cache.store_failure("bad", "computation", "it broke", 0.5).unwrap();
+        let failure = Failure { error: "it broke".into(), kind: Some("computation".into()), elapsed_s: 0.5 };
+        assert_eq!(cache.failure("bad"), Some(failure));
+        std::fs::write(cache.failure_path("old"), r#"{"error": "it broke", "elapsed_s": 0.5}"#).unwrap();
+        assert_eq!(cache.failure("old").unwrap().kind, None, "a record without a kind has none");
         cache.store("bad", &out, 1.0, false, "").unwrap();
         assert_eq!(cache.failure("bad"), None, "a success clears the failure");
         std::fs::write(cache.failure_path("garbled"), "{not json").unwrap();

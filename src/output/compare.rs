@@ -9,8 +9,8 @@
 
 use super::error::Result;
 use super::parquet;
-use super::table::{Column, Table};
 use crate::model::schema::all_params;
+use crate::results::table::{Column, Table};
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
@@ -204,9 +204,9 @@ fn number(c: &Column, row: usize) -> Option<Option<f64>> {
     }
 }
 
-/// Columns that are neither parameters nor bookkeeping.
+/// Columns that are summaries of a case (of the catalogue, [`crate::study::summaries`]).
 fn is_summary(name: &str) -> bool {
-    !all_params().any(|p| p.path == name) && !["case_id", "case_index", "elapsed_s", "status", "error"].contains(&name)
+    crate::study::summaries::quantity(name).is_some()
 }
 
 pub fn compare(old_dir: &Path, new_dir: &Path, tolerances: &Tolerances) -> Result<Comparison> {

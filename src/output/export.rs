@@ -7,10 +7,10 @@
 use super::error::Result;
 use super::files::write_atomic;
 use super::mtx::{encode_columns, encode_symmetric};
-use super::table::Table;
 use crate::analysis::export::{DofRow, ModelMesh, NamedOperator};
 use crate::analysis::visual::Snapshot;
 use crate::assembly::System;
+use crate::results::table::Table;
 use rayon::prelude::*;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};

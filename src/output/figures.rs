@@ -601,50 +601,33 @@ fn modes(dir: &Path, cases: &Cases, out: &mut Vec<Figure>) -> Result<()> {
     Ok(())
 }
 
-/// Columns of the cases table that are summaries (numbers a case computed), not parameters.
+/// Columns of the cases table that are numeric summaries of the catalogue
+/// ([`crate::study::summaries`]), the model's size left out.
 pub fn summary_columns(df: &pl::DataFrame) -> Vec<String> {
-    let skip = ["case_index", "elapsed_s", "model_equations"];
     df.columns()
         .iter()
         .filter(|c| c.dtype().is_primitive_numeric())
         .map(|c| c.name().to_string())
-        .filter(|n| !skip.contains(&n.as_str()) && !crate::model::schema::all_params().any(|p| p.path == n))
+        .filter(|n| n != "model_equations" && crate::study::summaries::quantity(n).is_some_and(|q| q.unit.is_numeric()))
         .collect()
 }
 
+/// "stiffness min [MN/m]", "contact force max, wheelset 2 [kN]": the column's name without its
+/// unit suffix, and the unit it is drawn in (from the catalogue).
 fn summary_label(column: &str) -> String {
-    for (suffix, unit, scale) in [
-        ("_n_per_m", "MN/m", 1e-6),
-        ("_m_per_n", "m/N", 1.0),
-        ("_hz", "Hz", 1.0),
-        ("_nm", "kN m", 1e-3),
-        ("_n", "kN", 1e-3),
-        ("_pa", "kPa", 1e-3),
-        ("_m", "m", 1.0),
-        ("_s", "s", 1.0),
-    ] {
-        if let Some(stem) = column.strip_suffix(suffix) {
-            let _ = scale;
-            return format!("{} [{unit}]", stem.replace('_', " "));
-        }
-        if let Some((stem, w)) = column.rsplit_once("_w")
-            && w.chars().all(|c| c.is_ascii_digit())
-            && let Some(s) = stem.strip_suffix(suffix)
-        {
-            return format!("{}, wheelset {w} [{unit}]", s.replace('_', " "));
-        }
-    }
-    column.replace('_', " ")
+    let Some(q) = crate::study::summaries::quantity(column) else { return column.replace('_', " ") };
+    let (unit, _) = q.unit.display();
+    let stem = q.name.strip_suffix(&format!("_{}", q.unit.suffix())).unwrap_or(&q.name).replace('_', " ");
+    let wheelset = match q.matches(column) {
+        Some(Some(w)) => format!(", wheelset {w}"),
+        _ => String::new(),
+    };
+    if unit.is_empty() { format!("{stem}{wheelset}") } else { format!("{stem}{wheelset} [{unit}]") }
 }
 
+/// The factor from a summary's SI value to the unit it is drawn in.
 fn summary_scale(column: &str) -> f64 {
-    let stem = column.rsplit_once("_w").filter(|(_, w)| w.chars().all(|c| c.is_ascii_digit())).map_or(column, |s| s.0);
-    for (suffix, scale) in [("_n_per_m", 1e-6), ("_m_per_n", 1.0), ("_nm", 1e-3), ("_n", 1e-3), ("_pa", 1e-3)] {
-        if stem.ends_with(suffix) {
-            return scale;
-        }
-    }
-    1.0
+    crate::study::summaries::quantity(column).map_or(1.0, |q| q.unit.display().1)
 }
 
 /// Each summary against each numeric varied parameter, one line per combination of the other
@@ -724,8 +707,10 @@ fn summaries(dir: &Path, cases: &Cases, out: &mut Vec<Figure>) -> Result<()> {
 fn sensitivity(dir: &Path, out: &mut Vec<Figure>) -> Result<()> {
     let Some(df) = read_frame(dir, "sensitivity")? else { return Ok(()) };
     let (output, factor, method) = (texts(&df, "output"), texts(&df, "factor"), texts(&df, "method"));
-    let (elasticity, mu_star, st) =
-        (numbers(&df, "elasticity"), numbers(&df, "mu_star_normalised"), numbers(&df, "st"));
+    let Some(first) = method.first() else { return Ok(()) };
+    // One method per study: the index every row is ranked by.
+    let ranking = super::summary::method_of(&dir.join("sensitivity.parquet"), first)?.ranking();
+    let index = numbers(&df, ranking.column);
     let mut outputs: Vec<String> = Vec::new();
     for o in &output {
         if !outputs.contains(o) {
@@ -734,20 +719,13 @@ fn sensitivity(dir: &Path, out: &mut Vec<Figure>) -> Result<()> {
     }
     for o in outputs {
         let mut bars: Vec<(String, f64)> = Vec::new();
-        let mut index = "";
         for r in (0..df.height()).filter(|&r| output[r] == o) {
-            let (v, name) = match method[r].as_str() {
-                "oat" => (elasticity[r].abs(), "|elasticity| [-]"),
-                "morris" => (mu_star[r], "mu* over the output's range [-]"),
-                _ => (st[r], "total Sobol' index S_T [-]"),
-            };
-            index = name;
-            bars.push((factor[r].clone(), v));
+            bars.push((factor[r].clone(), if ranking.magnitude { index[r].abs() } else { index[r] }));
         }
         bars.sort_by(|a, b| b.1.partial_cmp(&a.1).unwrap_or(std::cmp::Ordering::Less).then(a.0.cmp(&b.0)));
         let empty = bars.iter().filter(|b| !b.1.is_finite()).count();
         let panel = Panel {
-            x_label: index.into(),
+            x_label: ranking.label.into(),
             note: (empty > 0)
                 .then(|| format!("{empty} factors without an index (see the note column of sensitivity.parquet)")),
             bars,

@@ -14,12 +14,10 @@ pub mod mtx;
 pub mod parquet;
 pub mod profile;
 pub mod report;
-pub mod sensitivity;
 pub mod summary;
-pub mod table;
 pub mod text;
 pub mod vtk;
 
+pub use crate::results::{Column, Scalar, Table};
 pub use cache::CaseOutput;
 pub use error::{Error, Result, TableCause};
-pub use table::{Column, Scalar, Table};

@@ -3,7 +3,7 @@
 //! `.tmp` file behind), and concurrent writers never share a temporary file.
 
 use super::error::{Error, Result, TableCause};
-use super::table::{Column, Table};
+use crate::results::table::{Column, Table};
 use arrow::array::{ArrayRef, Float64Array, Int64Array, StringArray};
 use arrow::datatypes::{DataType, Field, Schema};
 use arrow::record_batch::RecordBatch;

@@ -1,6 +1,7 @@
 //! `study summary`: the case table of a finished study, read and trimmed with polars.
 
 use super::error::{Error, Result, TableCause};
+use crate::sensitivity::design::Method;
 use polars::prelude as pl;
 use polars::prelude::SerReader;
 use std::path::Path;
@@ -19,9 +20,21 @@ pub fn cases(dir: &Path) -> Result<pl::DataFrame> {
         .iter()
         .map(|c| c.to_string())
         .filter(|c| !crate::model::schema::all_params().any(|p| p.path == c) || varied.contains(c))
-        .filter(|c| c != "error" || df.column("error").map(|e| e.null_count() < df.height()).unwrap_or(false))
+        .filter(|c| {
+            !["error", "error_kind"].contains(&c.as_str())
+                || df.column(c).map(|e| e.null_count() < df.height()).unwrap_or(false)
+        })
         .collect();
     df.select(keep).map_err(|e| fail(e.into()))
+}
+
+/// The method a `sensitivity.parquet` names; any other text is an error naming the file.
+pub fn method_of(path: &Path, name: &str) -> Result<Method> {
+    Method::from_name(name).ok_or_else(|| Error::Table {
+        action: "read",
+        path: path.to_path_buf(),
+        cause: TableCause::Format { message: format!("method `{name}` is not one of {}", Method::NAMES.join(", ")) },
+    })
 }
 
 /// The parameter paths a study varies, from its `manifest.json`.
@@ -50,18 +63,17 @@ pub fn ranking(dir: &Path) -> Result<Option<pl::DataFrame>> {
     let file = std::fs::File::open(&path).map_err(super::files::io("read", &path))?;
     let df = pl::ParquetReader::new(file).finish().map_err(|e| fail(e.into()))?;
     let abs = |e: pl::Expr| pl::when(e.clone().lt(lit(0.0))).then(-e.clone()).otherwise(e);
-    let effect = pl::when(col("method").eq(lit("oat")))
-        .then(abs(col("elasticity")))
-        .when(col("method").eq(lit("morris")))
-        .then(col("mu_star_normalised"))
-        .otherwise(col("st"));
-    let (index, shown): (&str, Vec<pl::Expr>) =
-        match df.column("method").ok().and_then(|m| m.str().ok()?.get(0).map(String::from)).as_deref() {
-            Some("oat") => ("|elasticity|", vec![col("elasticity"), col("derivative"), col("factor_unit")]),
-            Some("morris") => ("mu*/range", vec![col("mu_star"), col("sigma"), col("mu_star_conf")]),
-            _ => ("ST", vec![col("s1"), col("s1_conf"), col("st_conf")]),
-        };
-    let mut select = vec![col("output"), col("factor"), col("effect").alias(index)];
+    let first = df.column("method").ok().and_then(|m| m.str().ok()?.get(0).map(String::from));
+    let Some(first) = first else { return Ok(None) };
+    let method = method_of(&path, &first)?;
+    let ranking = method.ranking();
+    let effect = if ranking.magnitude { abs(col(ranking.column)) } else { col(ranking.column) };
+    let shown: Vec<pl::Expr> = match method {
+        Method::Oat => vec![col("elasticity"), col("derivative"), col("factor_unit")],
+        Method::Morris => vec![col("mu_star"), col("sigma"), col("mu_star_conf")],
+        Method::Sobol => vec![col("s1"), col("s1_conf"), col("st_conf")],
+    };
+    let mut select = vec![col("output"), col("factor"), col("effect").alias(ranking.short)];
     select.extend(shown);
     select.extend([col("n_cases"), col("note")]);
     let ranked = df

@@ -1,6 +1,5 @@
 //! Study files: reading, validation and expansion into cases. Computes nothing.
 
-pub mod design;
 pub mod error;
 pub mod plan;
 pub mod spec;

@@ -1,7 +1,6 @@
 //! The planner: expands a study's axes into cases (full factorial over the axes), applies the
 //! settings, checks every case and gives each a stable id.
 
-use super::design::{self, Design, Method};
 use super::error::{Span, SpecIssue};
 use super::spec::{Axis, FactorLevels, OatLevels, SensitivitySpec, Setting, StudySpec};
 use crate::analysis::model2d::MAX_EQUATIONS;
@@ -10,6 +9,7 @@ use crate::model::analyses::ReceptanceMethod;
 use crate::model::schema::{self, Value};
 use crate::model::vehicle::{IrregularityKind, MeasuredProfile};
 use crate::model::{CaseConfig, ModelKind};
+use crate::sensitivity::design::{self, Design, Method};
 use sha2::{Digest, Sha256};
 use std::collections::HashMap;
 use std::sync::Arc;

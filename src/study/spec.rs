@@ -37,7 +37,7 @@ use super::yaml::{Key, Node, NodeKind};
 use crate::model::schema::{self, Kind, ParamDef, Value};
 use crate::model::track2d::Zone;
 use crate::model::units::{Dimension, parse_quantity};
-use crate::study::design::{Mapping, Method};
+use crate::sensitivity::design::{Mapping, Method};
 
 /// One parameter value set by the study file, with where it was written.
 #[derive(Debug, Clone, PartialEq)]
@@ -760,9 +760,7 @@ impl Reader {
                 None
             }
             Some((_, m)) => match self.text(m, "sensitivity.method").as_deref() {
-                Some("oat") => Some(Method::Oat),
-                Some("morris") => Some(Method::Morris),
-                Some("sobol") => Some(Method::Sobol),
+                Some(name) if Method::from_name(name).is_some() => Method::from_name(name),
                 Some(other) => {
                     let hint = suggestion(other, Method::NAMES);
                     self.issue(

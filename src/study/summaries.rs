@@ -1,75 +1,119 @@
-//! The numeric summaries a case writes to `cases.parquet`, by the analyses it runs: the names
-//! a sensitivity block's `outputs` may give. A test runs cases of every analysis and model kind
-//! and checks that every numeric summary they write is listed here.
+//! The summaries a case writes to `cases.parquet`: one typed struct per analysis, gathered in
+//! [`CaseSummary`], whose [`Summary`] impl gives both the row and the catalogue (names, units,
+//! meanings). A sensitivity block's `outputs`, `compare` tolerances and the figures all take
+//! their names and units from the catalogue.
 
-use crate::model::{CaseConfig, ModelKind};
+use crate::analysis::modal::ModesSummary;
+use crate::analysis::resonance::ReceptanceSummary;
+use crate::analysis::stiffness::StiffnessSummary;
+use crate::analysis::track_model::ModelSummary;
+use crate::analysis::visual::DrawingSummary;
+use crate::dynamics::analysis::ContactSummary;
+use crate::model::CaseConfig;
+use crate::results::{Quantity, Summary};
 
-/// The numeric summaries a case with `config` can write (some may be empty in a given case:
-/// a resonance not found, a step-size estimate without step control).
-pub fn numeric(config: &CaseConfig) -> Vec<String> {
-    let mut out: Vec<String> = Vec::new();
-    let add = |out: &mut Vec<String>, names: &[&str]| out.extend(names.iter().map(|n| n.to_string()));
-    let a = &config.analyses;
-    if config.needs_modal_basis() {
-        add(
-            &mut out,
-            &[
-                "modes_count",
-                "modes_ritz_vectors",
-                "modes_max_hz",
-                "modes_max_residual",
-                "modes_max_orthogonality_error",
-            ],
-        );
+crate::summary! {
+    /// Everything a case computed as scalars, by analysis; an analysis not asked for is absent.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct CaseSummary {
+        pub model: ModelSummary,
+        /// With a modal basis (modal receptance or contact, or the modes table).
+        pub modes: Option<ModesSummary>,
+        /// For a model with a drawing (the 3D track).
+        pub drawing: Option<DrawingSummary>,
+        pub stiffness: Option<StiffnessSummary>,
+        pub receptance: Option<ReceptanceSummary>,
+        pub contact: Option<ContactSummary>,
     }
-    if config.model == ModelKind::Track3d {
-        add(&mut out, &["vtk_static_max_m_per_n"]);
+}
+
+/// What one case computed: its summary, its long tables by name (rows of this case only), and
+/// the drawing of a model that has one.
+#[derive(Debug, Clone)]
+pub struct CaseResults {
+    pub summary: CaseSummary,
+    pub tables: Vec<(&'static str, crate::results::Table)>,
+    pub drawing: Option<crate::analysis::visual::Snapshot>,
+}
+
+/// Summaries that describe the size of a model or a drawing, not a result of the track: they
+/// are not sensitivity outputs.
+const SIZES: &[&str] = &["model_equations", "solid_nodes_per_bay", "vtk_points", "vtk_cells"];
+
+/// The quantities a case with `config` can write (some may be empty in a given case: a
+/// resonance not found, a step-size estimate without step control).
+pub fn catalogue(config: &CaseConfig) -> Vec<Quantity> {
+    let a = &config.analyses;
+    let mut out = ModelSummary::catalogue();
+    if config.needs_modal_basis() {
+        ModesSummary::quantities(&mut out);
+    }
+    if config.model.has_drawing() {
+        DrawingSummary::quantities(&mut out);
     }
     if a.track_stiffness.is_some() {
-        add(
-            &mut out,
-            &[
-                "stiffness_min_n_per_m",
-                "stiffness_min_x_m",
-                "stiffness_max_n_per_m",
-                "stiffness_max_x_m",
-                "stiffness_mean_n_per_m",
-            ],
-        );
+        StiffnessSummary::quantities(&mut out);
     }
     if a.receptance.is_some() {
-        for peak in ["receptance_peak1", "receptance_peak2", "pinned_pinned", "pinned_pinned_dip"] {
-            out.push(format!("{peak}_hz"));
-            out.push(format!("{peak}_m_per_n"));
-        }
+        ReceptanceSummary::quantities(&mut out);
     }
-    if let Some(c) = &a.contact {
-        add(&mut out, &["contact_step_difference_n", "contact_dt_s", "contact_static_load_n", "contact_lowpass_hz"]);
-        for w in 1..=config.train.wheelsets() {
-            for name in [
-                "contact_force_max_n",
-                "contact_force_min_n",
-                "contact_force_mean_n",
-                "contact_force_std_n",
-                "dynamic_amplification",
-                "contact_loss_s",
-                "contact_loss_events",
-                "seat_passing_amplitude_n",
-            ] {
-                out.push(format!("{name}_w{w}"));
-            }
-        }
-        if c.slab_response {
-            add(
-                &mut out,
-                &[
-                    "slab_moment_max_nm",
-                    "slab_moment_min_nm",
-                    "foundation_force_max_n_per_m",
-                    "foundation_pressure_max_pa",
-                ],
-            );
-        }
+    if a.contact.is_some() {
+        ContactSummary::quantities(&mut out);
     }
     out
+}
+
+/// Every quantity any case can write.
+pub fn all() -> Vec<Quantity> {
+    CaseSummary::catalogue()
+}
+
+/// The quantity of a column of `cases.parquet`, if it is a summary (a per-wheelset one by any
+/// wheelset's column).
+pub fn quantity(column: &str) -> Option<Quantity> {
+    all().into_iter().find(|q| q.matches(column).is_some())
+}
+
+/// The numeric summaries of results a case with `config` can write, by column: the names a
+/// sensitivity block's `outputs` may give (sizes of the model and drawing are left out).
+pub fn numeric(config: &CaseConfig) -> Vec<String> {
+    let wheelsets = config.train.wheelsets();
+    catalogue(config)
+        .into_iter()
+        .filter(|q| q.unit.is_numeric() && !SIZES.contains(&q.name.as_str()))
+        .filter(|q| config.analyses.contact.as_ref().is_none_or(|c| c.slab_response || !is_slab(q)))
+        .flat_map(|q| q.columns(wheelsets))
+        .collect()
+}
+
+/// Whether a quantity is one of the slab envelopes' (written with `slab_response` only).
+fn is_slab(q: &Quantity) -> bool {
+    let mut slab = Vec::new();
+    crate::dynamics::analysis::SlabSummary::quantities(&mut slab);
+    slab.iter().any(|s| s.name == q.name)
+}
+
+/// The unit of a summary column as an engineer reads it in a figure, and the factor from SI.
+pub fn display_unit(column: &str) -> Option<(&'static str, f64)> {
+    quantity(column).map(|q| q.unit.display()).filter(|(symbol, _)| !symbol.is_empty())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every quantity of the catalogue has a unique name, a meaning, and a name that ends with
+    /// its unit's SI suffix (`_hz`, `_n`, ...), as the tables promise.
+    #[test]
+    fn names_carry_their_units() {
+        let all = all();
+        for (i, q) in all.iter().enumerate() {
+            assert!(!q.meaning.is_empty(), "{}", q.name);
+            let suffix = q.unit.suffix();
+            assert!(suffix.is_empty() || q.name.ends_with(&format!("_{suffix}")), "{} in {:?}", q.name, q.unit);
+            assert!(all[..i].iter().all(|p| p.name != q.name), "{} twice", q.name);
+        }
+        assert!(quantity("contact_force_max_n_w3").is_some_and(|q| q.per_wheelset));
+        assert!(quantity("pads.stiffness").is_none() && quantity("error_kind").is_none());
+    }
 }

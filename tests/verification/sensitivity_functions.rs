@@ -1,6 +1,6 @@
 //! Sensitivity indices of test functions with known answers, computed by the same design and
-//! index code a study uses (`study::design`, `exec::runner::evaluate_design`,
-//! `output::sensitivity`):
+//! index code a study uses (`sensitivity::design`, `sensitivity::evaluate_design`,
+//! `sensitivity::indices`):
 //! - Sobol' indices of the Ishigami function (Ishigami & Homma 1990; closed forms in Saltelli
 //!   et al., "Global Sensitivity Analysis: The Primer", 2008, section 4.9) and of Sobol's G
 //!   function (Sobol' 1998): within three bootstrap half-widths and 0.03 of the exact values;
@@ -12,13 +12,12 @@
 //! The same designs, written to Parquet by `examples/sensitivity_functions.rs`, are checked
 //! against SALib in CI (`scripts/check_sensitivity.py`).
 
-use slabtrack::exec::runner::evaluate_design;
 use slabtrack::model::schema::Value;
-use slabtrack::output::sensitivity::indices;
 use slabtrack::output::{Column, Table};
-use slabtrack::study::design::{self, Factor, Mapping, OatFactor};
+use slabtrack::sensitivity::design::{self, Factor, Mapping, OatFactor};
+use slabtrack::sensitivity::evaluate_design;
+use slabtrack::sensitivity::indices;
 use std::f64::consts::PI;
-use std::path::Path;
 
 fn reals(v: &[Value]) -> Vec<f64> {
     v.iter().map(|x| if let Value::Real(x) = x { *x } else { panic!("{x:?}") }).collect()
@@ -221,12 +220,11 @@ fn indices_that_need_a_failed_case_are_empty_with_the_reason() {
         }
     };
     let f = |v: &[Value]| vec![reals(v).iter().sum::<f64>()];
-    let path = Path::new("sensitivity.parquet");
     // Morris: point 1 of trajectory 0 enters two effects (into it and out of it).
     let d = design::morris(&uniform(&["x1", "x2", "x3"], 0.0, 1.0), 4, 4, 2);
-    let (dt, mut cases, _) = evaluate_design(&d, &["y"], f, 2).unwrap();
+    let (_, mut cases, _) = evaluate_design(&d, &["y"], f, 2).unwrap();
     fail_one(&mut cases, 1);
-    let t = indices(&dt, &cases, None, 2, path).unwrap().table;
+    let t = indices(&d, &points(&d), &cases, None, 2).unwrap().table;
     let notes: Vec<String> = (0..t.rows()).filter_map(|r| str_at(&t, "note", r)).collect();
     assert_eq!(notes.len(), 2, "{notes:?}");
     for (r, note) in (0..t.rows()).filter_map(|r| str_at(&t, "note", r).map(|n| (r, n))) {
@@ -238,9 +236,9 @@ fn indices_that_need_a_failed_case_are_empty_with_the_reason() {
     }
     // Sobol': one failed point of 5 x 16 leaves every index empty.
     let d = design::sobol(&uniform(&["x1", "x2", "x3"], 0.0, 1.0), 16, 2);
-    let (dt, mut cases, _) = evaluate_design(&d, &["y"], f, 2).unwrap();
+    let (_, mut cases, _) = evaluate_design(&d, &["y"], f, 2).unwrap();
     fail_one(&mut cases, 7);
-    let t = indices(&dt, &cases, None, 2, path).unwrap().table;
+    let t = indices(&d, &points(&d), &cases, None, 2).unwrap().table;
     for r in 0..t.rows() {
         assert_eq!(f64_at(&t, "s1", r), None);
         let note = str_at(&t, "note", r).unwrap();
@@ -250,10 +248,15 @@ fn indices_that_need_a_failed_case_are_empty_with_the_reason() {
     let base = [Value::Real(1.0), Value::Real(1.0)];
     let levels = |n: &str| OatFactor { name: n.into(), levels: vec![Value::Real(0.9), Value::Real(1.1)] };
     let d = design::one_at_a_time(&[levels("x1"), levels("x2")], &base);
-    let (dt, mut cases, _) = evaluate_design(&d, &["y"], f, 0).unwrap();
+    let (_, mut cases, _) = evaluate_design(&d, &["y"], f, 0).unwrap();
     fail_one(&mut cases, 3);
-    let t = indices(&dt, &cases, None, 0, path).unwrap().table;
+    let t = indices(&d, &points(&d), &cases, None, 0).unwrap().table;
     assert_eq!(f64_at(&t, "derivative", row(&t, "y", "x2")), None);
     assert!(str_at(&t, "note", row(&t, "y", "x2")).unwrap().contains("1 of 3 values missing"));
     assert!((f64_at(&t, "derivative", row(&t, "y", "x1")).unwrap() - 1.0).abs() < 1e-12);
+}
+
+/// Design point p is case p (as [`evaluate_design`] numbers them).
+fn points(d: &design::Design) -> Vec<usize> {
+    (0..d.points.len()).collect()
 }

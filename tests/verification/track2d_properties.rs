@@ -28,7 +28,11 @@ fn mesh_convergence_8_to_16_elements_per_bay() {
     };
     let (s8, r8) = run(8);
     let (s16, r16) = run(16);
-    for (a, b, what) in [(s8.min, s16.min, "min"), (s8.max, s16.max, "max"), (s8.mean, s16.mean, "mean")] {
+    for (a, b, what) in [
+        (s8.stiffness_min_n_per_m, s16.stiffness_min_n_per_m, "min"),
+        (s8.stiffness_max_n_per_m, s16.stiffness_max_n_per_m, "max"),
+        (s8.stiffness_mean_n_per_m, s16.stiffness_mean_n_per_m, "mean"),
+    ] {
         assert!(rel(a, b) < 0.005, "stiffness {what}: {a} vs {b}");
     }
     for (i, (a, b)) in [(r8.in_phase, r16.in_phase), (r8.out_of_phase, r16.out_of_phase)].into_iter().enumerate() {
@@ -54,8 +58,8 @@ fn stiffness_pattern_symmetric_about_middle_seat() {
     let sum = s.summary();
     let spacing = 0.65;
     let frac = |x: f64| (x / spacing).fract().min(1.0 - (x / spacing).fract());
-    assert!(frac(sum.x_max) < 1e-9, "max at x = {}", sum.x_max);
-    assert!((frac(sum.x_min) - 0.5).abs() < 1e-9, "min at x = {}", sum.x_min);
+    assert!(frac(sum.stiffness_max_x_m) < 1e-9, "max at x = {}", sum.stiffness_max_x_m);
+    assert!((frac(sum.stiffness_min_x_m) - 0.5).abs() < 1e-9, "min at x = {}", sum.stiffness_min_x_m);
 }
 
 /// Maxwell–Betti reciprocity: the slab response at b to a force on the rail at a equals the
@@ -129,10 +133,15 @@ fn soft_zone_lowers_local_stiffness() {
     let w = StiffnessWindow::default();
     let k0 = track_stiffness(&TrackModel2d::new(&base).unwrap(), &w).unwrap().summary();
     let k1 = track_stiffness(&TrackModel2d::new(&soft).unwrap(), &w).unwrap().summary();
-    assert!(k1.mean < 0.95 * k0.mean, "{} vs {}", k1.mean, k0.mean);
+    assert!(
+        k1.stiffness_mean_n_per_m < 0.95 * k0.stiffness_mean_n_per_m,
+        "{} vs {}",
+        k1.stiffness_mean_n_per_m,
+        k0.stiffness_mean_n_per_m
+    );
     soft.foundation.zones[0].factor = 1.0;
     let k2 = track_stiffness(&TrackModel2d::new(&soft).unwrap(), &w).unwrap().summary();
-    assert!(rel(k2.mean, k0.mean) < 1e-12);
+    assert!(rel(k2.stiffness_mean_n_per_m, k0.stiffness_mean_n_per_m) < 1e-12);
 }
 
 /// Two independent factorizations of the dynamic stiffness, the banded LU used by default and

@@ -50,7 +50,7 @@ fn track3d_without_solid_section_reproduces_the_2d_stiffness_and_receptances() {
         let mut track = Track2d::default();
         track.foundation.formulation = formulation;
         let (m2, m3) = models(&track);
-        assert_eq!(m3.kind(), "track3d");
+        assert_eq!(m3.kind(), slabtrack::model::ModelKind::Track3d);
         let (s2, s3) = (
             track_stiffness(&m2, &StiffnessWindow::default()).unwrap(),
             track_stiffness(&m3, &StiffnessWindow::default()).unwrap(),

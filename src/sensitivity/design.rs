@@ -147,6 +147,8 @@ pub enum Method {
 
 impl Method {
     pub const NAMES: [&'static str; 3] = ["oat", "morris", "sobol"];
+    pub const ALL: [Method; 3] = [Method::Oat, Method::Morris, Method::Sobol];
+
     pub fn name(self) -> &'static str {
         match self {
             Method::Oat => "oat",
@@ -154,6 +156,42 @@ impl Method {
             Method::Sobol => "sobol",
         }
     }
+
+    /// The method a name of [`Self::NAMES`] gives; `None` for any other text.
+    pub fn from_name(name: &str) -> Option<Method> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// The index factors are ranked by, largest first: the column of `sensitivity.parquet`,
+    /// whether its magnitude counts, and a label with its unit. One at a time: |elasticity|;
+    /// Morris: mu* over the output's range; Sobol': the total index S_T.
+    pub fn ranking(self) -> Ranking {
+        match self {
+            Method::Oat => {
+                Ranking { column: "elasticity", magnitude: true, label: "|elasticity| [-]", short: "|elasticity|" }
+            }
+            Method::Morris => Ranking {
+                column: "mu_star_normalised",
+                magnitude: false,
+                label: "mu* over the output's range [-]",
+                short: "mu*/range",
+            },
+            Method::Sobol => {
+                Ranking { column: "st", magnitude: false, label: "total Sobol' index S_T [-]", short: "ST" }
+            }
+        }
+    }
+}
+
+/// How the factors of a sensitivity table are ranked ([`Method::ranking`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Ranking {
+    pub column: &'static str,
+    /// Rank by the absolute value.
+    pub magnitude: bool,
+    pub label: &'static str,
+    /// The column header of the ranking in `study summary`.
+    pub short: &'static str,
 }
 
 /// A generated design: the factors (by name) and the points, in design order.

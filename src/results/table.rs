@@ -1,4 +1,5 @@
-//! Column tables in memory: what a case produces and what the Parquet writer takes.
+//! Column tables in memory: what an analysis produces, what a case caches and what the Parquet
+//! writer takes.
 
 /// One cell of a wide record (a row of `cases`).
 #[derive(Debug, Clone, PartialEq)]

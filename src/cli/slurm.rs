@@ -1,0 +1,84 @@
+//! `study slurm`: the job-array script that runs a study in shards, then collects it.
+
+use super::commands::load;
+use super::{Failure, Result};
+use std::path::{Path, PathBuf};
+
+/// A word for a POSIX shell as a person would type it: as is when it has no special
+/// character, else quoted.
+pub fn shell_word(word: &str) -> String {
+    let plain = !word.is_empty() && word.chars().all(|c| c.is_ascii_alphanumeric() || "_./=:@%+,-".contains(c));
+    if plain { word.to_string() } else { shell_quote(word) }
+}
+
+/// A word for a POSIX shell: single-quoted, with embedded quotes escaped.
+pub fn shell_quote(word: &str) -> String {
+    format!("'{}'", word.replace('\'', r"'\''"))
+}
+
+fn io_error<'a>(action: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -> Failure + 'a {
+    move |source| slabtrack::output::Error::Io { action, path: path.to_path_buf(), source }.into()
+}
+
+pub fn slurm_script(
+    spec: &Path,
+    shards: usize,
+    out: Option<PathBuf>,
+    cpus_per_task: usize,
+    time: &str,
+    mem: &str,
+    partition: Option<String>,
+) -> Result<String> {
+    let (plan, _) = load(spec)?;
+    if !(1..=plan.cases.len()).contains(&shards) {
+        return Err(Failure::Usage(format!(
+            "--shards {shards}: needs 1 to {} (the number of cases)",
+            plan.cases.len()
+        )));
+    }
+    let out = out.unwrap_or_else(|| Path::new("results").join(&plan.name));
+    let out = std::path::absolute(&out).map_err(io_error("resolve", &out))?;
+    let logs = out.join("slurm");
+    slabtrack::output::files::create_dir(&logs, "create log folder")?;
+    let exe = std::env::current_exe().map_err(io_error("locate", Path::new("the study executable")))?;
+    let spec = std::path::absolute(spec).map_err(io_error("resolve", spec))?;
+    let q = |p: &Path| shell_quote(&p.display().to_string());
+    let run = format!("{} run {} --out {}", q(&exe), q(&spec), q(&out));
+    let collect = format!("{} collect {} --out {}", q(&exe), q(&spec), q(&out));
+    Ok(format!(
+        concat!(
+            "#!/bin/bash\n",
+            "# slabtrack study `{name}`: {cases} case(s) in {shards} shard(s) (case i runs in task i mod {shards}).\n",
+            "# Submit, then collect the tables once every task has ended:\n",
+            "#   jid=$(sbatch --parsable this_script.sh)\n",
+            "#   sbatch --dependency=afterany:$jid --output={collect_log} --wrap \"{collect}\"\n",
+            "# A task cut off by its time limit leaves its finished cases in the cache: resubmit it\n",
+            "# alone (sbatch --array=I this_script.sh; the shard count is written below), and only\n",
+            "# what is missing runs. Each task's log ends with what it ran.\n",
+            "#SBATCH --job-name=slabtrack-{name}\n",
+            "#SBATCH --array=0-{last}\n",
+            "#SBATCH --cpus-per-task={cpus}\n",
+            "#SBATCH --time={time}\n",
+            "#SBATCH --mem={mem}\n",
+            "{partition}",
+            "#SBATCH --output={log}\n",
+            "srun {run} --shard \"slurm/{shards}\" -j \"$SLURM_CPUS_PER_TASK\" --quiet\n",
+        ),
+        name = plan.name,
+        cases = plan.cases.len(),
+        shards = shards,
+        collect = collect,
+        collect_log = q(&logs.join("collect-%j.log")),
+        last = shards - 1,
+        cpus = cpus_per_task,
+        time = time,
+        mem = mem,
+        partition = partition.map(|p| format!("#SBATCH --partition={p}\n")).unwrap_or_default(),
+        // #SBATCH lines are split like a command line: quote a path with spaces.
+        log = {
+            let log = format!("{}/%A_%a.log", logs.display());
+            if log.contains(char::is_whitespace) { format!("\"{log}\"") } else { log }
+        },
+        run = run,
+    ))
+}
