@@ -48,7 +48,8 @@ fn timoshenko_simply_supported_first_five_frequencies() {
             );
         }
     }
-    // The span of 0.65 m gives the pinned–pinned frequency quoted in the issue (about 943 Hz).
+    // The seat spacing of 0.65 m as the span gives the rail's pinned–pinned frequency, about
+    // 943 Hz (Timoshenko beam, simply supported, first mode; the thesis's Table 3.1 rail).
     let pp = timoshenko_ss_frequency(ei, kga, rho_a, rho_i, 0.65, 1);
     assert!((pp - 943.0).abs() < 5.0, "{pp}");
 }

@@ -135,7 +135,7 @@ fn track3d_without_solid_section_gives_the_2d_contact_forces() {
 /// With a solid section (10 bays of ten-node tetrahedra, elevated seats, rigid links to the
 /// beam part): the track stiffness along the window (seats 55–67, across both solid/beam
 /// boundaries) agrees with the 2D model within 0.5 % on the low, medium and high meshes (the
-/// issue's bound; the thesis finds the solid part "marginally stiffer"). It converges from
+/// thesis, section 4.2, finds the solid part "marginally stiffer"). It converges from
 /// above, as a displacement-based discretisation does: the mean stiffness is above the 2D
 /// model's on every mesh, falls from low to medium to high, and falls by less from medium to
 /// high than from low to medium (measured +0.13 %, +0.09 %, +0.08 % above 2D). Through the
@@ -253,11 +253,10 @@ fn track3d_solid_section_on_lumped_zoned_and_random_beds() {
 
 /// The receptance resonances of the 3D model with 10 solid bays (low mesh): the in-phase and
 /// out-of-phase resonances over the middle seat within 2 % of the 2D model's, in frequency and
-/// magnitude (the bound). Measured: 62.51 against 63.17 Hz and 164.03 against
-/// 167.30 Hz (the solid section's mass and seat elevation lower them by 1.0 and 2.0 %; a
-/// narrow resonance of a nearly undamped mode at 165.0 Hz on the broad peak's flank is not
-/// taken for it). The
-/// sweep here stops at 300 Hz: a direct 3D frequency (18 609 equations) costs about 1 s on two
+/// magnitude: the 3D model differs from the 2D one by the solid section's mass and seat
+/// elevation, which lower the resonances by a few per cent (the thesis, section 4.2, finds the
+/// two models close in the low band); a narrow resonance of a nearly undamped mode on the broad
+/// peak's flank is not taken for it. The sweep here stops at 300 Hz: a direct 3D frequency (18 609 equations) costs about 1 s on two
 /// cores (the pinned–pinned resonance, rail-dominated, is in the bundled solid-length study).
 #[test]
 fn track3d_solid_section_resonances_against_2d() {
