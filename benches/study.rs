@@ -21,7 +21,7 @@ fn study(c: &mut Criterion) {
     let plan = slabtrack::study::load_str(
         STUDY,
         std::path::Path::new("bench54.yaml"),
-        &slabtrack::output::profile::read_profile_csv,
+        &slabtrack::output::measured::Disk,
         None,
     )
     .unwrap();

@@ -28,6 +28,9 @@ pub enum Error {
     #[error(transparent)]
     Sensitivity(#[from] crate::sensitivity::Error),
 
+    #[error("calibration: {0}")]
+    Calibration(#[from] crate::calibration::Error),
+
     /// The modal basis of a case's track could not be computed (it is shared by every case on
     /// the same track, so each of them reports it).
     #[error("eigen solver: {0}")]
@@ -103,6 +106,8 @@ impl Error {
     pub fn kind(&self) -> ErrorKind {
         match self {
             Error::Study(_) | Error::UnknownCase { .. } => ErrorKind::Input,
+            Error::Calibration(crate::calibration::Error::AllStartsFailed { .. }) => ErrorKind::Computation,
+            Error::Calibration(_) => ErrorKind::Input,
             Error::Solve(e) => solve_kind(e),
             Error::Analysis(e) => analysis_kind(e),
             Error::Dynamics(dynamics::Error::Analysis(e)) => analysis_kind(e),

@@ -12,6 +12,8 @@ mod trust;
 
 #[path = "cli/analyses.rs"]
 mod analyses;
+#[path = "cli/calibration.rs"]
+mod calibration;
 #[path = "cli/check.rs"]
 mod check;
 #[path = "cli/cluster.rs"]

@@ -16,7 +16,7 @@ use std::process::ExitCode;
 pub fn load(spec: &Path) -> Result<(Plan, String)> {
     let (text, hash) = slabtrack::output::files::read_spec(spec)?;
     let memory = slabtrack::output::files::memory_limit()?;
-    let plan = slabtrack::study::load_str(&text, spec, &slabtrack::output::profile::read_profile_csv, memory)?;
+    let plan = slabtrack::study::load_str(&text, spec, &slabtrack::output::measured::Disk, memory)?;
     for warning in &plan.warnings {
         eprintln!("warning: {}: {warning}", spec.display());
     }
@@ -47,11 +47,22 @@ pub fn run(command: Command) -> Result<ExitCode> {
         Command::Params => emit(print_params).map(|()| ExitCode::SUCCESS),
         Command::Check { spec } => {
             let (plan, _) = load(&spec)?;
-            emit(|o| writeln!(o, "{}: ok, {} case(s)", spec.display(), plan.cases.len())).map(|()| ExitCode::SUCCESS)
+            let what = match &plan.calibration {
+                Some(c) => calibration_line(c),
+                None => format!("{} case(s)", plan.cases.len()),
+            };
+            emit(|o| writeln!(o, "{}: ok, {what}", spec.display())).map(|()| ExitCode::SUCCESS)
         }
         Command::Plan { spec } => {
             let plan = load(&spec)?.0;
-            emit(|o| print_plan(o, &plan)).map(|()| ExitCode::SUCCESS)
+            emit(|o| {
+                print_plan(o, &plan)?;
+                match &plan.calibration {
+                    Some(c) => print_calibration_plan(o, c),
+                    None => Ok(()),
+                }
+            })
+            .map(|()| ExitCode::SUCCESS)
         }
         Command::Summary { results, width } => summary(results, width),
         Command::Plot { results, cases, format, out } => plot(results, cases, format, out),
@@ -61,6 +72,7 @@ pub fn run(command: Command) -> Result<ExitCode> {
         }
         Command::Collect { spec, out, overwrite } => {
             let (plan, spec_hash) = load(&spec)?;
+            refuse_calibration(&plan, "study collect")?;
             let opts = options(&plan, &spec, spec_hash, out, overwrite);
             let progress = Progress::new(true, false);
             Ok(finish(&plan, &collect(&plan, &opts, &|e| progress.event(e))?, false))
@@ -68,6 +80,7 @@ pub fn run(command: Command) -> Result<ExitCode> {
         Command::Export { spec, case, format, out } => export(spec, case, format, out),
         Command::Slurm { spec, shards, out, cpus_per_task, time, mem, partition } => {
             let (plan, _) = load(&spec)?;
+            refuse_calibration(&plan, "study slurm")?;
             let job = SlurmJob { shards, out, cpus_per_task, time: &time, mem: &mem, partition };
             let script = slurm_script(&plan, &spec, job)?;
             emit(|o| o.write_all(script.as_bytes())).map(|()| ExitCode::SUCCESS)
@@ -96,6 +109,9 @@ fn summary(results: PathBuf, width: Option<usize>) -> Result<ExitCode> {
     text.keys =
         names.iter().take_while(|c| **c == "case_id" || **c == "case_index" || varied.iter().any(|v| v == *c)).count();
     emit(|o| o.write_all(text.render(width).as_bytes()))?;
+    if let Some(c) = slabtrack::output::summary::calibration(&results)? {
+        print_calibration(&c, width)?;
+    }
     if let Some(ranked) = slabtrack::output::summary::ranking(&results)? {
         let mut text = TextTable::from_frame(&ranked, if width.is_some() { 60 } else { usize::MAX });
         text.keys = 2;
@@ -214,6 +230,12 @@ fn run_study_command(
     let (plan, spec_hash) = load(spec)?;
     let folder = options(&plan, spec, spec_hash, out, overwrite);
     let opts = RunOptions { out_dir: folder.out_dir, provenance: folder.provenance, overwrite, ..given };
+    if plan.calibration.is_some() {
+        if opts.shard.is_some() {
+            refuse_calibration(&plan, "study run --shard")?;
+        }
+        return run_calibration_command(&plan, &opts, quiet);
+    }
     let progress = Progress::new(quiet, opts.explain);
     // Resuming recomputes only what is missing: without --force, which would redo all.
     let rerun: Vec<String> = std::env::args().filter(|a| a != "--force").map(|a| shell_word(&a)).collect();
@@ -229,4 +251,99 @@ fn run_study_command(
     // A shard always ends its log with what it ran (a Slurm task's log says so).
     let quiet = quiet && opts.shard.is_none();
     Ok(finish(&plan, &report?, quiet))
+}
+
+/// A calibration runs in one process: each batch of its points depends on the fit so far.
+fn refuse_calibration(plan: &Plan, command: &str) -> Result<()> {
+    if plan.calibration.is_none() {
+        return Ok(());
+    }
+    Err(Failure::Usage(format!(
+        "{command}: study `{}` is a calibration, whose points depend on the fit so far: it runs as one `study run`, which runs each batch of points on every core (`-j`), caches each case and resumes where a killed run stopped",
+        plan.name
+    )))
+}
+
+/// `calibration of N parameter(s) against M data set(s) (R residuals)`.
+fn calibration_line(c: &slabtrack::study::PlannedCalibration) -> String {
+    format!(
+        "calibration of {} parameter(s) against {} data set(s) ({} residuals), {} start(s)",
+        c.parameters.len(),
+        c.data.len(),
+        c.residuals(),
+        c.settings.starts
+    )
+}
+
+/// What `study plan` shows of a calibration: its parameters with their bounds, its data sets.
+fn print_calibration_plan(o: &mut dyn Write, c: &slabtrack::study::PlannedCalibration) -> std::io::Result<()> {
+    writeln!(o, "\n{}", calibration_line(c))?;
+    for b in &c.bounds {
+        let scale = if b.log { "log" } else { "linear" };
+        let initial = b.initial.map_or_else(|| "-".to_string(), |x| x.to_string());
+        writeln!(o, "  {}: [{}, {}] ({scale}), first start {initial}", b.name, b.lower, b.upper)?;
+    }
+    for d in &c.data {
+        writeln!(o, "  data set {}: {} residuals from {}, weight {}", d.label, d.len(), d.source, d.weight)?;
+    }
+    Ok(())
+}
+
+/// Prints a calibration's estimates, starts and fit per data set, as `study summary` does.
+fn print_calibration(c: &slabtrack::output::summary::CalibrationSummary, width: Option<usize>) -> Result<()> {
+    let limit = if width.is_some() { 60 } else { usize::MAX };
+    let mut estimates = TextTable::from_frame(&c.estimates, limit);
+    estimates.keys = 1;
+    let mut starts = TextTable::from_frame(&c.starts, limit);
+    starts.keys = 1;
+    emit(|o| {
+        writeln!(o, "\ncalibration.parquet: the fitted parameters (95 % intervals from the Jacobian at the optimum)")?;
+        o.write_all(estimates.render(width).as_bytes())?;
+        writeln!(o, "\ncalibration_starts.parquet: how each start stopped")?;
+        o.write_all(starts.render(width).as_bytes())?;
+        if let Some(r) = &c.residuals {
+            let mut residuals = TextTable::from_frame(r, limit);
+            residuals.keys = 2;
+            writeln!(o, "\ncalibration_residuals.parquet: the fit per data set (weighted residuals)")?;
+            o.write_all(residuals.render(width).as_bytes())?;
+        }
+        Ok(())
+    })
+}
+
+/// `study run` of a calibration: the fit, its tables, and what it found; exit 1 when a start
+/// failed or the fit did not converge, with the reason.
+fn run_calibration_command(plan: &Plan, opts: &RunOptions, quiet: bool) -> Result<ExitCode> {
+    let progress = Progress::new(true, opts.explain);
+    let report = slabtrack::exec::run_calibration(plan, opts, &|e| progress.event(e));
+    progress.finish();
+    let report = report?;
+    if !quiet {
+        if let Some(fit) = &report.fit {
+            let best = &fit.starts[fit.best];
+            say!(
+                "{}: calibration {} after {} case evaluation(s): best start {} ({}, {} iteration(s), cost {:.6e}); tables in {}",
+                plan.name,
+                if fit.converged() { "converged" } else { "did not converge" },
+                report.evaluations,
+                best.start,
+                best.stop.describe(),
+                best.iterations,
+                best.cost,
+                report.out_dir.display()
+            );
+        }
+        if let Some(c) = slabtrack::output::summary::calibration(&report.out_dir)? {
+            print_calibration(&c, terminal_width())?;
+        }
+    }
+    for e in report.fit.iter().flat_map(|f| &f.estimates) {
+        for note in &e.notes {
+            tell!("warning: {}: {note}", e.name);
+        }
+    }
+    for p in &report.problems {
+        tell!("{}: {p}", plan.name);
+    }
+    Ok(if report.succeeded() { ExitCode::SUCCESS } else { ExitCode::from(CASES_FAILED) })
 }

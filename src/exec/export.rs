@@ -160,6 +160,7 @@ mod tests {
             design: None,
             compare: None,
             export: None,
+            calibration: None,
         }
     }
 

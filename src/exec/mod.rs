@@ -8,5 +8,6 @@ pub mod evaluations;
 pub mod export;
 pub mod runner;
 
+pub use calibrate::{CalibrationReport, run_calibration};
 pub use case::{CaseOutput, SharedWork, run_case};
 pub use runner::{Event, Reason, RunOptions, Shard, StudyReport, Warning, collect, explain, run_study};

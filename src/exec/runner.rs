@@ -401,7 +401,8 @@ pub fn run_study(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Syn
     let chosen: Vec<&Case> = plan.cases.iter().filter(|c| opts.shard.is_none_or(|s| s.selects(c.index))).collect();
     let batch = run_cases(&chosen, &cache, &pool, opts, on_event)?;
     let mut results = batch.results;
-    let unknown = if opts.shard.is_none() { write_tables(plan, &mut results, opts)? } else { Vec::new() };
+    let unknown =
+        if opts.shard.is_none() { write_tables(plan, &mut results, opts, Extra::default())? } else { Vec::new() };
     let mut report = report(&results, batch.cached, batch.modal_bases, opts, opts.shard.is_none());
     report.one_at_a_time = batch.one_at_a_time;
     report.memory_limit_bytes = batch.memory_limit_bytes;
@@ -556,7 +557,7 @@ pub fn collect(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event) + Sync)
         })
         .collect();
     keep_results(plan, &results, opts)?;
-    let unknown = write_tables(plan, &mut results, opts)?;
+    let unknown = write_tables(plan, &mut results, opts, Extra::default())?;
     let cached = results.iter().filter(|r| matches!(r.outcome, Outcome::Done(_))).count();
     let mut report = report(&results, cached, 0, opts, true);
     report.unknown_outputs = unknown;
@@ -649,9 +650,22 @@ pub fn design_table(plan: &Plan, planned: &PlannedDesign) -> Table {
     crate::sensitivity::design_table(&planned.design, &ids, &planned.cases)
 }
 
+/// Tables a run writes beside its cases' (a calibration's), and its entry of the manifest.
+#[derive(Default)]
+pub(super) struct Extra {
+    pub tables: Vec<(String, Table)>,
+    /// The manifest's `calibration` entry.
+    pub manifest: Option<serde_json::Value>,
+}
+
 /// Writes the tables; returns the requested sensitivity outputs that are not summaries.
 /// The cases' own tables are moved out of `results` into the study's.
-fn write_tables(plan: &Plan, results: &mut [CaseResult], opts: &RunOptions) -> Result<Vec<String>> {
+pub(super) fn write_tables(
+    plan: &Plan,
+    results: &mut [CaseResult],
+    opts: &RunOptions,
+    extra: Extra,
+) -> Result<Vec<String>> {
     let mut meta = vec![
         ("slabtrack_version".to_string(), crate::study::ENGINE_VERSION.to_string()),
         ("study".to_string(), plan.name.clone()),
@@ -680,6 +694,10 @@ fn write_tables(plan: &Plan, results: &mut [CaseResult], opts: &RunOptions) -> R
         unknown = indices.unknown_outputs;
         written.extend(["design".to_string(), "sensitivity".to_string()]);
     }
+    for (name, table) in &extra.tables {
+        output::parquet::write(&dir.join(format!("{name}.parquet")), table, &meta)?;
+        written.push(name.clone());
+    }
     let mut long: Vec<(String, Table)> = Vec::new();
     for r in results.iter_mut() {
         let Outcome::Done(out) = &mut r.outcome else { continue };
@@ -704,7 +722,11 @@ fn write_tables(plan: &Plan, results: &mut [CaseResult], opts: &RunOptions) -> R
     }
     folder::remove_stale_drawings(dir, &drawings)?;
     written.extend(long.iter().map(|(n, _)| n.to_string()));
-    let known: Vec<&str> = ["cases", "design", "sensitivity"].into_iter().chain(TABLES.iter().copied()).collect();
+    let known: Vec<&str> = ["cases", "design", "sensitivity"]
+        .into_iter()
+        .chain(TABLES.iter().copied())
+        .chain(super::calibrate::TABLES.iter().copied())
+        .collect();
     folder::remove_stale_tables(dir, &written, &known)?;
     let cases: Vec<serde_json::Value> = plan
         .cases
@@ -730,9 +752,11 @@ fn write_tables(plan: &Plan, results: &mut [CaseResult], opts: &RunOptions) -> R
             "seed": p.seed, "levels": p.design.levels,
         })
     });
+    let calibration = extra.manifest;
     let manifest = serde_json::json!({
         "tool": "slabtrack", "study": plan.name, "provenance": provenance, "varied": plan.varied_paths,
         "tables": written, "drawings": drawings, "cases": cases, "sensitivity": sensitivity,
+        "calibration": calibration,
         "compare": plan.compare.as_ref().map(|c| serde_json::json!({
             "relative": c.relative, "absolute": c.absolute,
             "outputs": c.outputs.iter().map(|(o, r, a)| serde_json::json!({"output": o, "relative": r, "absolute": a})).collect::<Vec<_>>(),

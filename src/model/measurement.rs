@@ -24,3 +24,51 @@ pub enum Weights {
     /// The standard deviation of ln|H| (and of the phase, in rad), > 0.
     Sigma(Vec<f64>),
 }
+
+/// A measured track stiffness (thesis section 3.2.2: the static load over the rail's
+/// deflection under it) at increasing positions along the track, with the standard deviation
+/// of ln k of each point, if the file gives it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasuredStiffness {
+    pub x_m: Vec<f64>,
+    pub stiffness_n_per_m: Vec<f64>,
+    /// The standard deviation of ln k (relative), > 0; `None`: every point alike.
+    pub sigma: Option<Vec<f64>>,
+    /// SHA-256 of the file's bytes (or the id of the case that computed it).
+    pub sha256: String,
+}
+
+/// What a data set of a calibration holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MeasuredKind {
+    Receptance,
+    TrackStiffness,
+}
+
+impl MeasuredKind {
+    pub const NAMES: &'static [&'static str] = &["receptance", "track_stiffness"];
+    pub fn name(self) -> &'static str {
+        match self {
+            MeasuredKind::Receptance => "receptance",
+            MeasuredKind::TrackStiffness => "track_stiffness",
+        }
+    }
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "receptance" => Some(MeasuredKind::Receptance),
+            "track_stiffness" => Some(MeasuredKind::TrackStiffness),
+            _ => None,
+        }
+    }
+    /// The analysis that computes it.
+    pub fn analysis(self) -> &'static str {
+        self.name()
+    }
+}
+
+/// A measurement as read.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Measured {
+    Receptance(MeasuredReceptance),
+    TrackStiffness(MeasuredStiffness),
+}

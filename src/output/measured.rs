@@ -1,5 +1,6 @@
-//! Measured receptances: a CSV file with a header and one frequency per row, lines starting
-//! with `#` are comments. Columns, in any order:
+//! Measurements a calibration reads: CSV files with a header and one point per row, lines
+//! starting with `#` are comments; and the computed results of another study's case, read
+//! from its results folder as a measurement. A receptance file's columns, in any order:
 //!
 //! - `freq_hz`: strictly increasing, positive;
 //! - the receptance, as `re_m_per_n` and `im_m_per_n`, or as `abs_m_per_n` (positive) and
@@ -7,11 +8,185 @@
 //! - optionally the weights, as `coherence` (gamma², in (0, 1]) or `sigma` (the standard
 //!   deviation of ln|H| and of the phase in rad, positive).
 //!
-//! Any other column, a missing one, a value that is not a finite number, and frequencies out
-//! of order are refused with the line and the column.
+//! A track stiffness file's: `x_m` (strictly increasing), `stiffness_n_per_m` (positive) and
+//! optionally `sigma` (the standard deviation of ln k, positive).
+//!
+//! Any other column, a missing one, a value that is not a finite number, and points out of
+//! order are refused with the line and the column.
 
-use crate::model::measurement::{MeasuredReceptance, Weights};
+use crate::model::measurement::{Measured, MeasuredKind, MeasuredReceptance, MeasuredStiffness, Weights};
+use crate::model::vehicle::MeasuredProfile;
+use crate::results::table::{Column, Table};
 use std::path::Path;
+
+/// The files a study names, read from the disk ([`crate::study::Files`]).
+pub struct Disk;
+
+impl crate::study::Files for Disk {
+    fn profile(&self, path: &Path) -> Result<MeasuredProfile, String> {
+        super::profile::read_profile_csv(path)
+    }
+    fn measured(&self, kind: MeasuredKind, path: &Path) -> Result<Measured, String> {
+        match kind {
+            MeasuredKind::Receptance => read_receptance_csv(path).map(Measured::Receptance),
+            MeasuredKind::TrackStiffness => read_stiffness_csv(path).map(Measured::TrackStiffness),
+        }
+    }
+    fn computed(
+        &self,
+        kind: MeasuredKind,
+        folder: &Path,
+        case: usize,
+        select: Option<(&str, &str)>,
+    ) -> Result<Measured, String> {
+        read_computed(kind, folder, case, select)
+    }
+}
+
+fn f64s(table: &Table, name: &str, rows: &[usize], what: &Path) -> Result<Vec<f64>, String> {
+    match table.columns.iter().find(|(n, _)| n == name).map(|(_, c)| c) {
+        Some(Column::F64(v)) => {
+            rows.iter().map(|&i| v[i].ok_or_else(|| format!("{}: row {i} has no {name}", what.display()))).collect()
+        }
+        _ => Err(format!("{}: no numeric column `{name}`", what.display())),
+    }
+}
+
+fn strs<'t>(table: &'t Table, name: &str, what: &Path) -> Result<&'t [Option<String>], String> {
+    match table.columns.iter().find(|(n, _)| n == name).map(|(_, c)| c) {
+        Some(Column::Str(v)) => Ok(v),
+        _ => Err(format!("{}: no text column `{name}`", what.display())),
+    }
+}
+
+/// Case `case`'s computed `kind` in the results folder `folder` (its receptance of
+/// `select` = (response, excitation)), as a measurement whose provenance is the case's id.
+fn read_computed(
+    kind: MeasuredKind,
+    folder: &Path,
+    case: usize,
+    select: Option<(&str, &str)>,
+) -> Result<Measured, String> {
+    let cases_path = folder.join("cases.parquet");
+    let cases = super::parquet::read(&cases_path)
+        .map_err(|e| format!("{e} (run the study whose results are `{}` first)", folder.display()))?;
+    let ids = strs(&cases, "case_id", &cases_path)?;
+    let status = strs(&cases, "status", &cases_path)?;
+    let index = match cases.columns.iter().find(|(n, _)| n == "case_index").map(|(_, c)| c) {
+        Some(Column::I64(v)) => v,
+        _ => return Err(format!("{}: no column `case_index`", cases_path.display())),
+    };
+    let row = index
+        .iter()
+        .position(|&i| i == Some(case as i64))
+        .ok_or_else(|| format!("{}: the study has no case {case} (it has {})", cases_path.display(), index.len()))?;
+    let id = ids[row].clone().unwrap_or_default();
+    if status[row].as_deref() != Some("ok") {
+        return Err(format!(
+            "{}: case {case} ({id}) is `{}`, not `ok`",
+            cases_path.display(),
+            status[row].as_deref().unwrap_or("null")
+        ));
+    }
+    let path = folder.join(format!("{}.parquet", kind.name()));
+    let table = super::parquet::read(&path).map_err(|e| e.to_string())?;
+    let of_case = strs(&table, "case_id", &path)?;
+    let rows: Vec<usize> = match (kind, select) {
+        (MeasuredKind::Receptance, Some((response, excitation))) => {
+            let (r, e) = (strs(&table, "response", &path)?, strs(&table, "excitation", &path)?);
+            (0..table.rows())
+                .filter(|&i| {
+                    of_case[i].as_deref() == Some(&id)
+                        && r[i].as_deref() == Some(response)
+                        && e[i].as_deref() == Some(excitation)
+                })
+                .collect()
+        }
+        _ => (0..table.rows()).filter(|&i| of_case[i].as_deref() == Some(&id)).collect(),
+    };
+    let what = match select {
+        Some((r, e)) => format!("{} {r} {e}", kind.name()),
+        None => kind.name().to_string(),
+    };
+    if rows.len() < 2 {
+        return Err(format!(
+            "{}: case {case} ({id}) has {} rows of {what}; a data set needs two",
+            path.display(),
+            rows.len()
+        ));
+    }
+    let sha256 = format!("case {id}");
+    Ok(match kind {
+        MeasuredKind::Receptance => Measured::Receptance(MeasuredReceptance {
+            freq_hz: f64s(&table, "freq_hz", &rows, &path)?,
+            re_m_per_n: f64s(&table, "re_m_per_n", &rows, &path)?,
+            im_m_per_n: f64s(&table, "im_m_per_n", &rows, &path)?,
+            weights: Weights::Equal,
+            sha256,
+        }),
+        MeasuredKind::TrackStiffness => Measured::TrackStiffness(MeasuredStiffness {
+            x_m: f64s(&table, "x_m", &rows, &path)?,
+            stiffness_n_per_m: f64s(&table, "stiffness_n_per_m", &rows, &path)?,
+            sigma: None,
+            sha256,
+        }),
+    })
+}
+
+/// The columns a track stiffness file may have.
+pub const STIFFNESS_COLUMNS: &[&str] = &["x_m", "stiffness_n_per_m", "sigma"];
+
+/// Reads and checks a measured track stiffness; the error names the line, the column and what
+/// is wrong.
+pub fn read_stiffness_csv(path: &Path) -> Result<MeasuredStiffness, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read the measured track stiffness: {e}"))?;
+    parse_stiffness(&bytes)
+}
+
+fn parse_stiffness(bytes: &[u8]) -> Result<MeasuredStiffness, String> {
+    let (mut reader, header) =
+        open_csv(bytes, STIFFNESS_COLUMNS, "the header `x_m,stiffness_n_per_m` (and optionally `sigma`)")?;
+    let at = |name: &str| header.iter().position(|h| h == name);
+    let x_at = at("x_m").ok_or("line 1: the column `x_m` is missing")?;
+    let k_at = at("stiffness_n_per_m").ok_or("line 1: the column `stiffness_n_per_m` is missing")?;
+    let sigma_at = at("sigma");
+    let (mut x, mut k, mut sigma) = (Vec::new(), Vec::new(), Vec::new());
+    for record in reader.records() {
+        let record = record.map_err(|e| e.to_string())?;
+        let line = record.position().map_or(0, |p| p.line());
+        let number = |i: usize| -> Result<f64, String> {
+            let field = record.get(i).unwrap_or("");
+            match field.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(format!("line {line}: {} `{field}` is not a finite number", header[i])),
+            }
+        };
+        let xi = number(x_at)?;
+        if let Some(&prev) = x.last()
+            && xi <= prev
+        {
+            return Err(format!("line {line}: x_m = {xi} is not greater than the previous {prev}"));
+        }
+        let ki = number(k_at)?;
+        if ki <= 0.0 {
+            return Err(format!("line {line}: stiffness_n_per_m = {ki} is not positive"));
+        }
+        if let Some(s) = sigma_at {
+            let v = number(s)?;
+            if v <= 0.0 {
+                return Err(format!("line {line}: sigma = {v} is outside (0, inf)"));
+            }
+            sigma.push(v);
+        }
+        x.push(xi);
+        k.push(ki);
+    }
+    if x.is_empty() {
+        return Err("no data rows below the header".into());
+    }
+    let sha256 = super::files::sha256_hex(bytes);
+    Ok(MeasuredStiffness { x_m: x, stiffness_n_per_m: k, sigma: sigma_at.map(|_| sigma), sha256 })
+}
 
 /// The columns a receptance file may have.
 pub const COLUMNS: &[&str] =
@@ -24,6 +199,30 @@ pub fn read_receptance_csv(path: &Path) -> Result<MeasuredReceptance, String> {
     parse(&bytes)
 }
 
+/// A CSV reader (`#` comments, trimmed fields) past its header, and the header: each column
+/// one of `columns`, once; an empty file is refused with what its header should be.
+fn open_csv<'b>(
+    bytes: &'b [u8],
+    columns: &[&str],
+    expected: &str,
+) -> Result<(csv::Reader<&'b [u8]>, Vec<String>), String> {
+    let mut reader = csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).from_reader(bytes);
+    let header: Vec<String> =
+        reader.headers().map_err(|e| format!("unreadable header: {e}"))?.iter().map(String::from).collect();
+    if header.iter().all(|h| h.is_empty()) {
+        return Err(format!("the file is empty: expected {expected}"));
+    }
+    for (i, name) in header.iter().enumerate() {
+        if !columns.contains(&name.as_str()) {
+            return Err(format!("line 1: column {} `{name}` is not one of {}", i + 1, columns.join(", ")));
+        }
+        if header[..i].contains(name) {
+            return Err(format!("line 1: column `{name}` appears twice"));
+        }
+    }
+    Ok((reader, header))
+}
+
 /// The form of the receptance columns of a header.
 enum Form {
     Cartesian { re: usize, im: usize },
@@ -31,20 +230,7 @@ enum Form {
 }
 
 fn parse(bytes: &[u8]) -> Result<MeasuredReceptance, String> {
-    let mut reader = csv::ReaderBuilder::new().comment(Some(b'#')).trim(csv::Trim::All).from_reader(bytes);
-    let header: Vec<String> =
-        reader.headers().map_err(|e| format!("unreadable header: {e}"))?.iter().map(String::from).collect();
-    if header.iter().all(|h| h.is_empty()) {
-        return Err("the file is empty: expected a header such as `freq_hz,re_m_per_n,im_m_per_n`".into());
-    }
-    for (i, name) in header.iter().enumerate() {
-        if !COLUMNS.contains(&name.as_str()) {
-            return Err(format!("line 1: column {} `{name}` is not one of {}", i + 1, COLUMNS.join(", ")));
-        }
-        if header[..i].contains(name) {
-            return Err(format!("line 1: column `{name}` appears twice"));
-        }
-    }
+    let (mut reader, header) = open_csv(bytes, COLUMNS, "a header such as `freq_hz,re_m_per_n,im_m_per_n`")?;
     let at = |name: &str| header.iter().position(|h| h == name);
     let freq = at("freq_hz").ok_or("line 1: the column `freq_hz` is missing")?;
     let form = match (at("re_m_per_n"), at("im_m_per_n"), at("abs_m_per_n"), at("phase_rad"), at("phase_deg")) {
@@ -155,5 +341,25 @@ mod tests {
         bad("freq_hz,re_m_per_n,im_m_per_n,sigma\n1,1e-9,0,0.1\n2,1e-9,0,0\n", &["line 3", "sigma", "(0, inf)"]);
         bad("freq_hz,abs_m_per_n,phase_rad\n1,-1e-9,0\n", &["line 2", "not positive"]);
         bad("freq_hz,re_m_per_n,im_m_per_n\n1,1e-9,0\n", &["two frequencies"]);
+    }
+
+    /// A track stiffness with and without `sigma`; refusals name the line and the column.
+    #[test]
+    fn reads_a_track_stiffness_and_names_what_is_wrong() {
+        let m = parse_stiffness(b"x_m,stiffness_n_per_m\n39.0,7.1e7\n39.3,7.3e7\n").unwrap();
+        assert_eq!((m.x_m, m.stiffness_n_per_m, m.sigma), (vec![39.0, 39.3], vec![7.1e7, 7.3e7], None));
+        let m = parse_stiffness(b"sigma,x_m,stiffness_n_per_m\n0.05,1,7e7\n").unwrap();
+        assert_eq!(m.sigma, Some(vec![0.05]));
+        let bad = |text: &str, words: &[&str]| {
+            let e = parse_stiffness(text.as_bytes()).unwrap_err();
+            assert!(words.iter().all(|w| e.contains(w)), "`{text}`: {e}");
+        };
+        bad("", &["empty"]);
+        bad("x_m,k\n", &["line 1", "`k`"]);
+        bad("x_m\n1\n", &["stiffness_n_per_m", "missing"]);
+        bad("x_m,stiffness_n_per_m\n", &["no data rows"]);
+        bad("x_m,stiffness_n_per_m\n1,7e7\n1,7e7\n", &["line 3", "not greater"]);
+        bad("x_m,stiffness_n_per_m\n1,-7e7\n", &["line 2", "not positive"]);
+        bad("x_m,stiffness_n_per_m\n1,NaN\n", &["line 2", "stiffness_n_per_m", "NaN"]);
     }
 }

@@ -88,3 +88,90 @@ pub fn ranking(dir: &Path) -> Result<Option<pl::DataFrame>> {
         .map_err(|e| fail(e.into()))?;
     Ok(Some(ranked))
 }
+
+/// A calibration's results, read with polars from its folder (`None` for a study without
+/// one): the estimates (`calibration.parquet`), how each start stopped
+/// (`calibration_starts.parquet`) and the fit per data set and quantity: points, the RMS and
+/// the largest |residual|, aggregated from `calibration_residuals.parquet`.
+pub struct CalibrationSummary {
+    pub estimates: pl::DataFrame,
+    pub starts: pl::DataFrame,
+    pub residuals: Option<pl::DataFrame>,
+}
+
+/// The [`CalibrationSummary`] of a results folder.
+pub fn calibration(dir: &Path) -> Result<Option<CalibrationSummary>> {
+    use pl::{IntoLazy, col};
+    let path = dir.join("calibration.parquet");
+    if !path.exists() {
+        return Ok(None);
+    }
+    let read = |path: &Path| -> Result<pl::DataFrame> {
+        let file = std::fs::File::open(path).map_err(super::files::io("read", path))?;
+        pl::ParquetReader::new(file).finish().map_err(|e| Error::Table {
+            action: "read",
+            path: path.to_path_buf(),
+            cause: e.into(),
+        })
+    };
+    let fail = |path: &Path| {
+        let path = path.to_path_buf();
+        move |e: pl::PolarsError| Error::Table { action: "read", path: path.clone(), cause: e.into() }
+    };
+    let estimates = read(&path)?
+        .lazy()
+        .select([
+            col("parameter"),
+            col("unit"),
+            col("initial"),
+            col("value"),
+            col("std_error"),
+            col("ci95_low"),
+            col("ci95_high"),
+            col("at_bound"),
+            col("note"),
+        ])
+        .collect()
+        .map_err(fail(&path))?;
+    let starts_path = dir.join("calibration_starts.parquet");
+    let starts = read(&starts_path)?
+        .lazy()
+        .select([
+            col("start"),
+            col("stop"),
+            col("stop_reason"),
+            col("iterations"),
+            col("cost"),
+            col("best"),
+            col("failure"),
+        ])
+        .collect()
+        .map_err(fail(&starts_path))?;
+    let residuals_path = dir.join("calibration_residuals.parquet");
+    let residuals = if residuals_path.exists() {
+        let squared = col("residual") * col("residual");
+        let mut r = read(&residuals_path)?
+            .lazy()
+            .group_by_stable([col("data_set"), col("quantity")])
+            .agg([
+                col("residual").count().alias("points"),
+                squared.clone().mean().alias("rms_residual"),
+                squared.max().alias("max_abs_residual"),
+            ])
+            .collect()
+            .map_err(fail(&residuals_path))?;
+        // The root of the mean (and of the largest) square.
+        for name in ["rms_residual", "max_abs_residual"] {
+            let root: Vec<Option<f64>> = r
+                .column(name)
+                .and_then(|c| c.f64().map(|v| v.iter().map(|x| x.map(f64::sqrt)).collect()))
+                .map_err(fail(&residuals_path))?;
+            r.with_column(pl::Column::from(<pl::Series as pl::NamedFrom<_, _>>::new(name.into(), root)))
+                .map_err(fail(&residuals_path))?;
+        }
+        Some(r)
+    } else {
+        None
+    };
+    Ok(Some(CalibrationSummary { estimates, starts, residuals }))
+}

@@ -43,6 +43,8 @@ pub struct Plan {
     pub compare: Option<super::spec::CompareSpec>,
     /// Formats a run exports every case's model in (`export:`), into `<out>/export/<case id>/`.
     pub export: Option<Vec<&'static str>>,
+    /// A calibration (then `cases` holds its first start only).
+    pub calibration: Option<super::calibrate::PlannedCalibration>,
 }
 
 /// A sensitivity study's design and the case each point runs as.
@@ -406,11 +408,22 @@ fn design_warnings(sens: &SensitivitySpec) -> Vec<String> {
 
 /// Expands and checks the study; measured profiles are read by `files`. `Err` holds every
 /// problem found.
-pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> Result<Plan, Vec<SpecIssue>> {
+pub fn plan(
+    spec: &StudySpec,
+    files: &FileReader,
+    measured: &super::calibrate::MeasuredReader,
+    memory_bytes: Option<u64>,
+) -> Result<Plan, Vec<SpecIssue>> {
     check_case_count(spec).map_err(|issue| vec![issue])?;
     let mut issues = Vec::new();
     let mut sizes: HashMap<String, Size> = HashMap::new();
-    let base = base_config(spec);
+    let mut base = base_config(spec);
+    // A calibration's one planned case is its first start.
+    for f in spec.calibrate.iter().flat_map(|c| &c.parameters) {
+        if let (Some(x), Some(def)) = (f.initial, schema::find(f.path)) {
+            (def.set)(&mut base, Value::Real(x));
+        }
+    }
     // A sensitivity design is one axis of design points, followed by the extra `cases:`.
     let (axes, design, points) = match &spec.sensitivity {
         None => (spec.axes.clone(), None, 0),
@@ -507,6 +520,19 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
             issues.sort_by_key(|i| (i.span.line, i.span.column));
         }
     }
+    let calibration = match (&spec.calibrate, cases.first()) {
+        (Some(cal), Some(first)) if issues.is_empty() => {
+            match super::calibrate::plan_calibration(cal, &first.config, measured) {
+                Ok(planned) => Some(planned),
+                Err(more) => {
+                    issues.extend(more);
+                    issues.sort_by_key(|i| (i.span.line, i.span.column));
+                    None
+                }
+            }
+        }
+        _ => None,
+    };
     let design = design.map(|(design, sens)| PlannedDesign {
         design,
         cases: point_case,
@@ -522,6 +548,7 @@ pub fn plan(spec: &StudySpec, files: &FileReader, memory_bytes: Option<u64>) -> 
             design,
             compare: spec.compare.clone(),
             export: spec.export.clone(),
+            calibration,
         })
     } else {
         Err(issues)

@@ -2,13 +2,21 @@
 
 use super::*;
 
-/// Every bundled study is valid.
+/// Every bundled study (and the one that made the bundled synthetic data) is valid.
 #[test]
 fn bundled_studies_check() {
-    for entry in std::fs::read_dir(repo("studies")).unwrap().flatten() {
-        let o = study(&["check", entry.path().to_str().unwrap()], Path::new("."));
-        assert!(o.status.success(), "{}: {}", entry.path().display(), text(&o));
+    let mut checked = 0;
+    for folder in ["studies", "studies/data"] {
+        for entry in std::fs::read_dir(repo(folder)).unwrap().flatten() {
+            if entry.path().extension().is_none_or(|e| e != "yaml") {
+                continue;
+            }
+            let o = study(&["check", entry.path().to_str().unwrap()], Path::new("."));
+            assert!(o.status.success(), "{}: {}", entry.path().display(), text(&o));
+            checked += 1;
+        }
     }
+    assert!(checked >= 17, "{checked} studies checked");
 }
 
 #[test]

@@ -126,7 +126,7 @@ fn sensitivity_outputs_are_the_summaries_cases_write() {
     std::fs::write(dir.path().join("d.yaml"), spec).unwrap();
     let o = study(&["run", "d.yaml", "--out", "out"], dir.path());
     assert!(o.status.success(), "{}", text(&o));
-    let plan = slabtrack::study::load_str(spec, Path::new("d.yaml"), &|_| Err("no profiles".into()), None).unwrap();
+    let plan = slabtrack::study::load_str(spec, Path::new("d.yaml"), &slabtrack::output::measured::Disk, None).unwrap();
     let cases = read(&dir.path().join("out/cases.parquet"));
     let bookkeeping = ["case_index", "elapsed_s", "model_equations", "solid_nodes_per_bay", "vtk_points", "vtk_cells"];
     for (i, case) in plan.cases.iter().enumerate() {

@@ -12,8 +12,8 @@
 //! resumes where it stopped.
 
 use slabtrack::analysis::receptance::Response;
-use slabtrack::calibration::{Parameter, Settings, fit};
-use slabtrack::exec::calibrate::{CaseModel, ReceptanceData};
+use slabtrack::calibration::{DataSet, Observation, Parameter, Settings, fit};
+use slabtrack::exec::calibrate::CaseModel;
 use slabtrack::exec::evaluations::Evaluations;
 use slabtrack::exec::{Event, RunOptions};
 use slabtrack::model::CaseConfig;
@@ -77,10 +77,15 @@ fn fit_through_the_runner_recovers_the_track_and_resumes_from_the_cache() {
         for (def, &x) in defs.iter().zip(&truth) {
             (def.set)(&mut truth_case, Value::Real(x));
         }
-        let data = vec![ReceptanceData {
-            response: Response::RailDirect,
-            excitation: Excitation::Seat,
-            measured: measure(&evaluations, truth_case),
+        let data = vec![DataSet {
+            label: "receptance rail_direct seat".into(),
+            source: "the truth's case".into(),
+            observation: Observation::Receptance {
+                response: Response::RailDirect,
+                excitation: Excitation::Seat,
+                measured: measure(&evaluations, truth_case),
+            },
+            weight: 1.0,
         }];
         let model = CaseModel::new(base(), defs.clone(), data, &evaluations);
         let result = fit(&model, &params, &settings).unwrap();

@@ -311,8 +311,7 @@ fn bundled_study_cases_with_ripple_crests() {
     let case = |study: &str, index: usize| {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies").join(study);
         let text = std::fs::read_to_string(&path).unwrap();
-        let plan =
-            slabtrack::study::load_str(&text, &path, &slabtrack::output::profile::read_profile_csv, None).unwrap();
+        let plan = slabtrack::study::load_str(&text, &path, &slabtrack::output::measured::Disk, None).unwrap();
         run_case(&plan.cases[index].config, &SharedWork::default()).unwrap()
     };
     let foundation12 = case("foundation.yaml", 12);
@@ -325,7 +324,7 @@ fn bundled_study_cases_with_ripple_crests() {
     let text = "study: light_pads\nbase: {pads: {damping: 5 kN s/m}}\n\
                 analyses:\n  receptance: {excitations: [seat, midspan], f_max: 1500 Hz, f_step: 1 Hz}\n";
     let path = std::path::Path::new("light_pads.yaml");
-    let plan = slabtrack::study::load_str(text, path, &slabtrack::output::profile::read_profile_csv, None).unwrap();
+    let plan = slabtrack::study::load_str(text, path, &slabtrack::output::measured::Disk, None).unwrap();
     let light_pads = run_case(&plan.cases[0].config, &SharedWork::default()).unwrap();
     let (pp, status) = summary_of(&light_pads, "pinned_pinned");
     assert!(status == "found" && (pp.unwrap() - 945.63).abs() < 0.01, "{pp:?} {status}");

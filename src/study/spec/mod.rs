@@ -31,7 +31,19 @@
 //!   levels: 4
 //!   seed: 1
 //! ```
+//!
+//! A calibration replaces them by the parameters to fit and the data to fit them to
+//! (`study::spec::calibrate`, docs/calibration.md):
+//!
+//! ```yaml
+//! calibrate:
+//!   parameters:
+//!     pads.stiffness: {from: 10 MN/m, to: 200 MN/m}
+//!   data:
+//!     - {kind: receptance, excitation: seat, file: hammer_seat.csv, f_min: 50 Hz}
+//! ```
 
+mod calibrate;
 mod outputs;
 mod params;
 mod sensitivity;
@@ -42,6 +54,7 @@ use crate::model::schema::{self, Kind, ParamDef, Value};
 use crate::model::track::Zone;
 use crate::model::units::{Dimension, parse_quantity};
 use crate::sensitivity::design::{Mapping, Method};
+pub use calibrate::{CALIBRATE_KEYS, CalibrateSpec, DataSource, DataSpec, FittedSpec, MAX_STARTS};
 
 /// One parameter value set by the study file, with where it was written.
 #[derive(Debug, Clone, PartialEq)]
@@ -66,6 +79,8 @@ pub struct StudySpec {
     pub axes: Vec<Axis>,
     /// A sensitivity design (then `axes` holds only the extra `cases:`).
     pub sensitivity: Option<SensitivitySpec>,
+    /// A calibration (then `axes` is empty).
+    pub calibrate: Option<CalibrateSpec>,
     /// Tolerances for `study compare` of this study's runs (`compare:`).
     pub compare: Option<CompareSpec>,
     /// Formats every case's model is exported in by a run (`export: {formats: [...]}`).
@@ -153,6 +168,7 @@ const TOP_KEYS: &[&str] = &[
     "zip",
     "cases",
     "sensitivity",
+    "calibrate",
     "compare",
     "export",
     "max_cases",
@@ -297,6 +313,7 @@ pub fn read_partial(doc: &Node) -> (StudySpec, Vec<SpecIssue>) {
         analyses: Vec::new(),
         axes: Vec::new(),
         sensitivity: None,
+        calibrate: None,
         compare: None,
         export: None,
         max_cases: None,
@@ -349,9 +366,13 @@ pub fn read_partial(doc: &Node) -> (StudySpec, Vec<SpecIssue>) {
                 spec.axes.extend(r.zip(child));
             }
             "sensitivity" => spec.sensitivity = r.sensitivity(child),
+            "calibrate" => spec.calibrate = r.calibrate(child),
             "compare" => spec.compare = r.compare(child),
             "export" => spec.export = r.export(child),
-            "cases" => spec.axes.extend(r.cases(child)),
+            "cases" => {
+                crossed.push(("cases", key.span));
+                spec.axes.extend(r.cases(child))
+            }
             "max_cases" => {
                 spec.max_cases = r
                     .count(child, "max_cases", 1, MAX_MAX_CASES, " (the most cases the study may expand to)")
@@ -363,8 +384,22 @@ pub fn read_partial(doc: &Node) -> (StudySpec, Vec<SpecIssue>) {
             }
         }
     }
-    if spec.sensitivity.is_some() || entries.iter().any(|(k, _)| k.name == "sensitivity") {
-        for (name, span) in crossed {
+    let has = |name: &str| entries.iter().find(|(k, _)| k.name == name).map(|(k, _)| k.span);
+    if let Some(span) = has("calibrate") {
+        let others: Vec<(&str, Span)> =
+            crossed.iter().copied().chain(has("sensitivity").map(|s| ("sensitivity", s))).collect();
+        for (name, other) in others {
+            r.issue(
+                other,
+                name,
+                format!(
+                    "cannot be combined with `calibrate:` (line {}): a calibration places its cases itself, at the points its fit asks for; run the {name} as a study of its own",
+                    span.line
+                ),
+            );
+        }
+    } else if spec.sensitivity.is_some() || has("sensitivity").is_some() {
+        for (name, span) in crossed.into_iter().filter(|(n, _)| *n != "cases") {
             r.issue(
                 span,
                 name,
