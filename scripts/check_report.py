@@ -93,12 +93,15 @@ def main():
     ap.add_argument("report")
     ap.add_argument("--cases", type=int, required=True)
     ap.add_argument("--screenshot")
+    ap.add_argument("--calibration", action="store_true", help="the report of a calibration study")
     args = ap.parse_args()
     page = Page()
     with open(args.report, encoding="utf-8") as f:
         page.feed(f.read())
     failures = []
     want = ["provenance", "study-file", "cases", "failed", "figures"]
+    if args.calibration:
+        want.insert(2, "calibration")
     if [s for s in page.sections if s != "comparison"] != want:
         failures.append(f"sections {page.sections}, expected {want}")
     if page.case_rows != args.cases:

@@ -37,8 +37,14 @@ impl Parameter {
     fn to_u(&self, p: f64) -> f64 {
         if self.log { p.ln() } else { p }
     }
+    /// The parameter at u; the given initial value exactly at its own u (exp(ln x) may differ
+    /// from x in the last digit, and the first start is then the study's base case itself).
     fn to_p(&self, u: f64) -> f64 {
-        if self.log { u.exp() } else { u }
+        match self.initial {
+            Some(x) if self.to_u(x) == u => x,
+            _ if self.log => u.exp(),
+            _ => u,
+        }
     }
     fn u_bounds(&self) -> (f64, f64) {
         (self.to_u(self.lower), self.to_u(self.upper))

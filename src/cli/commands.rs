@@ -342,6 +342,9 @@ fn run_calibration_command(plan: &Plan, opts: &RunOptions, quiet: bool) -> Resul
             tell!("warning: {}: {note}", e.name);
         }
     }
+    for w in &report.warnings {
+        tell!("warning: {}: {w}", plan.name);
+    }
     for p in &report.problems {
         tell!("{}: {p}", plan.name);
     }

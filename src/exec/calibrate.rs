@@ -99,9 +99,11 @@ pub struct CalibrationReport {
     pub parameters: Vec<(&'static str, String)>,
     /// Cases the fit asked for (each point once per batch; the cache answers repeats).
     pub evaluations: usize,
-    /// Why the calibration is not a success (a start that failed or did not converge); empty
-    /// when every start converged.
+    /// Why the calibration is not a success (a start whose model failed, a best start that did
+    /// not converge, a fitted case that failed); empty for a result.
     pub problems: Vec<String>,
+    /// What is worth saying of a result (another start that stopped at its iteration limit).
+    pub warnings: Vec<String>,
     /// The fitted case's status (`ok`, or why not).
     pub fitted: Option<std::result::Result<String, String>>,
     pub out_dir: PathBuf,
@@ -140,30 +142,50 @@ pub fn run_calibration(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event)
                 parameters,
                 evaluations: evaluations.count(),
                 problems: vec![format!("every start failed; the first, start {start}: {reason}")],
+                warnings: Vec::new(),
                 fitted: None,
                 out_dir: opts.out_dir.clone(),
             });
         }
         Err(e) => return Err(e.into()),
     };
-    let mut problems: Vec<String> = fit
-        .starts
-        .iter()
-        .filter(|s| !s.stop.converged())
-        .map(|s| match &s.failure {
+    let best = &fit.starts[fit.best];
+    // A start whose model failed, or a best start that did not converge, makes the fit no
+    // result; another start that stopped at its iteration limit in a basin of higher cost is
+    // said, not an error (the multi-start is there to leave such minima behind).
+    let mut problems = Vec::new();
+    let mut warnings = Vec::new();
+    for s in fit.starts.iter().filter(|s| !s.stop.converged()) {
+        let what = match &s.failure {
             Some(reason) => format!("start {}: {}: {reason}", s.start, s.stop.describe()),
             None => format!("start {}: {}", s.start, s.stop.describe()),
-        })
-        .collect();
-    let best = &fit.starts[fit.best];
+        };
+        if s.stop == Stop::Failed || s.start == fit.best {
+            problems.push(what);
+        } else {
+            warnings.push(format!(
+                "{what}, at cost {:.6e} against the best start's {:.6e}: another local minimum, not used",
+                s.cost, best.cost
+            ));
+        }
+    }
     let fitted_config = model.config(&best.value);
-    let mut result = evaluations.run(std::slice::from_ref(&fitted_config))?.remove(0);
+    // The fitted case, and the first start's (the study's base: what the fit improved on);
+    // both are the cache's.
+    let mut batch = evaluations.run(&[fitted_config.clone(), plan.cases[0].config.clone()])?;
+    let first = batch.pop().expect("two cases ran");
+    let mut result = batch.pop().expect("two cases ran");
     let count = evaluations.count();
+    let none = CaseOutput::default();
+    let initial = match &first.outcome {
+        Outcome::Done(out) => out,
+        _ => &none,
+    };
     let tables = match &result.outcome {
-        Outcome::Done(out) => tables(cal, &fit, &parameters, out),
+        Outcome::Done(out) => tables(cal, &fit, &parameters, out, initial),
         Outcome::Failed(m, _) | Outcome::NotRun(m) => {
             problems.push(format!("the fitted case failed: {m}"));
-            tables(cal, &fit, &parameters, &CaseOutput::default())
+            tables(cal, &fit, &parameters, &none, initial)
         }
     };
     let manifest = manifest(cal, &fit, count);
@@ -179,6 +201,7 @@ pub fn run_calibration(plan: &Plan, opts: &RunOptions, on_event: &(dyn Fn(Event)
         parameters,
         evaluations: count,
         problems,
+        warnings,
         fitted: Some(status),
         out_dir: opts.out_dir.clone(),
     })
@@ -206,12 +229,13 @@ fn str_column(v: Vec<Option<String>>) -> Column {
 }
 
 /// The calibration's tables: the estimates, their correlation, every accepted iterate, the
-/// residuals of the fitted case, and how each start ended.
+/// residuals of the fitted case (and of the first start, `initial`), and how each start ended.
 fn tables(
     cal: &PlannedCalibration,
     fit: &Fit,
     parameters: &[(&'static str, String)],
     fitted: &CaseOutput,
+    initial: &CaseOutput,
 ) -> Vec<(String, Table)> {
     let e = &fit.estimates;
     let at_bound: Vec<Option<String>> = e
@@ -267,6 +291,10 @@ fn tables(
     for d in &cal.data {
         let Ok(points) = d.compare(&fitted.tables) else { continue };
         let n = points.len();
+        let first = d.compare(&initial.tables).ok().filter(|p| p.len() == n);
+        let of_first = |pick: fn(&calibration::Compared) -> f64| {
+            Column::F64((0..n).map(|i| first.as_ref().map(|p| pick(&p[i]))).collect())
+        };
         let of = |name: &str| points.iter().map(|p| (p.abscissa_name == name).then_some(p.abscissa)).collect();
         residuals.append(
             Table::default()
@@ -277,7 +305,9 @@ fn tables(
                 .with("x_m", Column::F64(of("x_m")))
                 .f64("measured", points.iter().map(|p| p.measured).collect())
                 .f64("fitted", points.iter().map(|p| p.fitted).collect())
-                .f64("residual", points.iter().map(|p| p.residual).collect()),
+                .f64("residual", points.iter().map(|p| p.residual).collect())
+                .with("initial", of_first(|p| p.fitted))
+                .with("initial_residual", of_first(|p| p.residual)),
         );
     }
     [

@@ -10,7 +10,10 @@
 //! - real modes' frequencies against mode number; complex modes' damping ratio against
 //!   frequency;
 //! - for grids: each summary against each varied parameter, one line per level of the others;
-//!   for sensitivity designs: the factors ranked per output.
+//!   for sensitivity designs: the factors ranked per output;
+//! - for calibrations: per data set the measured values (dots) against the fitted case's
+//!   (line), magnitude and phase of a receptance, and the weighted residuals; and the cost of
+//!   every start against its iterations.
 //!
 //! A case that failed, or a table that is missing, gives a figure with a note, never an error.
 
@@ -243,10 +246,131 @@ pub fn figures(dir: &Path, cases: &Cases) -> Result<Vec<Figure>> {
     modes(dir, cases, &mut out)?;
     if cases.design {
         sensitivity(dir, &mut out)?;
+    } else if dir.join("calibration.parquet").exists() {
+        calibration(dir, &mut out)?;
     } else {
         summaries(dir, cases, &mut out)?;
     }
     Ok(out)
+}
+
+/// A calibration's figures: per data set, measured against fitted and the residuals; the cost
+/// of every start against its iterations.
+fn calibration(dir: &Path, out: &mut Vec<Figure>) -> Result<()> {
+    if let Some(df) = read_frame(dir, "calibration_residuals")? {
+        let (set, quantity) = (texts(&df, "data_set"), texts(&df, "quantity"));
+        let (f, x) = (numbers(&df, "freq_hz"), numbers(&df, "x_m"));
+        let (measured, fitted, residual) = (numbers(&df, "measured"), numbers(&df, "fitted"), numbers(&df, "residual"));
+        let mut sets: Vec<String> = Vec::new();
+        for s in &set {
+            if !sets.contains(s) {
+                sets.push(s.clone());
+            }
+        }
+        for (n, name) in sets.iter().enumerate() {
+            let rows =
+                |q: &str| -> Vec<usize> { (0..df.height()).filter(|&r| set[r] == *name && quantity[r] == q).collect() };
+            let dots = |label: &str, points: Vec<(f64, f64)>, colour| Series {
+                label: label.into(),
+                points,
+                colour,
+                dots: true,
+            };
+            let line = |label: &str, points: Vec<(f64, f64)>, colour| Series {
+                label: label.into(),
+                points,
+                colour,
+                dots: false,
+            };
+            let mut panels = Vec::new();
+            let mut res = Panel { y_label: "weighted residual [-]".into(), ..Default::default() };
+            let stiffness = rows("stiffness_n_per_m");
+            if stiffness.is_empty() {
+                let (m, p) = (rows("abs_m_per_n"), rows("phase_rad"));
+                let at = |rows: &[usize], v: &[f64], scale: f64| rows.iter().map(|&r| (f[r], v[r] * scale)).collect();
+                let deg = 180.0 / std::f64::consts::PI;
+                panels.push(Panel {
+                    y_label: "|H| [m/N]".into(),
+                    log_y: true,
+                    series: vec![
+                        dots("measured", at(&m, &measured, 1.0), Colour::Cycle(0)),
+                        line("fitted", at(&m, &fitted, 1.0), Colour::Cycle(1)),
+                    ],
+                    ..Default::default()
+                });
+                panels.push(Panel {
+                    y_label: "phase [deg]".into(),
+                    series: vec![
+                        dots("measured", at(&p, &measured, deg), Colour::Cycle(0)),
+                        line("fitted", at(&p, &fitted, deg), Colour::Cycle(1)),
+                    ],
+                    ..Default::default()
+                });
+                res.series = vec![
+                    dots("ln |H|", at(&m, &residual, 1.0), Colour::Cycle(2)),
+                    dots("phase", at(&p, &residual, 1.0), Colour::Cycle(3)),
+                ];
+                res.x_label = "frequency [Hz]".into();
+            } else {
+                let at = |v: &[f64], scale: f64| stiffness.iter().map(|&r| (x[r], v[r] * scale)).collect();
+                panels.push(Panel {
+                    y_label: "track stiffness [MN/m]".into(),
+                    series: vec![
+                        dots("measured", at(&measured, 1e-6), Colour::Cycle(0)),
+                        line("fitted", at(&fitted, 1e-6), Colour::Cycle(1)),
+                    ],
+                    ..Default::default()
+                });
+                res.series = vec![dots("ln k", at(&residual, 1.0), Colour::Cycle(2))];
+                res.x_label = "x [m]".into();
+            }
+            for p in panels.iter_mut() {
+                p.x_label = res.x_label.clone();
+            }
+            panels.push(res);
+            let height = 70 + 300 * panels.len() as u32;
+            out.push(Figure {
+                name: format!("calibration_data_{n}"),
+                chart: Chart {
+                    title: format!("Calibration, data set {name}: measured and fitted"),
+                    panels,
+                    size: (1000, height),
+                    colour_bar: None,
+                },
+            });
+        }
+    }
+    if let Some(df) = read_frame(dir, "calibration_iterations")? {
+        let (start, iteration, cost) = (numbers(&df, "start"), numbers(&df, "iteration"), numbers(&df, "cost"));
+        let mut starts: Vec<i64> = start.iter().map(|&s| s as i64).collect();
+        starts.dedup();
+        let series = starts
+            .iter()
+            .map(|&s| Series {
+                label: format!("start {s}"),
+                points: (0..df.height()).filter(|&r| start[r] as i64 == s).map(|r| (iteration[r], cost[r])).collect(),
+                colour: Colour::Cycle(s as usize),
+                dots: false,
+            })
+            .collect();
+        let panel = Panel {
+            x_label: "iteration".into(),
+            y_label: "cost ½ Σ r² [-]".into(),
+            log_y: true,
+            series,
+            ..Default::default()
+        };
+        out.push(Figure {
+            name: "calibration_cost".into(),
+            chart: Chart {
+                title: "Calibration: the cost of every start".into(),
+                panels: vec![panel],
+                size: (1000, 400),
+                colour_bar: None,
+            },
+        });
+    }
+    Ok(())
 }
 
 fn seat_markers(cases: &Cases, x_range: (f64, f64)) -> Vec<Marker> {

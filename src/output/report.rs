@@ -167,6 +167,50 @@ fn inline_svg(svg: &[u8]) -> String {
     }
 }
 
+/// A calibration's section: how the fit ended and by which rule, the estimates with their
+/// intervals and notes, how each start stopped, the fit per data set with each data set's
+/// source and SHA-256.
+fn calibration_html(h: &mut String, c: &super::summary::CalibrationSummary, m: &serde_json::Value) {
+    let converged = m["converged"].as_bool().unwrap_or(false);
+    let _ = write!(
+        h,
+        "<section id=\"calibration\"><h2>Calibration</h2><p class=\"{}\">The fit {} after {} case evaluations: best start {}, cost {}, residual variance {}, smallest over largest singular value of the scaled Jacobian {}. Stopping rules: ftol {}, xtol {}, gtol {}, at most {} iterations per start.</p>",
+        if converged { "ok" } else { "failed" },
+        if converged { "converged" } else { "did not converge" },
+        m["evaluations"],
+        m["best_start"],
+        m["cost"],
+        m["residual_variance"],
+        m["singular_ratio"],
+        m["settings"]["ftol"],
+        m["settings"]["xtol"],
+        m["settings"]["gtol"],
+        m["settings"]["max_iterations"],
+    );
+    let _ = write!(
+        h,
+        "<h3>Estimates (95 % intervals from the Jacobian at the optimum)</h3>{}",
+        frame_table(&c.estimates, "calibration")
+    );
+    let _ = write!(h, "<h3>Starts</h3>{}", frame_table(&c.starts, "calibration"));
+    if let Some(r) = &c.residuals {
+        let _ = write!(h, "<h3>Fit per data set (weighted residuals)</h3>{}", frame_table(r, "calibration"));
+    }
+    h.push_str("<h3>Data</h3><table><thead><tr><th class=\"text\">data set</th><th class=\"text\">source</th><th>weight</th><th>residuals</th><th class=\"text\">SHA-256</th></tr></thead><tbody>");
+    for d in m["data"].as_array().into_iter().flatten() {
+        let _ = write!(
+            h,
+            "<tr><td class=\"text\">{}</td><td class=\"text\"><code>{}</code></td><td>{}</td><td>{}</td><td class=\"text\"><code>{}</code></td></tr>",
+            escape(d["data_set"].as_str().unwrap_or("")),
+            escape(d["source"].as_str().unwrap_or("")),
+            d["weight"],
+            d["residuals"],
+            escape(d["sha256"].as_str().unwrap_or(""))
+        );
+    }
+    h.push_str("</tbody></table></section>");
+}
+
 /// The report page of `dir` (with its figures already drawn as SVG, in order).
 pub fn report(
     dir: &Path,
@@ -198,7 +242,12 @@ pub fn report(
         escape(generated),
         escape(&dir.display().to_string())
     );
-    h.push_str("<nav><a href=\"#provenance\">Provenance</a><a href=\"#study-file\">Study file</a><a href=\"#cases\">Cases</a><a href=\"#failed\">Failed cases</a>");
+    let calibration = super::summary::calibration(dir)?;
+    h.push_str("<nav><a href=\"#provenance\">Provenance</a><a href=\"#study-file\">Study file</a>");
+    if calibration.is_some() {
+        h.push_str("<a href=\"#calibration\">Calibration</a>");
+    }
+    h.push_str("<a href=\"#cases\">Cases</a><a href=\"#failed\">Failed cases</a>");
     if against.is_some() {
         h.push_str("<a href=\"#comparison\">Comparison</a>");
     }
@@ -237,6 +286,10 @@ pub fn report(
         }
     }
     h.push_str("</section>");
+
+    if let Some(c) = &calibration {
+        calibration_html(&mut h, c, &manifest["calibration"]);
+    }
 
     let table = super::summary::cases(dir)?;
     let _ = write!(

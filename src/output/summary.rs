@@ -92,7 +92,8 @@ pub fn ranking(dir: &Path) -> Result<Option<pl::DataFrame>> {
 /// A calibration's results, read with polars from its folder (`None` for a study without
 /// one): the estimates (`calibration.parquet`), how each start stopped
 /// (`calibration_starts.parquet`) and the fit per data set and quantity: points, the RMS and
-/// the largest |residual|, aggregated from `calibration_residuals.parquet`.
+/// the largest |residual|, and the RMS at the first start (what the fit improved on),
+/// aggregated from `calibration_residuals.parquet`.
 pub struct CalibrationSummary {
     pub estimates: pl::DataFrame,
     pub starts: pl::DataFrame,
@@ -155,13 +156,14 @@ pub fn calibration(dir: &Path) -> Result<Option<CalibrationSummary>> {
             .group_by_stable([col("data_set"), col("quantity")])
             .agg([
                 col("residual").count().alias("points"),
+                (col("initial_residual") * col("initial_residual")).mean().alias("rms_initial_residual"),
                 squared.clone().mean().alias("rms_residual"),
                 squared.max().alias("max_abs_residual"),
             ])
             .collect()
             .map_err(fail(&residuals_path))?;
         // The root of the mean (and of the largest) square.
-        for name in ["rms_residual", "max_abs_residual"] {
+        for name in ["rms_initial_residual", "rms_residual", "max_abs_residual"] {
             let root: Vec<Option<f64>> = r
                 .column(name)
                 .and_then(|c| c.f64().map(|v| v.iter().map(|x| x.map(f64::sqrt)).collect()))

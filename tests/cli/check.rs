@@ -12,7 +12,10 @@ fn bundled_studies_check() {
                 continue;
             }
             let o = study(&["check", entry.path().to_str().unwrap()], Path::new("."));
-            assert!(o.status.success(), "{}: {}", entry.path().display(), text(&o));
+            // A calibration to another study's results needs them first, and says so.
+            let needs_results =
+                text(&o).contains(".from_study`") && text(&o).contains("run the study whose results are");
+            assert!(o.status.success() || needs_results, "{}: {}", entry.path().display(), text(&o));
             checked += 1;
         }
     }
