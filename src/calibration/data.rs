@@ -2,14 +2,18 @@
 //! receptance (thesis section 3.3.1) on ln|H| and on its phase ([`objective::
 //! receptance_residuals`]), a measured track stiffness (section 3.2.2) on ln k,
 //!   r_i = sqrt(w) (ln k_model(x_i) - ln k_measured(x_i)) / sigma_i,
-//! with k_model interpolated linearly between the computed positions, and w the data set's
-//! weight (it multiplies the data set's squared residuals; sigma_i = 1 where the file gives
+//! with k_model interpolated linearly between the computed positions, and a measured wheel
+//! force (thesis Further Work: "dynamic vertical wheel–rail contact force measured with for
+//! example an instrumented wheelset") on the RMS of its dynamic part in one-third-octave bands,
+//!   r_b = sqrt(w) ln(RMS_model,b / RMS_measured,b),
+//! so that no phase alignment of the measured series with the model's is assumed. w is the data
+//! set's weight (it multiplies the data set's squared residuals; sigma_i = 1 where the file gives
 //! none).
 
 use super::objective;
 use crate::analysis::receptance::Response;
 use crate::model::analyses::Excitation;
-use crate::model::measurement::{MeasuredReceptance, MeasuredStiffness};
+use crate::model::measurement::{ForceAxis, MeasuredForce, MeasuredReceptance, MeasuredStiffness};
 use crate::results::table::{Column, Table};
 use faer::c64;
 
@@ -20,6 +24,67 @@ pub enum Observation {
     Receptance { response: Response, excitation: Excitation, measured: MeasuredReceptance },
     /// The track stiffness at the measured positions.
     TrackStiffness { measured: MeasuredStiffness },
+    /// The wheel force of `wheelset` (from 1) at `speed` [m/s], compared in `bands`; the model's
+    /// run (and a force measured against position) taken over `window` [m] of the wheel's
+    /// position; the measured band RMS computed once.
+    ContactForce {
+        wheelset: usize,
+        speed: f64,
+        window: (f64, f64),
+        bands: Vec<Band>,
+        measured_rms: Vec<f64>,
+        measured: MeasuredForce,
+    },
+}
+
+/// A one-third-octave band [Hz]: the exact base-10 centre 10^(n/10) and its edges
+/// 10^(±1/20) times it (IEC 61260).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Band {
+    pub centre: f64,
+    pub low: f64,
+    pub high: f64,
+}
+
+/// The one-third-octave bands whose centres lie in [f_min, f_max].
+pub fn third_octave_bands(f_min: f64, f_max: f64) -> Vec<Band> {
+    let first = (10.0 * f_min.log10()).ceil() as i32;
+    let last = (10.0 * f_max.log10()).floor() as i32;
+    (first..=last)
+        .map(|n| {
+            let centre = 10f64.powf(f64::from(n) / 10.0);
+            Band { centre, low: centre * 10f64.powf(-0.05), high: centre * 10f64.powf(0.05) }
+        })
+        .collect()
+}
+
+/// The RMS of the dynamic part of a signal sampled every `dt` [s] in each band, and the number
+/// of spectral lines (spacing 1 / (N dt)) each holds: the one-sided power of the signal less its
+/// mean summed over the lines in (low, high].
+pub fn band_rms(signal: &[f64], dt: f64, bands: &[Band]) -> Vec<(f64, usize)> {
+    let mean = signal.iter().sum::<f64>() / signal.len().max(1) as f64;
+    let dynamic: Vec<f64> = signal.iter().map(|v| v - mean).collect();
+    let power = crate::dynamics::spectrum::one_sided_power(&dynamic, dt);
+    bands
+        .iter()
+        .map(|b| {
+            let lines: Vec<f64> = power.iter().filter(|(f, _)| *f > b.low && *f <= b.high).map(|(_, p)| *p).collect();
+            (lines.iter().sum::<f64>().sqrt(), lines.len())
+        })
+        .collect()
+}
+
+/// The samples of a measured force (and their interval [s]) in a window of the wheel's position:
+/// a force against position is cut to it, a force against time is taken whole.
+pub fn measured_series(m: &MeasuredForce, speed: f64, window: (f64, f64)) -> (Vec<f64>, f64) {
+    match m.axis {
+        ForceAxis::Time => (m.force_n.clone(), m.step),
+        ForceAxis::Position => {
+            let inside =
+                (0..m.force_n.len()).filter(|&i| (window.0..=window.1).contains(&(m.start + i as f64 * m.step)));
+            (inside.map(|i| m.force_n[i]).collect(), m.step / speed)
+        }
+    }
 }
 
 /// One data set of a calibration.
@@ -66,6 +131,7 @@ impl DataSet {
         match &self.observation {
             Observation::Receptance { measured, .. } => 2 * measured.freq_hz.len(),
             Observation::TrackStiffness { measured } => measured.x_m.len(),
+            Observation::ContactForce { bands, .. } => bands.len(),
         }
     }
 
@@ -119,6 +185,33 @@ impl DataSet {
                     })
                     .collect())
             }
+            Observation::ContactForce { wheelset, window, bands, measured_rms, .. } => {
+                let (series, dt) = model_force(table(tables, "contact_force")?, *wheelset, *window)?;
+                let model = band_rms(&series, dt, bands);
+                bands
+                    .iter()
+                    .zip(&model)
+                    .zip(measured_rms)
+                    .map(|((b, &(rms, lines)), &m)| {
+                        if lines == 0 {
+                            return Err(format!(
+                                "the band {:.1}-{:.1} Hz holds no spectral line of the model's force ({} samples every {dt} s): run a longer `analyses.contact.distance`, or raise `f_min`",
+                                b.low,
+                                b.high,
+                                series.len()
+                            ));
+                        }
+                        Ok(Compared {
+                            quantity: "force_rms_n",
+                            abscissa_name: "freq_hz",
+                            abscissa: b.centre,
+                            measured: m,
+                            fitted: rms,
+                            residual: scale * (rms / m).ln(),
+                        })
+                    })
+                    .collect()
+            }
         }
     }
 
@@ -126,6 +219,7 @@ impl DataSet {
         match &self.observation {
             Observation::Receptance { measured, .. } => measured.freq_hz[i],
             Observation::TrackStiffness { measured } => measured.x_m[i],
+            Observation::ContactForce { bands, .. } => bands[i].centre,
         }
     }
 }
@@ -200,6 +294,30 @@ fn model_stiffness(table: &Table, x_m: &[f64]) -> Result<Vec<f64>, String> {
         .collect()
 }
 
+/// The model's force of `wheelset` over `window` of the wheel's position, and its sampling
+/// interval [s].
+fn model_force(table: &Table, wheelset: usize, window: (f64, f64)) -> Result<(Vec<f64>, f64), String> {
+    let (Some(Column::I64(w)), Some(Column::F64(t)), Some(Column::F64(x)), Some(Column::F64(f))) =
+        (column(table, "wheelset"), column(table, "t_s"), column(table, "x_m"), column(table, "force_n"))
+    else {
+        return Err("the contact_force table has no wheelset, t_s, x_m or force_n".into());
+    };
+    let rows: Vec<usize> = (0..table.rows())
+        .filter(|&i| w[i] == Some(wheelset as i64) && x[i].is_some_and(|x| (window.0..=window.1).contains(&x)))
+        .collect();
+    if rows.len() < 16 {
+        return Err(format!(
+            "the model's force of wheelset {wheelset} has {} samples in the window [{}, {}] m",
+            rows.len(),
+            window.0,
+            window.1
+        ));
+    }
+    let times: Vec<f64> = rows.iter().map(|&i| t[i].unwrap_or(f64::NAN)).collect();
+    let dt = (times[times.len() - 1] - times[0]) / (times.len() - 1) as f64;
+    Ok((rows.iter().map(|&i| f[i].unwrap_or(f64::NAN)).collect(), dt))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -229,5 +347,24 @@ mod tests {
         assert!(e.contains("x = 2.5 m") && e.contains("[0, 2] m"), "{e}");
         let e = data(vec![1.0], vec![1e8], None).residuals(&[]).unwrap_err();
         assert!(e.contains("analyses.track_stiffness"), "{e}");
+    }
+
+    /// Band RMS against Parseval: sines of amplitude 2 at 50 Hz and 1 at 200 Hz (on whole
+    /// lines of a 1 s record) give RMS sqrt(2) and sqrt(1/2) in their bands within 1e-11 (beside a mean of 1e5), and
+    /// nothing in a band between; the bands' centres are the exact base-10 ones (50.12, 199.5 Hz).
+    #[test]
+    fn band_rms_follows_parseval() {
+        let dt = 1e-3;
+        let tau = std::f64::consts::TAU;
+        let s: Vec<f64> = (0..1000)
+            .map(|i| 1e5 + 2.0 * (tau * 50.0 * i as f64 * dt).sin() + (tau * 200.0 * i as f64 * dt).cos())
+            .collect();
+        let bands = third_octave_bands(45.0, 210.0);
+        assert_eq!(bands.len(), 7);
+        assert!((bands[0].centre - 50.118723362727).abs() < 1e-9 && (bands[6].centre - 199.52623149689).abs() < 1e-9);
+        let rms = band_rms(&s, dt, &bands);
+        assert!((rms[0].0 - 2f64.sqrt()).abs() < 1e-11, "{rms:?}");
+        assert!((rms[6].0 - 0.5f64.sqrt()).abs() < 1e-11, "{rms:?}");
+        assert!(rms[3].0 < 1e-9 && rms[3].1 == 23, "{rms:?}");
     }
 }

@@ -38,32 +38,73 @@ pub struct MeasuredStiffness {
     pub sha256: String,
 }
 
+/// A measured vertical wheel–rail force (an instrumented wheelset, thesis Further Work), sampled
+/// uniformly against the wheel's position or against time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasuredForce {
+    /// What the samples are taken against.
+    pub axis: ForceAxis,
+    /// The sampling interval: [m] against position, [s] against time.
+    pub step: f64,
+    /// Where the first sample is: x [m] (against position), t [s] (against time).
+    pub start: f64,
+    pub force_n: Vec<f64>,
+    /// SHA-256 of the file's bytes (or the id of the case that computed it).
+    pub sha256: String,
+}
+
+/// The abscissa of a measured force.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ForceAxis {
+    /// The wheel's position x along the track [m] (`x_m`).
+    Position,
+    /// Time [s] (`t_s`).
+    Time,
+}
+
 /// What a data set of a calibration holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MeasuredKind {
     Receptance,
     TrackStiffness,
+    ContactForce,
 }
 
 impl MeasuredKind {
-    pub const NAMES: &'static [&'static str] = &["receptance", "track_stiffness"];
+    pub const NAMES: &'static [&'static str] = &["receptance", "track_stiffness", "contact_force"];
     pub fn name(self) -> &'static str {
         match self {
             MeasuredKind::Receptance => "receptance",
             MeasuredKind::TrackStiffness => "track_stiffness",
+            MeasuredKind::ContactForce => "contact_force",
         }
     }
     pub fn from_name(name: &str) -> Option<Self> {
         match name {
             "receptance" => Some(MeasuredKind::Receptance),
             "track_stiffness" => Some(MeasuredKind::TrackStiffness),
+            "contact_force" => Some(MeasuredKind::ContactForce),
             _ => None,
         }
     }
     /// The analysis that computes it.
     pub fn analysis(self) -> &'static str {
-        self.name()
+        match self {
+            MeasuredKind::ContactForce => "contact",
+            other => other.name(),
+        }
     }
+}
+
+/// Which rows of another study's table a data set takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Select {
+    /// A receptance's response and excitation.
+    Receptance { response: &'static str, excitation: &'static str },
+    /// A contact force's wheelset (from 1).
+    Wheelset(usize),
+    /// Every row of the case.
+    All,
 }
 
 /// A measurement as read.
@@ -71,4 +112,5 @@ impl MeasuredKind {
 pub enum Measured {
     Receptance(MeasuredReceptance),
     TrackStiffness(MeasuredStiffness),
+    ContactForce(MeasuredForce),
 }

@@ -285,7 +285,23 @@ fn calibration(dir: &Path, out: &mut Vec<Figure>) -> Result<()> {
             let mut panels = Vec::new();
             let mut res = Panel { y_label: "weighted residual [-]".into(), ..Default::default() };
             let stiffness = rows("stiffness_n_per_m");
-            if stiffness.is_empty() {
+            let force = rows("force_rms_n");
+            if !force.is_empty() {
+                let at = |v: &[f64], scale: f64| force.iter().map(|&r| (f[r], v[r] * scale)).collect();
+                panels.push(Panel {
+                    y_label: "band RMS of the dynamic wheel force [kN]".into(),
+                    log_x: true,
+                    log_y: true,
+                    series: vec![
+                        dots("measured", at(&measured, 1e-3), Colour::Cycle(0)),
+                        line("fitted", at(&fitted, 1e-3), Colour::Cycle(1)),
+                    ],
+                    ..Default::default()
+                });
+                res.series = vec![dots("ln RMS", at(&residual, 1.0), Colour::Cycle(2))];
+                res.log_x = true;
+                res.x_label = "one-third-octave band centre [Hz]".into();
+            } else if stiffness.is_empty() {
                 let (m, p) = (rows("abs_m_per_n"), rows("phase_rad"));
                 let at = |rows: &[usize], v: &[f64], scale: f64| rows.iter().map(|&r| (f[r], v[r] * scale)).collect();
                 let deg = 180.0 / std::f64::consts::PI;

@@ -14,7 +14,9 @@
 //! Any other column, a missing one, a value that is not a finite number, and points out of
 //! order are refused with the line and the column.
 
-use crate::model::measurement::{Measured, MeasuredKind, MeasuredReceptance, MeasuredStiffness, Weights};
+use crate::model::measurement::{
+    ForceAxis, Measured, MeasuredForce, MeasuredKind, MeasuredReceptance, MeasuredStiffness, Select, Weights,
+};
 use crate::model::vehicle::MeasuredProfile;
 use crate::results::table::{Column, Table};
 use std::path::Path;
@@ -30,15 +32,10 @@ impl crate::study::Files for Disk {
         match kind {
             MeasuredKind::Receptance => read_receptance_csv(path).map(Measured::Receptance),
             MeasuredKind::TrackStiffness => read_stiffness_csv(path).map(Measured::TrackStiffness),
+            MeasuredKind::ContactForce => read_force_csv(path).map(Measured::ContactForce),
         }
     }
-    fn computed(
-        &self,
-        kind: MeasuredKind,
-        folder: &Path,
-        case: usize,
-        select: Option<(&str, &str)>,
-    ) -> Result<Measured, String> {
+    fn computed(&self, kind: MeasuredKind, folder: &Path, case: usize, select: Select) -> Result<Measured, String> {
         read_computed(kind, folder, case, select)
     }
 }
@@ -59,14 +56,9 @@ fn strs<'t>(table: &'t Table, name: &str, what: &Path) -> Result<&'t [Option<Str
     }
 }
 
-/// Case `case`'s computed `kind` in the results folder `folder` (its receptance of
-/// `select` = (response, excitation)), as a measurement whose provenance is the case's id.
-fn read_computed(
-    kind: MeasuredKind,
-    folder: &Path,
-    case: usize,
-    select: Option<(&str, &str)>,
-) -> Result<Measured, String> {
+/// Case `case`'s computed `kind` in the results folder `folder` (the rows `select` picks), as
+/// a measurement whose provenance is the case's id.
+fn read_computed(kind: MeasuredKind, folder: &Path, case: usize, select: Select) -> Result<Measured, String> {
     let cases_path = folder.join("cases.parquet");
     let cases = super::parquet::read(&cases_path)
         .map_err(|e| format!("{e} (run the study whose results are `{}` first)", folder.display()))?;
@@ -91,8 +83,8 @@ fn read_computed(
     let path = folder.join(format!("{}.parquet", kind.name()));
     let table = super::parquet::read(&path).map_err(|e| e.to_string())?;
     let of_case = strs(&table, "case_id", &path)?;
-    let rows: Vec<usize> = match (kind, select) {
-        (MeasuredKind::Receptance, Some((response, excitation))) => {
+    let rows: Vec<usize> = match select {
+        Select::Receptance { response, excitation } => {
             let (r, e) = (strs(&table, "response", &path)?, strs(&table, "excitation", &path)?);
             (0..table.rows())
                 .filter(|&i| {
@@ -102,11 +94,19 @@ fn read_computed(
                 })
                 .collect()
         }
-        _ => (0..table.rows()).filter(|&i| of_case[i].as_deref() == Some(&id)).collect(),
+        Select::Wheelset(w) => {
+            let Some(Column::I64(wheelset)) = table.columns.iter().find(|(n, _)| n == "wheelset").map(|(_, c)| c)
+            else {
+                return Err(format!("{}: no column `wheelset`", path.display()));
+            };
+            (0..table.rows()).filter(|&i| of_case[i].as_deref() == Some(&id) && wheelset[i] == Some(w as i64)).collect()
+        }
+        Select::All => (0..table.rows()).filter(|&i| of_case[i].as_deref() == Some(&id)).collect(),
     };
     let what = match select {
-        Some((r, e)) => format!("{} {r} {e}", kind.name()),
-        None => kind.name().to_string(),
+        Select::Receptance { response, excitation } => format!("{} {response} {excitation}", kind.name()),
+        Select::Wheelset(w) => format!("{} of wheelset {w}", kind.name()),
+        Select::All => kind.name().to_string(),
     };
     if rows.len() < 2 {
         return Err(format!(
@@ -130,7 +130,80 @@ fn read_computed(
             sigma: None,
             sha256,
         }),
+        MeasuredKind::ContactForce => {
+            let t = f64s(&table, "t_s", &rows, &path)?;
+            let (start, step) = uniform(&t).map_err(|e| format!("{}: t_s of case {case}: {e}", path.display()))?;
+            let force_n = f64s(&table, "force_n", &rows, &path)?;
+            Measured::ContactForce(MeasuredForce { axis: ForceAxis::Time, step, start, force_n, sha256 })
+        }
     })
+}
+
+/// The first value and the step of uniformly spaced, increasing samples (each step within
+/// 0.1 % of the median one: a file's rounded abscissae pass, a gap or a changed rate does not).
+fn uniform(v: &[f64]) -> Result<(f64, f64), String> {
+    let n = v.len();
+    let mut steps: Vec<f64> = v.windows(2).map(|w| w[1] - w[0]).collect();
+    steps.sort_by(f64::total_cmp);
+    let median = steps[steps.len() / 2];
+    if median.is_nan() || median <= 0.0 {
+        return Err("not increasing".into());
+    }
+    for (i, w) in v.windows(2).enumerate() {
+        if ((w[1] - w[0]) / median - 1.0).abs() > 1e-3 {
+            return Err(format!(
+                "not uniformly spaced: sample {} is {} after the previous one, the others {median} apart",
+                i + 1,
+                w[1] - w[0]
+            ));
+        }
+    }
+    Ok((v[0], (v[n - 1] - v[0]) / (n - 1) as f64))
+}
+
+/// The columns a wheel force file may have.
+pub const FORCE_COLUMNS: &[&str] = &["x_m", "t_s", "force_n"];
+
+/// Reads and checks a measured wheel–rail force; the error names the line, the column and
+/// what is wrong.
+pub fn read_force_csv(path: &Path) -> Result<MeasuredForce, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read the measured wheel force: {e}"))?;
+    parse_force(&bytes)
+}
+
+/// The fewest samples of a wheel force: a band's RMS needs a spectrum.
+pub const MIN_FORCE_SAMPLES: usize = 64;
+
+fn parse_force(bytes: &[u8]) -> Result<MeasuredForce, String> {
+    let (mut reader, header) =
+        open_csv(bytes, FORCE_COLUMNS, "the header `x_m,force_n` (against position) or `t_s,force_n` (against time)")?;
+    let at = |name: &str| header.iter().position(|h| h == name);
+    let (axis, a) = match (at("x_m"), at("t_s")) {
+        (Some(x), None) => (ForceAxis::Position, x),
+        (None, Some(t)) => (ForceAxis::Time, t),
+        _ => return Err("line 1: give one abscissa, `x_m` or `t_s`".into()),
+    };
+    let f = at("force_n").ok_or("line 1: the column `force_n` is missing")?;
+    let (mut abscissa, mut force) = (Vec::new(), Vec::new());
+    for record in reader.records() {
+        let record = record.map_err(|e| e.to_string())?;
+        let line = record.position().map_or(0, |p| p.line());
+        let number = |i: usize| finite(&record, &header, i);
+        let x = number(a)?;
+        if let Some(&prev) = abscissa.last()
+            && x <= prev
+        {
+            return Err(format!("line {line}: {} = {x} is not greater than the previous {prev}", header[a]));
+        }
+        abscissa.push(x);
+        force.push(number(f)?);
+    }
+    if abscissa.len() < MIN_FORCE_SAMPLES {
+        return Err(format!("needs at least {MIN_FORCE_SAMPLES} samples for a spectrum, found {}", abscissa.len()));
+    }
+    let (start, step) = uniform(&abscissa).map_err(|e| format!("{}: {e}", header[a]))?;
+    let sha256 = super::files::sha256_hex(bytes);
+    Ok(MeasuredForce { axis, step, start, force_n: force, sha256 })
 }
 
 /// The columns a track stiffness file may have.
@@ -154,13 +227,7 @@ fn parse_stiffness(bytes: &[u8]) -> Result<MeasuredStiffness, String> {
     for record in reader.records() {
         let record = record.map_err(|e| e.to_string())?;
         let line = record.position().map_or(0, |p| p.line());
-        let number = |i: usize| -> Result<f64, String> {
-            let field = record.get(i).unwrap_or("");
-            match field.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(format!("line {line}: {} `{field}` is not a finite number", header[i])),
-            }
-        };
+        let number = |i: usize| finite(&record, &header, i);
         let xi = number(x_at)?;
         if let Some(&prev) = x.last()
             && xi <= prev
@@ -223,6 +290,18 @@ fn open_csv<'b>(
     Ok((reader, header))
 }
 
+/// Field `i` of a record as a finite number, or the line, the column and the text.
+fn finite(record: &csv::StringRecord, header: &[String], i: usize) -> Result<f64, String> {
+    let field = record.get(i).unwrap_or("");
+    match field.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => {
+            let line = record.position().map_or(0, |p| p.line());
+            Err(format!("line {line}: {} `{field}` is not a finite number", header[i]))
+        }
+    }
+}
+
 /// The form of the receptance columns of a header.
 enum Form {
     Cartesian { re: usize, im: usize },
@@ -252,13 +331,7 @@ fn parse(bytes: &[u8]) -> Result<MeasuredReceptance, String> {
     for record in reader.records() {
         let record = record.map_err(|e| e.to_string())?;
         let line = record.position().map_or(0, |p| p.line());
-        let number = |i: usize| -> Result<f64, String> {
-            let field = record.get(i).unwrap_or("");
-            match field.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(format!("line {line}: {} `{field}` is not a finite number", header[i])),
-            }
-        };
+        let number = |i: usize| finite(&record, &header, i);
         let fi = number(freq)?;
         if fi <= 0.0 {
             return Err(format!("line {line}: freq_hz = {fi} is not positive"));
@@ -341,6 +414,42 @@ mod tests {
         bad("freq_hz,re_m_per_n,im_m_per_n,sigma\n1,1e-9,0,0.1\n2,1e-9,0,0\n", &["line 3", "sigma", "(0, inf)"]);
         bad("freq_hz,abs_m_per_n,phase_rad\n1,-1e-9,0\n", &["line 2", "not positive"]);
         bad("freq_hz,re_m_per_n,im_m_per_n\n1,1e-9,0\n", &["two frequencies"]);
+    }
+
+    /// A wheel force against position or time, its step and start; refusals name the line,
+    /// the column and what is wrong: two abscissae, no force, too few samples, a gap.
+    #[test]
+    fn reads_a_wheel_force_and_names_what_is_wrong() {
+        let rows =
+            |n: usize, step: f64| (0..n).map(|i| format!("{},{}\n", 10.0 + i as f64 * step, 1e5)).collect::<String>();
+        let m = parse_force(format!("x_m,force_n\n{}", rows(64, 0.005)).as_bytes()).unwrap();
+        assert_eq!((m.axis, m.start, m.force_n.len()), (ForceAxis::Position, 10.0, 64));
+        assert!((m.step - 0.005).abs() < 1e-15);
+        let m = parse_force(
+            format!(
+                "force_n,t_s\n{}",
+                rows(64, 1e-4)
+                    .lines()
+                    .map(|l| {
+                        let (t, f) = l.split_once(',').unwrap();
+                        format!("{f},{t}\n")
+                    })
+                    .collect::<String>()
+            )
+            .as_bytes(),
+        )
+        .unwrap();
+        assert_eq!(m.axis, ForceAxis::Time);
+        let bad = |text: String, words: &[&str]| {
+            let e = parse_force(text.as_bytes()).unwrap_err();
+            assert!(words.iter().all(|w| e.contains(w)), "`{text}`: {e}");
+        };
+        bad("x_m,t_s,force_n\n".into(), &["one abscissa"]);
+        bad(format!("x_m\n{}", "1\n"), &["force_n", "missing"]);
+        bad(format!("x_m,force_n\n{}", rows(10, 0.005)), &["at least 64 samples"]);
+        let mut gap = rows(64, 0.005);
+        gap.push_str("20,1e5\n");
+        bad(format!("x_m,force_n\n{gap}"), &["x_m", "not uniformly spaced", "sample 64"]);
     }
 
     /// A track stiffness with and without `sigma`; refusals name the line and the column.

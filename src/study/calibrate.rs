@@ -3,6 +3,7 @@
 
 use super::error::{Span, SpecIssue};
 use super::spec::{CalibrateSpec, DataSource, DataSpec};
+use crate::calibration::data::{band_rms, measured_series, third_octave_bands};
 use crate::calibration::{DataSet, Observation, Parameter, Settings};
 use crate::model::CaseConfig;
 use crate::model::measurement::{Measured, MeasuredKind, MeasuredReceptance, MeasuredStiffness, Weights};
@@ -96,7 +97,7 @@ pub fn plan_calibration(
         }
     }
     let residuals: usize = data.iter().map(DataSet::len).sum();
-    if issues.is_empty() && residuals <= bounds.len() {
+    if issues.is_empty() && cal.complete && residuals <= bounds.len() {
         issues.push(issue(
             cal.span,
             "calibrate.data",
@@ -126,6 +127,7 @@ fn data_set(d: &DataSpec, i: usize, config: &CaseConfig, measured: &MeasuredRead
     let requested = match d.kind {
         MeasuredKind::Receptance => analyses.receptance.is_some(),
         MeasuredKind::TrackStiffness => analyses.track_stiffness.is_some(),
+        MeasuredKind::ContactForce => analyses.contact.is_some(),
     };
     if !requested {
         return Err(issue(
@@ -164,7 +166,7 @@ fn data_set(d: &DataSpec, i: usize, config: &CaseConfig, measured: &MeasuredRead
         }
         (MeasuredKind::TrackStiffness, Measured::TrackStiffness(m)) => {
             let w = analyses.track_stiffness.as_ref().expect("checked above");
-            let m = stiffness_in_window(m, d.band).map_err(|e| issue(d.span, &shown, e))?;
+            let m = stiffness_in_window(m, d.window).map_err(|e| issue(d.span, &shown, e))?;
             let (a, b) = (config.track.seat_x(w.first_seat), config.track.seat_x(w.last_seat));
             let tol = 1e-9 * b.abs().max(1.0);
             if let Some(x) = m.x_m.iter().find(|&&x| x < a - tol || x > b + tol) {
@@ -179,6 +181,7 @@ fn data_set(d: &DataSpec, i: usize, config: &CaseConfig, measured: &MeasuredRead
             }
             Observation::TrackStiffness { measured: m }
         }
+        (MeasuredKind::ContactForce, Measured::ContactForce(m)) => contact_force(d, &shown, config, m)?,
         (kind, _) => unreachable!("the reader of a {} data set returns one", kind.name()),
     };
     let label = match &observation {
@@ -186,8 +189,76 @@ fn data_set(d: &DataSpec, i: usize, config: &CaseConfig, measured: &MeasuredRead
             format!("{i}: receptance {} {}", response.name(), excitation.name())
         }
         Observation::TrackStiffness { .. } => format!("{i}: track_stiffness"),
+        Observation::ContactForce { wheelset, .. } => format!("{i}: contact_force wheelset {wheelset}"),
     };
     Ok(DataSet { label, source, observation, weight: d.weight })
+}
+
+/// A measured wheel force: at the model's speed, its one-third-octave bands in [f_min, f_max]
+/// each holding spectral lines of the measured series below its Nyquist frequency, and a
+/// dynamic force in each.
+fn contact_force(
+    d: &DataSpec,
+    shown: &str,
+    config: &CaseConfig,
+    m: crate::model::measurement::MeasuredForce,
+) -> Result<Observation, SpecIssue> {
+    let speed = d.speed.expect("a contact force data set has its speed");
+    let model = config.vehicle.speed;
+    if ((speed - model) / model).abs() > 1e-3 {
+        return Err(issue(
+            d.span,
+            format!("{shown}.speed"),
+            format!(
+                "the force was measured at {speed} m/s ({:.1} km/h), the model runs at `vehicle.speed` = {model} m/s ({:.1} km/h): set the model's speed to the measurement's",
+                speed * 3.6,
+                model * 3.6
+            ),
+        ));
+    }
+    let (f_min, f_max) = (d.band.0.expect("checked when read"), d.band.1.expect("checked when read"));
+    let bands = third_octave_bands(f_min, f_max);
+    if bands.is_empty() {
+        return Err(issue(d.span, shown, format!("[{f_min}, {f_max}] Hz holds no one-third-octave centre")));
+    }
+    let window = (d.window.0.unwrap_or(f64::NEG_INFINITY), d.window.1.unwrap_or(f64::INFINITY));
+    let (series, dt) = measured_series(&m, speed, window);
+    if series.len() < 16 {
+        return Err(issue(d.span, shown, format!("the window holds {} of the measured samples", series.len())));
+    }
+    let nyquist = 0.5 / dt;
+    if let Some(b) = bands.iter().find(|b| b.high > nyquist) {
+        return Err(issue(
+            d.span,
+            format!("{shown}.f_max"),
+            format!(
+                "the band at {:.0} Hz reaches {:.0} Hz, above the measurement's Nyquist frequency {nyquist:.0} Hz (a sample every {dt} s)",
+                b.centre, b.high
+            ),
+        ));
+    }
+    let rms = band_rms(&series, dt, &bands);
+    if let Some((b, _)) = bands.iter().zip(&rms).find(|(_, (r, lines))| *lines == 0 || *r <= 0.0) {
+        return Err(issue(
+            d.span,
+            format!("{shown}.f_min"),
+            format!(
+                "the band at {:.1} Hz holds no measured force ({} samples over {:.3} s give lines every {:.2} Hz): raise f_min, or measure longer",
+                b.centre,
+                series.len(),
+                series.len() as f64 * dt,
+                1.0 / (series.len() as f64 * dt)
+            ),
+        ));
+    }
+    Ok(Observation::ContactForce {
+        wheelset: d.wheelset,
+        speed,
+        window,
+        bands,
+        measured_rms: rms.into_iter().map(|(r, _)| r).collect(),
+        measured: m,
+    })
 }
 
 /// The points of `m` in the band [lo, hi] (either end open).

@@ -14,7 +14,7 @@ pub use plan::{Case, Plan, PlannedDesign};
 /// Engine version: part of every case id, so results of another engine are never reused.
 pub const ENGINE_VERSION: &str = env!("CARGO_PKG_VERSION");
 
-use crate::model::measurement::{Measured, MeasuredKind};
+use crate::model::measurement::{Measured, MeasuredKind, Select};
 use crate::model::vehicle::MeasuredProfile;
 use spec::DataSource;
 use std::cell::RefCell;
@@ -30,13 +30,13 @@ pub trait Files {
     /// A calibration's measurement file (`calibrate.data[i].file`).
     fn measured(&self, kind: MeasuredKind, path: &Path) -> std::result::Result<Measured, String>;
     /// Case `case`'s computed `kind` in another study's results folder, as a measurement
-    /// (`calibrate.data[i].from_study`); `select` is a receptance's (response, excitation).
+    /// (`calibrate.data[i].from_study`); `select` picks its rows.
     fn computed(
         &self,
         kind: MeasuredKind,
         folder: &Path,
         case: usize,
-        select: Option<(&str, &str)>,
+        select: Select,
     ) -> std::result::Result<Measured, String>;
 }
 
@@ -63,7 +63,13 @@ pub fn load_str(text: &str, file: &Path, files: &dyn Files, memory_bytes: Option
             files.measured(d.kind, &path).map_err(|e| format!("{}: {e}", path.display()))
         }
         DataSource::Study { folder, case } => {
-            let select = d.excitation.map(|e| (d.response.name(), e.name()));
+            let select = match (d.kind, d.excitation) {
+                (MeasuredKind::Receptance, Some(e)) => {
+                    Select::Receptance { response: d.response.name(), excitation: e.name() }
+                }
+                (MeasuredKind::ContactForce, _) => Select::Wheelset(d.wheelset),
+                _ => Select::All,
+            };
             files.computed(d.kind, &dir.join(folder), *case, select)
         }
     };

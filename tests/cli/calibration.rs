@@ -218,3 +218,84 @@ fn bad_calibration_input_is_located() {
         assert!(words.iter().all(|w| t.contains(w)), "{spec}\nexpected {words:?} in:\n{t}");
     }
 }
+
+/// A bogie over a rough rail (ISO 3095 spectrum, seed 3) on the small track at 200 km/h: the
+/// "instrumented wheelset" is the leading wheel of the track at pads 60 MN/m.
+const ROUGH: &str = "model: track2d
+base:
+  geometry: {bays: 40}
+  mesh: {elements_per_bay: 2}
+  vehicle: {speed: 200 km/h}
+  irregularity: {kind: iso3095, seed: 3}
+analyses:
+  contact: {distance: 12 m, method: direct}
+";
+
+/// The wheel force measured against position (a CSV file written from the truth's run) fits the
+/// pad stiffness back to 60 MN/m (1e-6) on its one-third-octave band RMS from 20 to 1000 Hz,
+/// without any phase alignment; a speed other than the model's, and a band without its ends,
+/// are refused before anything runs.
+#[test]
+fn a_measured_wheel_force_fits_the_pads_on_its_band_rms() {
+    let dir = tempfile::tempdir().unwrap();
+    write_spec(
+        dir.path(),
+        "truth.yaml",
+        &format!(
+            "study: truth\n{}",
+            ROUGH.replace("mesh: {elements_per_bay: 2}", "mesh: {elements_per_bay: 2}\n  pads: {stiffness: 60 MN/m}")
+        ),
+    );
+    let o = study(&["run", "truth.yaml", "--out", "truth", "-q"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let c = read(&dir.path().join("truth/contact_force.parquet"));
+    let (w, x, f) =
+        (c.column("wheelset").unwrap().clone(), c.column("x_m").unwrap().clone(), c.column("force_n").unwrap().clone());
+    let mut csv = String::from("# the leading wheel\nx_m,force_n\n");
+    for i in 0..c.height() {
+        if w.i64().unwrap().get(i) == Some(1) {
+            csv += &format!("{:.6},{:e}\n", x.f64().unwrap().get(i).unwrap(), f.f64().unwrap().get(i).unwrap());
+        }
+    }
+    std::fs::write(dir.path().join("wheel.csv"), csv).unwrap();
+    let fit = |data: &str| {
+        format!(
+            "study: fit\n{ROUGH}calibrate:\n  parameters:\n    pads.stiffness: {{from: 10 MN/m, to: 200 MN/m}}\n  data:\n    - {data}\n  starts: 2\n"
+        )
+    };
+    write_spec(
+        dir.path(),
+        "fit.yaml",
+        &fit("{kind: contact_force, file: wheel.csv, speed: 200 km/h, f_min: 20 Hz, f_max: 1000 Hz}"),
+    );
+    let o = study(&["run", "fit.yaml", "--out", "out"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let est = read(&dir.path().join("out/calibration.parquet"));
+    let v = f64_of(&est, "value", 0);
+    assert!(((v - 60e6) / 60e6).abs() < 1e-6, "{v}");
+    let r = read(&dir.path().join("out/calibration_residuals.parquet"));
+    assert_eq!(r.height(), 17, "the bands 20 to 1000 Hz");
+    for (data, words) in [
+        (
+            "{kind: contact_force, file: wheel.csv, speed: 250 km/h, f_min: 20 Hz, f_max: 1000 Hz}",
+            &["calibrate.data[0].speed", "vehicle.speed"][..],
+        ),
+        (
+            "{kind: contact_force, file: wheel.csv, speed: 200 km/h, f_max: 1000 Hz}",
+            &["calibrate.data[0].f_min", "missing"],
+        ),
+        (
+            "{kind: contact_force, file: wheel.csv, speed: 200 km/h, f_min: 20 Hz, f_max: 8 kHz}",
+            &["calibrate.data[0].f_max", "Nyquist"],
+        ),
+        (
+            "{kind: contact_force, file: wheel.csv, speed: 200 km/h, f_min: 1 Hz, f_max: 100 Hz}",
+            &["calibrate.data[0].f_min", "holds no measured force"],
+        ),
+    ] {
+        write_spec(dir.path(), "bad.yaml", &fit(data));
+        let o = study(&["check", "bad.yaml"], dir.path());
+        assert_eq!(o.status.code(), Some(2), "{data}: {}", text(&o));
+        assert!(words.iter().all(|w| text(&o).contains(w)), "{data}: {}", text(&o));
+    }
+}

@@ -11,8 +11,21 @@ use crate::model::measurement::MeasuredKind;
 pub const CALIBRATE_KEYS: &[&str] = &["parameters", "data", "starts", "max_iterations", "seed"];
 
 /// The keys of a data set, and of which kinds.
-const DATA_KEYS: &[&str] =
-    &["kind", "file", "from_study", "case", "response", "excitation", "f_min", "f_max", "x_min", "x_max", "weight"];
+const DATA_KEYS: &[&str] = &[
+    "kind",
+    "file",
+    "from_study",
+    "case",
+    "response",
+    "excitation",
+    "f_min",
+    "f_max",
+    "x_min",
+    "x_max",
+    "wheelset",
+    "speed",
+    "weight",
+];
 
 /// The most starts of a calibration.
 pub const MAX_STARTS: i64 = 256;
@@ -50,8 +63,14 @@ pub struct DataSpec {
     /// A receptance's response (default `rail_direct`) and excitation.
     pub response: Response,
     pub excitation: Option<Excitation>,
-    /// `f_min`/`f_max` [Hz] of a receptance, `x_min`/`x_max` [m] of a track stiffness.
+    /// `f_min`/`f_max` [Hz] of a receptance or a contact force.
     pub band: (Option<f64>, Option<f64>),
+    /// `x_min`/`x_max` [m] of a track stiffness or a contact force (the wheel's position).
+    pub window: (Option<f64>, Option<f64>),
+    /// A contact force's wheelset, from 1 (default 1).
+    pub wheelset: usize,
+    /// A contact force's speed as measured [m/s] (required: it must be the model's).
+    pub speed: Option<f64>,
     pub weight: f64,
     /// Where the data set is in the file, and where its source is.
     pub span: Span,
@@ -66,6 +85,9 @@ pub struct CalibrateSpec {
     pub starts: usize,
     pub max_iterations: usize,
     pub seed: u32,
+    /// Every parameter and data set was read (else the file's issues say why some are missing,
+    /// and the count of data points is not checked).
+    pub complete: bool,
     pub span: Span,
 }
 
@@ -112,12 +134,19 @@ impl Reader {
         // What could be read is kept (a wrong setting is an issue already), so that the planner
         // reports the problems of the parameters and data sets that were readable too.
         let (Some(parameters), Some(data)) = (parameters, data) else { return None };
+        let listed = |name: &str| match find(name).map(|n| &n.kind) {
+            Some(NodeKind::Map(m)) => m.len(),
+            Some(NodeKind::List(l)) => l.len(),
+            _ => 0,
+        };
+        let complete = parameters.len() == listed("parameters") && data.len() == listed("data");
         Some(CalibrateSpec {
             parameters,
             data,
             starts: starts.unwrap_or(4),
             max_iterations: max_iterations.unwrap_or(100),
             seed: seed.unwrap_or(0),
+            complete,
             span: node.span,
         })
     }
@@ -293,8 +322,9 @@ impl Reader {
         // The keys of the other kind are mistakes, not ignored.
         if let Some(kind) = kind {
             let foreign: &[&str] = match kind {
-                MeasuredKind::Receptance => &["x_min", "x_max"],
-                MeasuredKind::TrackStiffness => &["response", "excitation", "f_min", "f_max"],
+                MeasuredKind::Receptance => &["x_min", "x_max", "wheelset", "speed"],
+                MeasuredKind::TrackStiffness => &["response", "excitation", "f_min", "f_max", "wheelset", "speed"],
+                MeasuredKind::ContactForce => &["response", "excitation"],
             };
             for name in foreign {
                 if let Some((key, _)) = find(name) {
@@ -348,11 +378,7 @@ impl Reader {
                 format!("missing: where the receptance was excited, one of {}", Excitation::NAMES.join(", ")),
             );
         }
-        let (lo_key, hi_key, dim) = match kind {
-            Some(MeasuredKind::TrackStiffness) => ("x_min", "x_max", Dimension::LENGTH),
-            _ => ("f_min", "f_max", Dimension::FREQUENCY),
-        };
-        let bound = |r: &mut Self, name: &str| -> Option<f64> {
+        let bound = |r: &mut Self, name: &str, dim: Dimension| -> Option<f64> {
             let (_, n) = find(name)?;
             let p = join(shown, name);
             match convert(Kind::Real { dim, range: schema::Range::NON_NEGATIVE }, n) {
@@ -367,16 +393,50 @@ impl Reader {
                 }
             }
         };
-        let band = (bound(self, lo_key), bound(self, hi_key));
-        if let (Some(a), Some(b)) = band
-            && a >= b
-        {
-            let span = find(hi_key).map_or(node.span, |(_, n)| n.span);
-            self.issue(
-                span,
-                join(shown, hi_key),
-                format!("`{lo_key}` ({a} {dim}) must be below `{hi_key}` ({b} {dim})"),
-            );
+        let pair = |r: &mut Self, lo_key: &str, hi_key: &str, dim: Dimension| {
+            let pair = (bound(r, lo_key, dim), bound(r, hi_key, dim));
+            if let (Some(a), Some(b)) = pair
+                && a >= b
+            {
+                let span = find(hi_key).map_or(node.span, |(_, n)| n.span);
+                r.issue(
+                    span,
+                    join(shown, hi_key),
+                    format!("`{lo_key}` ({a} {dim}) must be below `{hi_key}` ({b} {dim})"),
+                );
+            }
+            pair
+        };
+        let band = pair(self, "f_min", "f_max", Dimension::FREQUENCY);
+        let window = pair(self, "x_min", "x_max", Dimension::LENGTH);
+        let wheelset = match find("wheelset") {
+            None => 1,
+            Some((_, n)) => {
+                self.count(n, &join(shown, "wheelset"), 1, 1000, " (from 1, the leading wheelset)").unwrap_or(1)
+            }
+        };
+        let speed = find("speed").and_then(|(_, n)| {
+            match convert(Kind::Real { dim: Dimension::SPEED, range: schema::Range::POSITIVE }, n) {
+                Ok(Value::Real(v)) if v > 0.0 => Some(v),
+                Ok(_) => {
+                    self.issue(n.span, join(shown, "speed"), "must be positive");
+                    None
+                }
+                Err(m) => {
+                    self.issue(n.span, join(shown, "speed"), m);
+                    None
+                }
+            }
+        });
+        if kind == Some(MeasuredKind::ContactForce) {
+            if find("speed").is_none() {
+                self.issue(node.span, join(shown, "speed"), "missing: the speed the force was measured at (e.g. `speed: 250 km/h`), which must be the model's `vehicle.speed`");
+            }
+            for key in ["f_min", "f_max"] {
+                if find(key).is_none() {
+                    self.issue(node.span, join(shown, key), "missing: a contact force is compared in one-third-octave bands between `f_min` and `f_max` (e.g. 20 Hz and 500 Hz)");
+                }
+            }
         }
         let weight = match find("weight") {
             None => Some(1.0),
@@ -400,7 +460,20 @@ impl Reader {
         else {
             return None;
         };
-        Some(DataSpec { index, kind, source, response, excitation, band, weight, span: node.span, source_span })
+        Some(DataSpec {
+            index,
+            kind,
+            source,
+            response,
+            excitation,
+            band,
+            window,
+            wheelset,
+            speed,
+            weight,
+            span: node.span,
+            source_span,
+        })
     }
 
     /// A data set's `file`, or `from_study` with its `case`.
