@@ -6,14 +6,18 @@
 //! force (thesis Further Work: "dynamic vertical wheel–rail contact force measured with for
 //! example an instrumented wheelset") on the RMS of its dynamic part in one-third-octave bands,
 //!   r_b = sqrt(w) ln(RMS_model,b / RMS_measured,b),
-//! so that no phase alignment of the measured series with the model's is assumed. w is the data
+//! so that no phase alignment of the measured series with the model's is assumed; and measured
+//! natural frequencies (with damping ratios) against the model's complex modes (thesis section
+//! 2.3.2, eq. 2.21), each measured mode paired with the model's mode nearest in ln f not yet paired,
+//!   r = sqrt(w) ln(f_model / f_measured),  r = sqrt(w) ln(zeta_model / zeta_measured).
+//! w is the data
 //! set's weight (it multiplies the data set's squared residuals; sigma_i = 1 where the file gives
 //! none).
 
 use super::objective;
 use crate::analysis::receptance::Response;
 use crate::model::analyses::Excitation;
-use crate::model::measurement::{ForceAxis, MeasuredForce, MeasuredReceptance, MeasuredStiffness};
+use crate::model::measurement::{ForceAxis, MeasuredForce, MeasuredModes, MeasuredReceptance, MeasuredStiffness};
 use crate::results::table::{Column, Table};
 use faer::c64;
 
@@ -35,6 +39,8 @@ pub enum Observation {
         measured_rms: Vec<f64>,
         measured: MeasuredForce,
     },
+    /// Natural frequencies (and damping ratios), against the model's complex modes.
+    Modes { measured: MeasuredModes },
 }
 
 /// A one-third-octave band [Hz]: the exact base-10 centre 10^(n/10) and its edges
@@ -132,6 +138,9 @@ impl DataSet {
             Observation::Receptance { measured, .. } => 2 * measured.freq_hz.len(),
             Observation::TrackStiffness { measured } => measured.x_m.len(),
             Observation::ContactForce { bands, .. } => bands.len(),
+            Observation::Modes { measured } => {
+                measured.freq_hz.len() * if measured.damping_ratio.is_some() { 2 } else { 1 }
+            }
         }
     }
 
@@ -212,6 +221,23 @@ impl DataSet {
                     })
                     .collect()
             }
+            Observation::Modes { measured } => {
+                let pairs = paired_modes(table(tables, "modes")?, &measured.freq_hz)?;
+                let point = |quantity, i: usize, m: f64, f: f64| Compared {
+                    quantity,
+                    abscissa_name: "freq_hz",
+                    abscissa: measured.freq_hz[i],
+                    measured: m,
+                    fitted: f,
+                    residual: scale * (f / m).ln(),
+                };
+                let mut out: Vec<Compared> =
+                    pairs.iter().enumerate().map(|(i, p)| point("freq_hz", i, measured.freq_hz[i], p.0)).collect();
+                if let Some(z) = &measured.damping_ratio {
+                    out.extend(pairs.iter().enumerate().map(|(i, p)| point("damping_ratio", i, z[i], p.1)));
+                }
+                Ok(out)
+            }
         }
     }
 
@@ -220,6 +246,7 @@ impl DataSet {
             Observation::Receptance { measured, .. } => measured.freq_hz[i],
             Observation::TrackStiffness { measured } => measured.x_m[i],
             Observation::ContactForce { bands, .. } => bands[i].centre,
+            Observation::Modes { measured } => measured.freq_hz[i],
         }
     }
 }
@@ -290,6 +317,39 @@ fn model_stiffness(table: &Table, x_m: &[f64]) -> Result<Vec<f64>, String> {
             let ((x0, k0), (x1, k1)) = (points[j - 1], points[j]);
             let t = if x1 > x0 { ((xm - x0) / (x1 - x0)).clamp(0.0, 1.0) } else { 0.0 };
             Ok(k0 + t * (k1 - k0))
+        })
+        .collect()
+}
+
+/// The model's complex modes (frequency, damping ratio) paired with measured frequencies: each
+/// measured one, in order, with the model's nearest in ln f that no earlier one took.
+fn paired_modes(table: &Table, measured: &[f64]) -> Result<Vec<(f64, f64)>, String> {
+    let (Some(Column::Str(kind)), Some(Column::F64(f)), Some(Column::F64(z))) =
+        (column(table, "kind"), column(table, "freq_hz"), column(table, "damping_ratio"))
+    else {
+        return Err("the modes table has no kind, freq_hz or damping_ratio".into());
+    };
+    let model: Vec<(f64, f64)> = (0..table.rows())
+        .filter(|&i| kind[i].as_deref() == Some("complex"))
+        .filter_map(|i| Some((f[i]?, z[i]?)))
+        .filter(|(f, _)| *f > 0.0)
+        .collect();
+    if model.len() < measured.len() {
+        return Err(format!("the model has {} complex modes for {} measured ones", model.len(), measured.len()));
+    }
+    let mut taken = vec![false; model.len()];
+    measured
+        .iter()
+        .map(|&fm| {
+            let (j, _) = model
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| !taken[*j])
+                .map(|(j, m)| (j, (m.0 / fm).ln().abs()))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .expect("more model modes than measured ones");
+            taken[j] = true;
+            Ok(model[j])
         })
         .collect()
 }

@@ -347,6 +347,7 @@ fn manifest(cal: &PlannedCalibration, fit: &Fit, evaluations: usize) -> serde_js
                 calibration::Observation::Receptance { measured, .. } => &measured.sha256,
                 calibration::Observation::TrackStiffness { measured } => &measured.sha256,
                 calibration::Observation::ContactForce { measured, .. } => &measured.sha256,
+                calibration::Observation::Modes { measured } => &measured.sha256,
             };
             serde_json::json!({"data_set": d.label, "source": d.source, "sha256": sha, "weight": d.weight, "residuals": d.len()})
         })

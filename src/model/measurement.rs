@@ -53,6 +53,16 @@ pub struct MeasuredForce {
     pub sha256: String,
 }
 
+/// Measured natural frequencies (increasing) and, optionally, their modal damping ratios, as an
+/// experimental modal analysis gives them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasuredModes {
+    pub freq_hz: Vec<f64>,
+    pub damping_ratio: Option<Vec<f64>>,
+    /// SHA-256 of the file's bytes (or the id of the case that computed them).
+    pub sha256: String,
+}
+
 /// The abscissa of a measured force.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ForceAxis {
@@ -68,15 +78,17 @@ pub enum MeasuredKind {
     Receptance,
     TrackStiffness,
     ContactForce,
+    Modes,
 }
 
 impl MeasuredKind {
-    pub const NAMES: &'static [&'static str] = &["receptance", "track_stiffness", "contact_force"];
+    pub const NAMES: &'static [&'static str] = &["receptance", "track_stiffness", "contact_force", "modes"];
     pub fn name(self) -> &'static str {
         match self {
             MeasuredKind::Receptance => "receptance",
             MeasuredKind::TrackStiffness => "track_stiffness",
             MeasuredKind::ContactForce => "contact_force",
+            MeasuredKind::Modes => "modes",
         }
     }
     pub fn from_name(name: &str) -> Option<Self> {
@@ -84,6 +96,7 @@ impl MeasuredKind {
             "receptance" => Some(MeasuredKind::Receptance),
             "track_stiffness" => Some(MeasuredKind::TrackStiffness),
             "contact_force" => Some(MeasuredKind::ContactForce),
+            "modes" => Some(MeasuredKind::Modes),
             _ => None,
         }
     }
@@ -113,4 +126,5 @@ pub enum Measured {
     Receptance(MeasuredReceptance),
     TrackStiffness(MeasuredStiffness),
     ContactForce(MeasuredForce),
+    Modes(MeasuredModes),
 }

@@ -286,7 +286,33 @@ fn calibration(dir: &Path, out: &mut Vec<Figure>) -> Result<()> {
             let mut res = Panel { y_label: "weighted residual [-]".into(), ..Default::default() };
             let stiffness = rows("stiffness_n_per_m");
             let force = rows("force_rms_n");
-            if !force.is_empty() {
+            let (freq, damping) = (rows("freq_hz"), rows("damping_ratio"));
+            if !freq.is_empty() {
+                let at = |rows: &[usize], v: &[f64]| rows.iter().map(|&r| (f[r], v[r])).collect();
+                panels.push(Panel {
+                    y_label: "natural frequency [Hz]".into(),
+                    series: vec![
+                        line("measured", at(&freq, &measured), Colour::Cycle(0)),
+                        dots("fitted", at(&freq, &fitted), Colour::Cycle(1)),
+                    ],
+                    ..Default::default()
+                });
+                if !damping.is_empty() {
+                    panels.push(Panel {
+                        y_label: "damping ratio [-]".into(),
+                        series: vec![
+                            dots("measured", at(&damping, &measured), Colour::Cycle(0)),
+                            dots("fitted", at(&damping, &fitted), Colour::Cycle(1)),
+                        ],
+                        ..Default::default()
+                    });
+                }
+                res.series = vec![
+                    dots("ln f", at(&freq, &residual), Colour::Cycle(2)),
+                    dots("ln zeta", at(&damping, &residual), Colour::Cycle(3)),
+                ];
+                res.x_label = "measured natural frequency [Hz]".into();
+            } else if !force.is_empty() {
                 let at = |v: &[f64], scale: f64| force.iter().map(|&r| (f[r], v[r] * scale)).collect();
                 panels.push(Panel {
                     y_label: "band RMS of the dynamic wheel force [kN]".into(),

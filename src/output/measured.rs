@@ -15,7 +15,8 @@
 //! order are refused with the line and the column.
 
 use crate::model::measurement::{
-    ForceAxis, Measured, MeasuredForce, MeasuredKind, MeasuredReceptance, MeasuredStiffness, Select, Weights,
+    ForceAxis, Measured, MeasuredForce, MeasuredKind, MeasuredModes, MeasuredReceptance, MeasuredStiffness, Select,
+    Weights,
 };
 use crate::model::vehicle::MeasuredProfile;
 use crate::results::table::{Column, Table};
@@ -33,6 +34,7 @@ impl crate::study::Files for Disk {
             MeasuredKind::Receptance => read_receptance_csv(path).map(Measured::Receptance),
             MeasuredKind::TrackStiffness => read_stiffness_csv(path).map(Measured::TrackStiffness),
             MeasuredKind::ContactForce => read_force_csv(path).map(Measured::ContactForce),
+            MeasuredKind::Modes => read_modes_csv(path).map(Measured::Modes),
         }
     }
     fn computed(&self, kind: MeasuredKind, folder: &Path, case: usize, select: Select) -> Result<Measured, String> {
@@ -130,6 +132,25 @@ fn read_computed(kind: MeasuredKind, folder: &Path, case: usize, select: Select)
             sigma: None,
             sha256,
         }),
+        MeasuredKind::Modes => {
+            // The complex modes: their frequencies and damping ratios.
+            let kinds = strs(&table, "kind", &path)?;
+            let complex: Vec<usize> =
+                rows.iter().copied().filter(|&i| kinds[i].as_deref() == Some("complex")).collect();
+            if complex.is_empty() {
+                return Err(format!("{}: case {case} ({id}) has no complex modes", path.display()));
+            }
+            let mut modes: Vec<(f64, f64)> = f64s(&table, "freq_hz", &complex, &path)?
+                .into_iter()
+                .zip(f64s(&table, "damping_ratio", &complex, &path)?)
+                .collect();
+            modes.sort_by(|a, b| a.0.total_cmp(&b.0));
+            Measured::Modes(MeasuredModes {
+                freq_hz: modes.iter().map(|m| m.0).collect(),
+                damping_ratio: Some(modes.iter().map(|m| m.1).collect()),
+                sha256,
+            })
+        }
         MeasuredKind::ContactForce => {
             let t = f64s(&table, "t_s", &rows, &path)?;
             let (start, step) = uniform(&t).map_err(|e| format!("{}: t_s of case {case}: {e}", path.display()))?;
@@ -159,6 +180,50 @@ fn uniform(v: &[f64]) -> Result<(f64, f64), String> {
         }
     }
     Ok((v[0], (v[n - 1] - v[0]) / (n - 1) as f64))
+}
+
+/// The columns a modes file may have.
+pub const MODES_COLUMNS: &[&str] = &["freq_hz", "damping_ratio"];
+
+/// Reads and checks measured natural frequencies (and damping ratios); the error names the
+/// line, the column and what is wrong.
+pub fn read_modes_csv(path: &Path) -> Result<MeasuredModes, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read the measured modes: {e}"))?;
+    parse_modes(&bytes)
+}
+
+fn parse_modes(bytes: &[u8]) -> Result<MeasuredModes, String> {
+    let (mut reader, header) = open_csv(bytes, MODES_COLUMNS, "the header `freq_hz` (and optionally `damping_ratio`)")?;
+    let at = |name: &str| header.iter().position(|h| h == name);
+    let f_at = at("freq_hz").ok_or("line 1: the column `freq_hz` is missing")?;
+    let z_at = at("damping_ratio");
+    let (mut f, mut z) = (Vec::new(), Vec::new());
+    for record in reader.records() {
+        let record = record.map_err(|e| e.to_string())?;
+        let line = record.position().map_or(0, |p| p.line());
+        let fi = finite(&record, &header, f_at)?;
+        if fi <= 0.0 {
+            return Err(format!("line {line}: freq_hz = {fi} is not positive"));
+        }
+        if let Some(&prev) = f.last()
+            && fi <= prev
+        {
+            return Err(format!("line {line}: freq_hz = {fi} is not greater than the previous {prev}"));
+        }
+        if let Some(c) = z_at {
+            let zi = finite(&record, &header, c)?;
+            if !(zi > 0.0 && zi < 1.0) {
+                return Err(format!("line {line}: damping_ratio = {zi} is outside (0, 1)"));
+            }
+            z.push(zi);
+        }
+        f.push(fi);
+    }
+    if f.is_empty() {
+        return Err("no data rows below the header".into());
+    }
+    let sha256 = super::files::sha256_hex(bytes);
+    Ok(MeasuredModes { freq_hz: f, damping_ratio: z_at.map(|_| z), sha256 })
 }
 
 /// The columns a wheel force file may have.
@@ -414,6 +479,21 @@ mod tests {
         bad("freq_hz,re_m_per_n,im_m_per_n,sigma\n1,1e-9,0,0.1\n2,1e-9,0,0\n", &["line 3", "sigma", "(0, inf)"]);
         bad("freq_hz,abs_m_per_n,phase_rad\n1,-1e-9,0\n", &["line 2", "not positive"]);
         bad("freq_hz,re_m_per_n,im_m_per_n\n1,1e-9,0\n", &["two frequencies"]);
+    }
+
+    /// Natural frequencies with and without damping ratios; refusals name the line.
+    #[test]
+    fn reads_modes_and_names_what_is_wrong() {
+        let m = parse_modes(b"freq_hz,damping_ratio\n62.5,0.12\n164,0.05\n").unwrap();
+        assert_eq!((m.freq_hz, m.damping_ratio), (vec![62.5, 164.0], Some(vec![0.12, 0.05])));
+        assert_eq!(parse_modes(b"freq_hz\n62.5\n").unwrap().damping_ratio, None);
+        let bad = |text: &str, words: &[&str]| {
+            let e = parse_modes(text.as_bytes()).unwrap_err();
+            assert!(words.iter().all(|w| e.contains(w)), "`{text}`: {e}");
+        };
+        bad("freq_hz,damping_ratio\n62.5,1.5\n", &["line 2", "(0, 1)"]);
+        bad("freq_hz\n164\n62.5\n", &["line 3", "not greater"]);
+        bad("freq_hz\n", &["no data rows"]);
     }
 
     /// A wheel force against position or time, its step and start; refusals name the line,

@@ -128,6 +128,7 @@ fn data_set(d: &DataSpec, i: usize, config: &CaseConfig, measured: &MeasuredRead
         MeasuredKind::Receptance => analyses.receptance.is_some(),
         MeasuredKind::TrackStiffness => analyses.track_stiffness.is_some(),
         MeasuredKind::ContactForce => analyses.contact.is_some(),
+        MeasuredKind::Modes => analyses.modes,
     };
     if !requested {
         return Err(issue(
@@ -182,6 +183,35 @@ fn data_set(d: &DataSpec, i: usize, config: &CaseConfig, measured: &MeasuredRead
             Observation::TrackStiffness { measured: m }
         }
         (MeasuredKind::ContactForce, Measured::ContactForce(m)) => contact_force(d, &shown, config, m)?,
+        (MeasuredKind::Modes, Measured::Modes(m)) => {
+            let (lo, hi) = (d.band.0.unwrap_or(0.0), d.band.1.unwrap_or(f64::INFINITY));
+            let keep: Vec<usize> = (0..m.freq_hz.len()).filter(|&i| (lo..=hi).contains(&m.freq_hz[i])).collect();
+            if keep.is_empty() {
+                return Err(issue(
+                    d.span,
+                    &shown,
+                    format!("the band [{lo}, {hi}] Hz holds none of the measured modes"),
+                ));
+            }
+            let f_max = config.modes.f_max;
+            if let Some(&i) = keep.iter().find(|&&i| m.freq_hz[i] >= f_max) {
+                return Err(issue(
+                    d.span,
+                    &shown,
+                    format!(
+                        "the measured mode at {} Hz is not below `modes.f_max` = {f_max} Hz, the modes the model computes: raise it, or cut the data with f_max",
+                        m.freq_hz[i]
+                    ),
+                ));
+            }
+            let pick = |v: &[f64]| keep.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+            let measured = crate::model::measurement::MeasuredModes {
+                freq_hz: pick(&m.freq_hz),
+                damping_ratio: m.damping_ratio.as_deref().map(pick),
+                sha256: m.sha256,
+            };
+            Observation::Modes { measured }
+        }
         (kind, _) => unreachable!("the reader of a {} data set returns one", kind.name()),
     };
     let label = match &observation {
@@ -190,6 +220,7 @@ fn data_set(d: &DataSpec, i: usize, config: &CaseConfig, measured: &MeasuredRead
         }
         Observation::TrackStiffness { .. } => format!("{i}: track_stiffness"),
         Observation::ContactForce { wheelset, .. } => format!("{i}: contact_force wheelset {wheelset}"),
+        Observation::Modes { .. } => format!("{i}: modes"),
     };
     Ok(DataSet { label, source, observation, weight: d.weight })
 }

@@ -299,3 +299,52 @@ fn a_measured_wheel_force_fits_the_pads_on_its_band_rms() {
         assert!(words.iter().all(|w| text(&o).contains(w)), "{data}: {}", text(&o));
     }
 }
+
+/// Measured natural frequencies and damping ratios (three well-separated complex modes of the
+/// truth's track, written to a file) fit the pad stiffness and damping back to the truth (1e-6): each measured
+/// mode is paired with the model's nearest; a mode above `modes.f_max` is refused.
+#[test]
+fn measured_modes_fit_the_pads() {
+    let dir = tempfile::tempdir().unwrap();
+    let track = "model: track2d\nbase:\n  geometry: {bays: 20}\n  mesh: {elements_per_bay: 2}\n  modes: {f_max: 400 Hz}\nanalyses:\n  modes: {}\n";
+    let truth = format!(
+        "study: truth\n{}",
+        track.replace("  modes: {f_max", "  pads: {stiffness: 60 MN/m, damping: 15 kN s/m}\n  modes: {f_max")
+    );
+    write_spec(dir.path(), "truth.yaml", &truth);
+    let o = study(&["run", "truth.yaml", "--out", "truth", "-q"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let m = read(&dir.path().join("truth/modes.parquet"));
+    let (kind, f, z) = (
+        m.column("kind").unwrap().clone(),
+        m.column("freq_hz").unwrap().clone(),
+        m.column("damping_ratio").unwrap().clone(),
+    );
+    let mut complex: Vec<(f64, f64)> = (0..m.height())
+        .filter(|&i| kind.str().unwrap().get(i) == Some("complex"))
+        .map(|i| (f.f64().unwrap().get(i).unwrap(), z.f64().unwrap().get(i).unwrap()))
+        .collect();
+    complex.sort_by(|a, b| a.0.total_cmp(&b.0));
+    // Three modes of the lowest branch, well apart (the 20-bay track's modes come in close
+    // pairs higher up, where the nearest mode is not a stable pairing).
+    let picked = [complex[0], complex[4], complex[8]];
+    let csv: String = picked.iter().map(|(f, z)| format!("{f:.15e},{z:.15e}\n")).collect();
+    std::fs::write(dir.path().join("modes.csv"), format!("freq_hz,damping_ratio\n{csv}")).unwrap();
+    let fit = |data: &str| {
+        format!(
+            "study: fit\n{track}calibrate:\n  parameters:\n    pads.stiffness: {{from: 10 MN/m, to: 200 MN/m}}\n    pads.damping: {{from: 1 kN s/m, to: 100 kN s/m}}\n  data:\n    - {data}\n  starts: 2\n"
+        )
+    };
+    write_spec(dir.path(), "fit.yaml", &fit("{kind: modes, file: modes.csv}"));
+    let o = study(&["run", "fit.yaml", "--out", "out"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let est = read(&dir.path().join("out/calibration.parquet"));
+    for (row, truth) in [(0, 60e6), (1, 15e3)] {
+        let v = f64_of(&est, "value", row);
+        assert!(((v - truth) / truth).abs() < 1e-6, "row {row}: {v} against {truth}");
+    }
+    std::fs::write(dir.path().join("high.csv"), "freq_hz\n450\n").unwrap();
+    write_spec(dir.path(), "bad.yaml", &fit("{kind: modes, file: high.csv}"));
+    let o = study(&["check", "bad.yaml"], dir.path());
+    assert!(o.status.code() == Some(2) && text(&o).contains("not below `modes.f_max` = 400 Hz"), "{}", text(&o));
+}

@@ -325,6 +325,7 @@ impl Reader {
                 MeasuredKind::Receptance => &["x_min", "x_max", "wheelset", "speed"],
                 MeasuredKind::TrackStiffness => &["response", "excitation", "f_min", "f_max", "wheelset", "speed"],
                 MeasuredKind::ContactForce => &["response", "excitation"],
+                MeasuredKind::Modes => &["response", "excitation", "x_min", "x_max", "wheelset", "speed"],
             };
             for name in foreign {
                 if let Some((key, _)) = find(name) {
