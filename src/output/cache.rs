@@ -330,9 +330,6 @@ impl Cache {
         }
         let manifest = serde_json::json!({ "format": FORMAT, "files": records });
         files::write_new(&tmp.path().join(MANIFEST), &files::json_bytes(&manifest))?;
-        if let Ok(d) = std::fs::File::open(tmp.path()) {
-            let _ = d.sync_all();
-        }
         let dest = self.dir.join(id);
         let mut replace = replace;
         let mut last_error = None;

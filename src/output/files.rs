@@ -105,11 +105,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     written
 }
 
-/// Writes `bytes` to a new file `path` (inside a private temporary folder), flushed to disk.
+/// Writes `bytes` to a new file `path` (inside a private temporary folder), not flushed: what
+/// is written this way is verified when read (the cache's entries record every file's size and
+/// SHA-256), so a file a power loss truncated is found and recomputed, not trusted.
 pub(crate) fn write_new(path: &Path, bytes: &[u8]) -> Result<()> {
     let mut file = std::fs::File::create(path).map_err(io("create", path))?;
-    file.write_all(bytes).map_err(io("write", path))?;
-    file.sync_all().map_err(io("write", path))
+    file.write_all(bytes).map_err(io("write", path))
 }
 
 pub(crate) fn json_bytes(value: &serde_json::Value) -> Vec<u8> {
