@@ -3,7 +3,8 @@
 # `study slurm`, sbatch of the job array, a dependent `study collect`, tables compared with a
 # local run; then a larger study with one task cancelled mid-run (or, when it finished before
 # the cancel reached it, cancelled while held): collect reports its cases not_run, only that
-# task is resubmitted, and the tables equal the local run again.
+# task is resubmitted, and the tables equal the local run again; then a calibration as one
+# task, its tables equal to a local run's.
 #
 # Usage: scripts/slurm_ci.sh path/to/study-binary
 # Installs Debian's slurmctld, slurmd, slurm-client and munge if missing (as root); where they
@@ -170,4 +171,11 @@ if ! cancel_collect_resubmit foundation running; then
     exit 1
   }
 fi
+# 3. A calibration as one task: its tables equal a local run's (the fit is deterministic).
+"$study" run "$repo/studies/hammer.yaml" --out "$work/local-hammer" --quiet
+"$study" slurm "$repo/studies/hammer.yaml" --shards 1 --out "$work/hammer" --cpus-per-task 2 --time 10 --mem 1G > hammer.sh
+jid=$(sbatch --parsable hammer.sh)
+wait_for "$jid"
+tail -n 3 "$work/hammer/slurm/$jid.log"
+same_tables "$work/local-hammer" "$work/hammer"
 echo "slurm test: passed"

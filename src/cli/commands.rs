@@ -80,7 +80,6 @@ pub fn run(command: Command) -> Result<ExitCode> {
         Command::Export { spec, case, format, out } => export(spec, case, format, out),
         Command::Slurm { spec, shards, out, cpus_per_task, time, mem, partition } => {
             let (plan, _) = load(&spec)?;
-            refuse_calibration(&plan, "study slurm")?;
             let job = SlurmJob { shards, out, cpus_per_task, time: &time, mem: &mem, partition };
             let script = slurm_script(&plan, &spec, job)?;
             emit(|o| o.write_all(script.as_bytes())).map(|()| ExitCode::SUCCESS)

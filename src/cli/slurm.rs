@@ -1,4 +1,5 @@
-//! `study slurm`: the job-array script that runs a study in shards, then collects it.
+//! `study slurm`: the job-array script that runs a study in shards, then collects it; for a
+//! calibration, whose points depend on the fit so far, the script of one task.
 
 use super::{Failure, Result};
 use std::path::{Path, PathBuf};
@@ -34,6 +35,12 @@ pub struct SlurmJob<'a> {
 /// `job.shards` tasks, each one shard of the cases, all into one results folder.
 pub fn slurm_script(plan: &slabtrack::study::Plan, spec: &Path, job: SlurmJob) -> Result<String> {
     let SlurmJob { shards, out, cpus_per_task, time, mem, partition } = job;
+    if plan.calibration.is_some() && shards != 1 {
+        return Err(Failure::Usage(format!(
+            "--shards {shards}: study `{}` is a calibration, whose points depend on the fit so far; it runs as one task (--shards 1), each batch of points on its --cpus-per-task",
+            plan.name
+        )));
+    }
     if !(1..=plan.cases.len()).contains(&shards) {
         return Err(Failure::Usage(format!(
             "--shards {shards}: needs 1 to {} (the number of cases)",
@@ -49,6 +56,40 @@ pub fn slurm_script(plan: &slabtrack::study::Plan, spec: &Path, job: SlurmJob) -
     let q = |p: &Path| shell_quote(&p.display().to_string());
     let run = format!("{} run {} --out {}", q(&exe), q(&spec), q(&out));
     let collect = format!("{} collect {} --out {}", q(&exe), q(&spec), q(&out));
+    let partition = partition.map(|p| format!("#SBATCH --partition={p}\n")).unwrap_or_default();
+    // #SBATCH lines are split like a command line: quote a path with spaces.
+    let log = |name: &str| {
+        let log = format!("{}/{name}", logs.display());
+        if log.contains(char::is_whitespace) { format!("\"{log}\"") } else { log }
+    };
+    if let Some(c) = &plan.calibration {
+        return Ok(format!(
+            concat!(
+                "#!/bin/bash\n",
+                "# slabtrack calibration `{name}`: {parameters} parameter(s), {starts} start(s), one task; each batch\n",
+                "# of points runs on the task's {cpus} CPU(s). Submit it: sbatch this_script.sh. The tables are\n",
+                "# written when the fit ends. A task cut off by its time limit leaves every point it evaluated\n",
+                "# in the cache: resubmit the script and the fit resumes, each point it asks for again read\n",
+                "# from the cache. The log ends with the fit; the exit status is 1 when it did not converge.\n",
+                "#SBATCH --job-name=slabtrack-{name}\n",
+                "#SBATCH --cpus-per-task={cpus}\n",
+                "#SBATCH --time={time}\n",
+                "#SBATCH --mem={mem}\n",
+                "{partition}",
+                "#SBATCH --output={log}\n",
+                "srun {run} -j \"$SLURM_CPUS_PER_TASK\"\n",
+            ),
+            name = plan.name,
+            parameters = c.parameters.len(),
+            starts = c.settings.starts,
+            cpus = cpus_per_task,
+            time = time,
+            mem = mem,
+            partition = partition,
+            log = log("%j.log"),
+            run = run,
+        ));
+    }
     Ok(format!(
         concat!(
             "#!/bin/bash\n",
@@ -77,12 +118,8 @@ pub fn slurm_script(plan: &slabtrack::study::Plan, spec: &Path, job: SlurmJob) -
         cpus = cpus_per_task,
         time = time,
         mem = mem,
-        partition = partition.map(|p| format!("#SBATCH --partition={p}\n")).unwrap_or_default(),
-        // #SBATCH lines are split like a command line: quote a path with spaces.
-        log = {
-            let log = format!("{}/%A_%a.log", logs.display());
-            if log.contains(char::is_whitespace) { format!("\"{log}\"") } else { log }
-        },
+        partition = partition,
+        log = log("%A_%a.log"),
         run = run,
     ))
 }

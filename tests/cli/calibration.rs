@@ -144,11 +144,21 @@ fn a_fit_that_does_not_converge_exits_1_with_the_reason() {
     assert!(text(&o).contains("start 0: iteration limit reached (not converged)"), "{}", text(&o));
     let starts = read(&dir.path().join("out/calibration_starts.parquet"));
     assert_eq!(starts.column("stop").unwrap().str().unwrap().get(0), Some("max_iterations"));
-    for command in [&["collect", "fit.yaml"][..], &["slurm", "fit.yaml", "--shards", "4"]] {
+    for command in
+        [&["collect", "fit.yaml"][..], &["slurm", "fit.yaml", "--shards", "4"], &["run", "fit.yaml", "--shard", "0/2"]]
+    {
         let o = study(command, dir.path());
         assert_eq!(o.status.code(), Some(2), "{}", text(&o));
         assert!(text(&o).contains("is a calibration"), "{}", text(&o));
     }
+    // One task on a cluster: no array, no shard, the run with the task's CPUs.
+    let o = study(&["slurm", "fit.yaml", "--shards", "1", "--out", "cluster"], dir.path());
+    assert!(o.status.success(), "{}", text(&o));
+    let script = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        !script.contains("--array") && !script.contains("--shard") && script.contains("-j \"$SLURM_CPUS_PER_TASK\""),
+        "{script}"
+    );
 }
 
 /// Every bad input of a calibration is refused before any case runs, with the file, line,
