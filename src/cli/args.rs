@@ -79,8 +79,13 @@ pub enum Command {
     },
     /// Validate a study file without running it.
     Check { spec: PathBuf },
-    /// Print the expanded case table without running.
-    Plan { spec: PathBuf },
+    /// Print the expanded case table without running (values in engineering units).
+    Plan {
+        spec: PathBuf,
+        /// Print values in SI units instead.
+        #[arg(long)]
+        si: bool,
+    },
     /// Compare two results folders of a study: cases matched on the parameters the new run
     /// varies; reports parameters that differ and summaries that changed (exit 1 if any).
     Compare {
@@ -113,8 +118,13 @@ pub enum Command {
         #[arg(long)]
         width: Option<usize>,
     },
-    /// List every parameter: path, unit, default, allowed range, meaning.
-    Params,
+    /// List every parameter: path, unit, default, allowed range, meaning (values in engineering
+    /// units, as a study file may write them).
+    Params {
+        /// Print values in SI units instead.
+        #[arg(long)]
+        si: bool,
+    },
     /// Draw the figures of a results folder into <results>/figures: receptance magnitude and
     /// phase, track stiffness along the track, contact force and its spectrum, slab and
     /// foundation envelopes, modes, each summary against each varied parameter, and the

@@ -44,7 +44,7 @@ fn options(plan: &Plan, spec: &Path, spec_hash: String, out: Option<PathBuf>, ov
 /// Runs a command; its exit code on success.
 pub fn run(command: Command) -> Result<ExitCode> {
     match command {
-        Command::Params => emit(print_params).map(|()| ExitCode::SUCCESS),
+        Command::Params { si } => emit(|o| print_params(o, si)).map(|()| ExitCode::SUCCESS),
         Command::Check { spec } => {
             let (plan, _) = load(&spec)?;
             let what = match &plan.calibration {
@@ -53,10 +53,10 @@ pub fn run(command: Command) -> Result<ExitCode> {
             };
             emit(|o| writeln!(o, "{}: ok, {what}", spec.display())).map(|()| ExitCode::SUCCESS)
         }
-        Command::Plan { spec } => {
+        Command::Plan { spec, si } => {
             let plan = load(&spec)?.0;
             emit(|o| {
-                print_plan(o, &plan)?;
+                print_plan(o, &plan, si)?;
                 match &plan.calibration {
                     Some(c) => print_calibration_plan(o, c),
                     None => Ok(()),

@@ -145,17 +145,19 @@ pub fn print_comparison(
     o.write_all(table.render(None).as_bytes())
 }
 
-pub fn print_params(o: &mut dyn Write) -> std::io::Result<()> {
+/// Every parameter: path, model, unit, default, allowed range, meaning; values in engineering
+/// units (or SI with `si`), as a study file may write them.
+pub fn print_params(o: &mut dyn Write, si: bool) -> std::io::Result<()> {
     let defaults = CaseConfig::default();
     let mut t = TextTable::new(&["path", "model", "unit", "default", "allowed", "meaning"], &[Align::Left; 6]);
     for def in schema::all_params() {
-        let (unit, range) = def.kind.describe();
+        let (unit, range) = def.kind.describe_shown(si);
         let model = if schema::applies(def.path, ModelKind::Track2d) { "both" } else { "track3d" };
         t.push(vec![
             def.path.to_string(),
             model.to_string(),
             unit.to_string(),
-            (def.get)(&defaults).to_string(),
+            def.kind.shown(&(def.get)(&defaults), si),
             range,
             def.doc.to_string(),
         ]);
@@ -163,16 +165,31 @@ pub fn print_params(o: &mut dyn Write) -> std::io::Result<()> {
     o.write_all(t.render(None).as_bytes())
 }
 
-pub fn print_plan(o: &mut dyn Write, plan: &Plan) -> std::io::Result<()> {
+/// The cases of a plan: index, id and the varied parameters, each headed by its unit, in
+/// engineering units (or SI with `si`).
+pub fn print_plan(o: &mut dyn Write, plan: &Plan, si: bool) -> std::io::Result<()> {
+    let kinds: Vec<Option<schema::Kind>> = plan.varied_paths.iter().map(|p| schema::find(p).map(|d| d.kind)).collect();
+    let named: Vec<String> = plan
+        .varied_paths
+        .iter()
+        .zip(&kinds)
+        .map(|(p, k)| match k.map(|k| k.shown_unit(si)) {
+            Some(u) if !u.is_empty() => format!("{p} [{u}]"),
+            _ => p.to_string(),
+        })
+        .collect();
     let mut headers = vec!["case", "case_id"];
-    headers.extend(plan.varied_paths.iter().copied());
+    headers.extend(named.iter().map(String::as_str));
     let mut align = vec![Align::Right, Align::Left];
     align.extend(plan.varied_paths.iter().map(|_| Align::Right));
     let mut t = TextTable::new(&headers, &align);
     t.keys = 2;
     for c in &plan.cases {
         let mut row = vec![c.index.to_string(), c.id.clone()];
-        row.extend(c.varied.iter().map(|(_, v)| v.to_string()));
+        row.extend(c.varied.iter().zip(&kinds).map(|((_, v), k)| match k {
+            Some(k) => k.shown(v, si),
+            None => v.to_string(),
+        }));
         t.push(row);
     }
     o.write_all(t.render(terminal_width()).as_bytes())

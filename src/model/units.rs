@@ -85,6 +85,51 @@ impl Dimension {
     }
 }
 
+/// How a person reads a quantity: its engineering unit, written as a study file accepts it,
+/// and the factor from SI (shown = SI value x `scale`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DisplayUnit {
+    pub unit: &'static str,
+    pub scale: f64,
+}
+
+impl Dimension {
+    /// The engineering unit values of this dimension are printed in (`study params`, `study
+    /// plan`): MN/m for pads and track stiffness, MN/m^3 for the bed modulus, kN s/m and
+    /// kN s/m^3 for damping, kN for forces, km/h for speeds, MN m^2 for bending stiffness,
+    /// GPa for moduli, kN m/rad for torsional stiffness; SI for the others.
+    pub fn display_unit(self) -> DisplayUnit {
+        const SHOWN: &[(Dimension, &str, f64)] = &[
+            (Dimension::STIFFNESS, "MN/m", 1e-6),
+            (Dimension::BED_MODULUS, "MN/m^3", 1e-6),
+            (Dimension::DAMPING, "kN s/m", 1e-3),
+            (Dimension::BED_DAMPING, "kN s/m^3", 1e-3),
+            (Dimension::FORCE, "kN", 1e-3),
+            (Dimension::SPEED, "km/h", 3.6),
+            (Dimension::BENDING_STIFFNESS, "MN m^2", 1e-6),
+            (Dimension::PRESSURE, "GPa", 1e-9),
+            (Dimension::TORSIONAL_STIFFNESS, "kN m/rad", 1e-3),
+        ];
+        SHOWN
+            .iter()
+            .find(|(d, _, _)| *d == self)
+            .map_or(DisplayUnit { unit: self.si_unit(), scale: 1.0 }, |&(_, unit, scale)| DisplayUnit { unit, scale })
+    }
+}
+
+/// A number as a person reads it: rounded to 12 significant digits, so that float noise
+/// (110000000.00000001, 0.27872210000000003) is not shown, in the shortest form that gives
+/// those digits back.
+pub fn readable(x: f64) -> String {
+    if !x.is_finite() || x == 0.0 {
+        return format!("{x}");
+    }
+    let rounded: f64 = format!("{x:.11e}").parse().unwrap_or(x);
+    let plain = format!("{rounded}");
+    // Very large or small magnitudes read better in exponent form.
+    if rounded.abs() >= 1e15 || rounded.abs() < 1e-5 { format!("{rounded:e}") } else { plain }
+}
+
 impl fmt::Display for Dimension {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.si_unit())
@@ -244,5 +289,24 @@ mod tests {
         );
         assert!(matches!(parse_quantity("40 furlongs", Dimension::LENGTH), Err(UnitError::UnknownUnit(_))));
         assert!(matches!(parse_quantity("abc", Dimension::LENGTH), Err(UnitError::NotANumber(_))));
+    }
+}
+
+#[cfg(test)]
+mod display_tests {
+    use super::*;
+
+    /// Float noise is not shown; the engineering units scale SI values.
+    #[test]
+    fn readable_numbers_in_engineering_units() {
+        assert_eq!(readable(110000000.00000001), "110000000");
+        assert_eq!(readable(0.27872210000000003), "0.2787221");
+        assert_eq!(readable(90200.00000000001), "90200");
+        assert_eq!(readable(250.0 / 3.6 * 3.6), "250");
+        assert_eq!(readable(2e-5), "0.00002");
+        assert_eq!(readable(3e-9), "3e-9");
+        let u = Dimension::BED_MODULUS.display_unit();
+        assert_eq!((u.unit, readable(1e8 * u.scale)), ("MN/m^3", "100".to_string()));
+        assert_eq!(Dimension::LENGTH.display_unit(), DisplayUnit { unit: "m", scale: 1.0 });
     }
 }

@@ -73,10 +73,21 @@ fn params_lists_every_parameter_with_unit_and_range() {
     assert!(o.status.success());
     assert!(
         out.lines().any(|l| l.starts_with("pads.stiffness")
-            && l.contains("N/m")
-            && l.contains("40000000")
+            && l.contains(" MN/m ")
+            && l.contains(" 40 ")
             && l.contains("(0, inf)")),
         "{out}"
+    );
+    // No float noise: 250 km/h, not 69.44444444444444 m/s; rho I_p as written.
+    assert!(
+        out.lines().any(|l| l.starts_with("vehicle.speed") && l.contains(" km/h ") && l.contains(" 250 ")),
+        "{out}"
+    );
+    assert!(out.lines().any(|l| l.starts_with("rail.polar_inertia") && l.contains(" 0.2787221 ")), "{out}");
+    let si = text(&study(&["params", "--si"], Path::new(".")));
+    assert!(
+        si.lines().any(|l| l.starts_with("pads.stiffness") && l.contains(" N/m ") && l.contains(" 40000000 ")),
+        "{si}"
     );
     // Which model reads each parameter.
     assert!(out.lines().any(|l| l.starts_with("solid.length") && l.contains("track3d") && l.contains("6.5")), "{out}");
@@ -175,12 +186,17 @@ fn empty_grid_duplicate_cases_and_bad_ranges_are_rejected() {
     assert!(msg.contains("grid.pads.stiffness.num") && msg.contains("[2, 100000]"), "{msg}");
 }
 
+/// The plan in engineering units, each varied parameter headed by its unit; `--si` in SI.
 #[test]
 fn plan_prints_the_expanded_cases() {
     let o = study(&["plan", repo("studies/smoke.yaml").to_str().unwrap()], Path::new("."));
     assert!(o.status.success());
     let out = text(&o);
-    assert!(out.contains("foundation.stiffness") && out.contains("50000000") && out.contains("200000000"), "{out}");
+    assert!(out.contains("foundation.stiffness [MN/m^3]"), "{out}");
+    let values: Vec<&str> = out.lines().skip(1).filter_map(|l| l.split_whitespace().nth(2)).collect();
+    assert_eq!(values, ["50", "200"], "{out}");
+    let si = text(&study(&["plan", repo("studies/smoke.yaml").to_str().unwrap(), "--si"], Path::new(".")));
+    assert!(si.contains("foundation.stiffness [N/m^3]") && si.contains("50000000") && si.contains("200000000"), "{si}");
     assert_eq!(out.lines().count(), 3, "{out}");
 }
 

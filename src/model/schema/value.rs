@@ -64,6 +64,24 @@ impl Range {
     }
 }
 
+impl Range {
+    /// The range as `study params` shows it: its bounds times `scale`, readable.
+    pub fn shown(&self, scale: f64) -> String {
+        use crate::model::units::readable;
+        let lo = match self.min {
+            Bound::Unbounded => "(-inf, ".to_string(),
+            Bound::Inclusive(m) => format!("[{}, ", readable(m * scale)),
+            Bound::Exclusive(m) => format!("({}, ", readable(m * scale)),
+        };
+        let hi = match self.max {
+            Bound::Unbounded => "inf)".to_string(),
+            Bound::Inclusive(m) => format!("{}]", readable(m * scale)),
+            Bound::Exclusive(m) => format!("{})", readable(m * scale)),
+        };
+        lo + &hi
+    }
+}
+
 impl std::fmt::Display for Range {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self.min {
@@ -99,6 +117,41 @@ pub enum Kind {
 
 impl Kind {
     /// Unit and range as shown to users.
+    /// Unit and allowed range as a person reads them: in the dimension's engineering unit
+    /// ([`crate::model::units::Dimension::display_unit`]), or in SI with `si`.
+    pub fn describe_shown(&self, si: bool) -> (String, String) {
+        match self {
+            Kind::Real { dim, range } if !si => {
+                let u = dim.display_unit();
+                (u.unit.to_string(), range.shown(u.scale))
+            }
+            _ => self.describe(),
+        }
+    }
+
+    /// A value of this kind as a person reads it (engineering unit, or SI with `si`).
+    pub fn shown(&self, value: &Value, si: bool) -> String {
+        use crate::model::units::readable;
+        match (self, value) {
+            (Kind::Real { dim, .. }, Value::Real(x)) => readable(x * if si { 1.0 } else { dim.display_unit().scale }),
+            (_, v) => v.to_string(),
+        }
+    }
+
+    /// The unit a value of this kind is shown in (empty for numbers without one).
+    pub fn shown_unit(&self, si: bool) -> &'static str {
+        match self {
+            Kind::Real { dim, .. } if *dim != crate::model::units::Dimension::NONE => {
+                if si {
+                    dim.si_unit()
+                } else {
+                    dim.display_unit().unit
+                }
+            }
+            _ => "",
+        }
+    }
+
     pub fn describe(&self) -> (String, String) {
         match self {
             Kind::Real { dim, range } => (dim.si_unit().to_string(), range.to_string()),
