@@ -20,6 +20,14 @@ pub enum Response {
 }
 
 impl Response {
+    pub const NAMES: &'static [&'static str] = &["rail_direct", "slab_cross"];
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "rail_direct" => Some(Response::RailDirect),
+            "slab_cross" => Some(Response::SlabCross),
+            _ => None,
+        }
+    }
     pub fn name(self) -> &'static str {
         match self {
             Response::RailDirect => "rail_direct",

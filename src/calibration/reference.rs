@@ -52,7 +52,7 @@ pub fn frequencies() -> Vec<f64> {
     (0..591).map(|i| 20.0 + 2.0 * i as f64).collect()
 }
 
-/// The four parameters per metre, in log space, within the bounds of the hammer test
+/// The four parameters per metre, in log space, within the bounds of a hammer-test calibration
 /// (pads 10–200 MN/m and 1–100 kN s/m per seat, bed 20–800 MN/m^3 and 10–1000 kN s/m^3),
 /// each starting at the geometric mean of its bounds.
 pub fn parameters() -> Vec<Parameter> {

@@ -246,7 +246,16 @@ fn tables(
                 .then(|| if (e.value - b.lower).abs() <= (e.value - b.upper).abs() { "lower" } else { "upper" }.into())
         })
         .collect();
-    let notes: Vec<Option<String>> = e.iter().map(|e| (!e.notes.is_empty()).then(|| e.notes.join("; "))).collect();
+    // A fit that did not converge is no estimate: every row says so, not only the exit status.
+    let unconverged =
+        (!fit.converged()).then(|| format!("the fit did not converge: {}", fit.starts[fit.best].stop.describe()));
+    let notes: Vec<Option<String>> = e
+        .iter()
+        .map(|e| {
+            let all: Vec<String> = unconverged.iter().cloned().chain(e.notes.iter().cloned()).collect();
+            (!all.is_empty()).then(|| all.join("; "))
+        })
+        .collect();
     let estimates = Table::default()
         .str("parameter", parameters.iter().map(|(p, _)| p.to_string()).collect())
         .str("unit", parameters.iter().map(|(_, u)| u.clone()).collect())

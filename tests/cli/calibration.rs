@@ -142,6 +142,9 @@ fn a_fit_that_does_not_converge_exits_1_with_the_reason() {
     let o = study(&["run", "fit.yaml", "--out", "out"], dir.path());
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(text(&o).contains("start 0: iteration limit reached (not converged)"), "{}", text(&o));
+    let estimates = read(&dir.path().join("out/calibration.parquet"));
+    let note = estimates.column("note").unwrap().str().unwrap().get(0).unwrap_or("").to_string();
+    assert!(note.starts_with("the fit did not converge"), "{note}");
     let starts = read(&dir.path().join("out/calibration_starts.parquet"));
     assert_eq!(starts.column("stop").unwrap().str().unwrap().get(0), Some("max_iterations"));
     for command in

@@ -295,28 +295,11 @@ impl Reader {
         }
         let kind = match find("kind") {
             None => {
-                self.issue(
-                    node.span,
-                    join(shown, "kind"),
-                    format!("missing: one of {}", MeasuredKind::NAMES.join(", ")),
-                );
+                let names = MeasuredKind::NAMES.join(", ");
+                self.issue(node.span, join(shown, "kind"), format!("missing: one of {names}"));
                 None
             }
-            Some((_, k)) => match self.text(k, &join(shown, "kind")) {
-                Some(name) => match MeasuredKind::from_name(&name) {
-                    Some(kind) => Some(kind),
-                    None => {
-                        let hint = suggestion(&name, MeasuredKind::NAMES.iter().copied());
-                        self.issue(
-                            k.span,
-                            join(shown, "kind"),
-                            format!("`{name}` is not one of {}{hint}", MeasuredKind::NAMES.join(", ")),
-                        );
-                        None
-                    }
-                },
-                None => None,
-            },
+            Some((_, k)) => self.named(k, &join(shown, "kind"), MeasuredKind::NAMES, MeasuredKind::from_name),
         };
         let source = self.data_source(node, shown, &find);
         // The keys of the other kind are mistakes, not ignored.
@@ -339,39 +322,10 @@ impl Reader {
         }
         let response = match find("response") {
             None => Some(Response::RailDirect),
-            Some((_, r)) => match self.text(r, &join(shown, "response")).as_deref() {
-                Some("rail_direct") => Some(Response::RailDirect),
-                Some("slab_cross") => Some(Response::SlabCross),
-                Some(other) => {
-                    let hint = suggestion(other, ["rail_direct", "slab_cross"]);
-                    self.issue(
-                        r.span,
-                        join(shown, "response"),
-                        format!("`{other}` is not one of rail_direct, slab_cross{hint}"),
-                    );
-                    None
-                }
-                None => None,
-            },
+            Some((_, r)) => self.named(r, &join(shown, "response"), Response::NAMES, Response::from_name),
         };
-        let excitation = match find("excitation") {
-            None => None,
-            Some((_, e)) => match self.text(e, &join(shown, "excitation")) {
-                Some(name) => match Excitation::from_name(&name) {
-                    Some(x) => Some(x),
-                    None => {
-                        let hint = suggestion(&name, Excitation::NAMES.iter().copied());
-                        self.issue(
-                            e.span,
-                            join(shown, "excitation"),
-                            format!("`{name}` is not one of {}{hint}", Excitation::NAMES.join(", ")),
-                        );
-                        None
-                    }
-                },
-                None => None,
-            },
-        };
+        let excitation = find("excitation")
+            .and_then(|(_, e)| self.named(e, &join(shown, "excitation"), Excitation::NAMES, Excitation::from_name));
         if kind == Some(MeasuredKind::Receptance) && find("excitation").is_none() {
             self.issue(
                 node.span,
@@ -475,6 +429,18 @@ impl Reader {
             span: node.span,
             source_span,
         })
+    }
+
+    /// A text that must be one of `names`, as `from_name` reads it; else a located issue with
+    /// the nearest name.
+    fn named<T>(&mut self, node: &Node, shown: &str, names: &[&str], from_name: fn(&str) -> Option<T>) -> Option<T> {
+        let name = self.text(node, shown)?;
+        let found = from_name(&name);
+        if found.is_none() {
+            let hint = suggestion(&name, names.iter().copied());
+            self.issue(node.span, shown, format!("`{name}` is not one of {}{hint}", names.join(", ")));
+        }
+        found
     }
 
     /// A data set's `file`, or `from_study` with its `case`.
